@@ -1,0 +1,73 @@
+//! Typed errors of the core crate.
+
+/// A model or material parameter is out of its domain.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum ParamError {
+    /// A parameter that must be finite and strictly positive is not.
+    #[error("{model} parameter `{name}` must be finite and > 0, got {value}")]
+    NotPositive {
+        /// The model or material the parameter belongs to.
+        model: &'static str,
+        /// The parameter's name as the paper writes it.
+        name: &'static str,
+        /// The rejected value.
+        value: f32,
+    },
+    /// A parameter that must be finite and non-negative is not.
+    #[error("{model} parameter `{name}` must be finite and >= 0, got {value}")]
+    Negative {
+        /// The model or material the parameter belongs to.
+        model: &'static str,
+        /// The parameter's name.
+        name: &'static str,
+        /// The rejected value.
+        value: f32,
+    },
+    /// A direction parameter (an axis, a brush direction) has no direction.
+    #[error("{model} parameter `{name}` must be a finite non-zero vector")]
+    Degenerate {
+        /// The field or model the parameter belongs to.
+        model: &'static str,
+        /// The parameter's name.
+        name: &'static str,
+    },
+    /// The parameters are individually valid but a ratio the model needs overflows `f32`.
+    #[error("{model} parameters give {ratio} = {value}, which is not a finite f32")]
+    RatioOverflow {
+        /// The model the parameters belong to.
+        model: &'static str,
+        /// The ratio, such as `c/a`.
+        ratio: &'static str,
+        /// The computed (non-finite) value.
+        value: f32,
+    },
+}
+
+/// A batch call was given slices that do not fit together.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum BatchError {
+    /// One slice's length differs from the first input slice's.
+    #[error("slice `{name}` has length {found}, but the batch has {expected} elements")]
+    LengthMismatch {
+        /// Which slice, such as `normal.y` or `out`.
+        name: &'static str,
+        /// The batch length (that of `normal.x`).
+        expected: usize,
+        /// The length found.
+        found: usize,
+    },
+    /// The SIMD level asked for cannot run here.
+    #[error(transparent)]
+    Simd(#[from] SimdError),
+}
+
+/// A SIMD level cannot be used.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum SimdError {
+    /// The level exists but this CPU (or this build's target) lacks it.
+    #[error("SIMD level `{0}` is not supported by this CPU")]
+    Unsupported(&'static str),
+    /// A level name (from the API or `ANISO_SIMD`) is not known.
+    #[error("unknown SIMD level `{0}` (expected scalar, sse2, avx2, avx512, neon or auto)")]
+    UnknownName(String),
+}

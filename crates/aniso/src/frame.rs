@@ -1,0 +1,98 @@
+//! The local shading frame of section 3 and the rules that make an input degenerate.
+
+use glam::Vec3;
+
+/// Smallest squared length a vector may have. Below it (or above [`MAX_LENGTH_SQUARED`],
+/// or when a component is not finite) the vector is degenerate: it has no direction.
+///
+/// These are the squared lengths that are normal `f32` values, so a length between
+/// about `1.1e-19` and `1.8e19` is accepted.
+pub const MIN_LENGTH_SQUARED: f32 = f32::MIN_POSITIVE;
+/// Largest squared length a vector may have; see [`MIN_LENGTH_SQUARED`].
+pub const MAX_LENGTH_SQUARED: f32 = f32::MAX;
+/// A tangent whose component across the normal has a squared sine of its angle to the
+/// normal at or below this is taken as parallel to the normal (angle below about 1e-5 rad).
+pub const PARALLEL_SINE_SQUARED: f32 = 1e-10;
+
+/// Whether a squared length belongs to a vector with a direction (NaN fails).
+#[inline]
+pub(crate) fn is_usable_length_squared(length_squared: f32) -> bool {
+    (MIN_LENGTH_SQUARED..=MAX_LENGTH_SQUARED).contains(&length_squared)
+}
+
+/// The unit vector along `v`, or `None` when `v` is degenerate (zero, tiny, huge, NaN, ±inf).
+#[inline]
+pub fn direction(v: Vec3) -> Option<Vec3> {
+    let length_squared = v.length_squared();
+    is_usable_length_squared(length_squared).then(|| v * length_squared.sqrt().recip())
+}
+
+/// A right-handed orthonormal frame at a shading point (section 3, figure 5):
+/// `u` along the scratches, `v` across them, `w` the surface normal; `u x v = w`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Frame {
+    /// Along the scratches (the paper's `U`; Ohira's scratch direction `M`).
+    pub u: Vec3,
+    /// Across the scratches (the paper's `V`), `w x u`.
+    pub v: Vec3,
+    /// The unit normal (the paper's `W = N`).
+    pub w: Vec3,
+}
+
+impl Frame {
+    /// Builds the frame from a normal and a brush tangent; neither needs unit length.
+    ///
+    /// `w = normalize(normal)`, `u` = the tangent projected into the tangent plane and
+    /// normalized, `v = w x u`. Returns `None` when the normal or the tangent is degenerate
+    /// or the tangent is parallel to the normal (see [`PARALLEL_SINE_SQUARED`]).
+    #[inline]
+    pub fn new(normal: Vec3, tangent: Vec3) -> Option<Self> {
+        let w = direction(normal)?;
+        let tangent_length_squared = tangent.length_squared();
+        if !is_usable_length_squared(tangent_length_squared) {
+            return None;
+        }
+        let across = tangent - w * tangent.dot(w);
+        let across_length_squared = across.length_squared();
+        if !is_usable_length_squared(across_length_squared)
+            || across_length_squared <= tangent_length_squared * PARALLEL_SINE_SQUARED
+        {
+            return None;
+        }
+        let u = across * across_length_squared.sqrt().recip();
+        Some(Self { u, v: w.cross(u), w })
+    }
+
+    /// The components `(d.u, d.v, d.w)` of `d` in this frame.
+    #[inline]
+    pub fn to_local(&self, d: Vec3) -> Vec3 {
+        Vec3::new(d.dot(self.u), d.dot(self.v), d.dot(self.w))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frame_is_right_handed_and_orthonormal() {
+        let frame = Frame::new(Vec3::new(0.0, 3.0, 0.0), Vec3::new(1.0, 0.5, 0.0)).unwrap();
+        assert!((frame.u.cross(frame.v) - frame.w).length() < 1e-6);
+        assert!((frame.u - Vec3::X).length() < 1e-6);
+        assert!((frame.w - Vec3::Y).length() < 1e-6);
+        assert!(frame.u.dot(frame.w).abs() < 1e-6);
+    }
+
+    #[test]
+    fn degenerate_inputs_give_no_frame() {
+        let n = Vec3::Y;
+        assert!(Frame::new(Vec3::ZERO, Vec3::X).is_none());
+        assert!(Frame::new(n, Vec3::ZERO).is_none());
+        assert!(Frame::new(n, Vec3::new(0.0, 2.0, 0.0)).is_none());
+        assert!(Frame::new(n, Vec3::new(f32::NAN, 0.0, 1.0)).is_none());
+        assert!(Frame::new(Vec3::new(0.0, f32::INFINITY, 0.0), Vec3::X).is_none());
+        assert!(Frame::new(Vec3::new(0.0, 1e20, 0.0), Vec3::X).is_none());
+        assert!(Frame::new(Vec3::new(0.0, 1e-20, 0.0), Vec3::X).is_none());
+        assert!(Frame::new(Vec3::new(0.0, 1e-15, 0.0), Vec3::X).is_some());
+    }
+}

@@ -1,0 +1,59 @@
+//! # aniso: anisotropic reflection of brushed surfaces
+//!
+//! The two models of Takagi et al., "A study on anisotropic reflection models":
+//!
+//! - [`Microfacet`], the proposed model (section 3, eq. 6-9): the share of facets facing the
+//!   half vector `H` is `phi(H)`, the chord of an ellipsoid tangent to the surface;
+//! - [`Ohira`], the earlier model it corrects (section 2, eq. 1-5): an ellipsoid lobe around
+//!   the mirror direction `R`;
+//!
+//! with the colour equation (eq. 7, [`Material`]), brush tangent fields ([`tangent`]) and
+//! batch evaluation over structure-of-arrays slices with SIMD dispatch ([`simd`]).
+//!
+//! ```
+//! use aniso::{Microfacet, Ohira, glam::Vec3};
+//!
+//! // The paper's cylinder, a point on its top at theta = 30 degrees (eq. 15).
+//! let theta = 30f32.to_radians();
+//! let normal = Vec3::Y;
+//! let tangent = Vec3::new(-theta.sin(), 0.0, theta.cos()); // along the concentric scratches
+//! let light = Vec3::new(1.0, 1.0, 0.6);
+//! let eye = Vec3::new(0.3, 1.0, 1.0);
+//!
+//! let microfacet = Microfacet::new(1.0, 4.0, 40.0)?;
+//! let phi = microfacet.eval(normal, tangent, light, eye);
+//! assert!(phi > 0.0 && phi <= 80.0); // 0 < phi(H) <= 2c
+//!
+//! // Ohira's lobe with the same angular widths: (p, q, r) = (a, b, c/2).
+//! let ohira = Ohira::matched_to(&microfacet);
+//! assert!(ohira.eval(normal, tangent, light, eye) >= 0.0);
+//! # Ok::<(), aniso::ParamError>(())
+//! ```
+//!
+//! Inputs never need unit length. Degenerate input (a zero, tiny, huge or non-finite vector,
+//! a tangent along the normal) gives 0, never NaN, and never panics.
+//!
+//! The crate has no I/O. `unsafe` appears only in the SIMD backends ([`simd`]).
+
+#![deny(unsafe_code)]
+
+pub mod batch;
+pub mod cylinder;
+pub mod error;
+pub mod frame;
+pub mod material;
+pub mod microfacet;
+pub mod ohira;
+#[allow(unsafe_code)]
+pub mod simd;
+pub mod tangent;
+
+pub use batch::{ShadingBatch, Soa3, Soa3Mut, tangents_batch};
+pub use error::{BatchError, ParamError, SimdError};
+pub use frame::Frame;
+pub use glam;
+pub use material::{Material, Specular};
+pub use microfacet::Microfacet;
+pub use ohira::Ohira;
+pub use simd::Level;
+pub use tangent::{Brush, Explicit, Linear, Spiral, Spun, TangentField};

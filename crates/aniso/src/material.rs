@@ -1,0 +1,242 @@
+//! The colour equation, eq. 7, and the paper's plastic and metal presets.
+
+use glam::Vec3;
+
+use crate::error::ParamError;
+use crate::frame::{Frame, direction};
+use crate::microfacet::Microfacet;
+use crate::ohira::Ohira;
+
+/// The specular factor of eq. 7: the paper's `phi(H)` or, for comparison, Ohira's chord.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Specular {
+    /// The proposed microfacet model, eq. 9.
+    Microfacet(Microfacet),
+    /// Ohira's model, eq. 5.
+    Ohira(Ohira),
+}
+
+impl Specular {
+    /// The model's value for a built frame and unit light and view directions.
+    #[inline]
+    pub fn eval_in_frame(&self, frame: &Frame, light: Vec3, view: Vec3) -> f32 {
+        match self {
+            Self::Microfacet(model) => model.eval_in_frame(frame, light, view),
+            Self::Ohira(model) => model.eval_in_frame(frame, light, view),
+        }
+    }
+
+    /// The model's value at a shading point (see [`Microfacet::eval`], [`Ohira::eval`]).
+    #[inline]
+    pub fn eval(&self, normal: Vec3, tangent: Vec3, light: Vec3, view: Vec3) -> f32 {
+        match self {
+            Self::Microfacet(model) => model.eval(normal, tangent, light, view),
+            Self::Ohira(model) => model.eval(normal, tangent, light, view),
+        }
+    }
+
+    /// The largest value the lobe reaches in the paper's regime: `2c` (eq. 9) or `2r` (eq. 5).
+    pub fn peak(&self) -> f32 {
+        match self {
+            Self::Microfacet(model) => model.two_c,
+            Self::Ohira(model) => model.two_r,
+        }
+    }
+}
+
+/// A surface under eq. 7: `C = (d + k_d cos(theta)) (C_d + k phi(H) C_s)`.
+///
+/// - `d` the ambient share, `k_d` the diffuse coefficient (the paper reuses `a` for it),
+///   `theta` the angle between `L` and `N`, `C_d` the object colour, `k` the specular
+///   constant, `C_s` the specular colour, `phi` the [`Specular`] model.
+///
+/// Hemisphere masking, where the paper is silent: `cos(theta)` is clamped at 0, and the
+/// specular term counts only where both the light and the eye are above the surface
+/// (`N.L > 0` and `N.E > 0`). A light below the surface therefore leaves the ambient colour
+/// `d C_d` (black for metal); so does a degenerate normal, light or eye. A degenerate tangent
+/// removes only the specular term.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Material {
+    ambient: f32,
+    diffuse: f32,
+    specular: f32,
+    colour: Vec3,
+    specular_colour: Vec3,
+    model: Specular,
+}
+
+fn non_negative(name: &'static str, value: f32) -> Result<f32, ParamError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(ParamError::Negative { model: "material", name, value })
+    }
+}
+
+fn colour(name: &'static str, value: Vec3) -> Result<Vec3, ParamError> {
+    for component in value.to_array() {
+        non_negative(name, component)?;
+    }
+    Ok(value)
+}
+
+impl Material {
+    /// Ambient share `d` of the plastic preset (`d << k_d`).
+    pub const PLASTIC_AMBIENT: f32 = 0.05;
+    /// Diffuse coefficient `k_d` of both presets.
+    pub const DIFFUSE: f32 = 0.9;
+    /// Specular constant `k` of both presets, taken per unit of the lobe's peak: the
+    /// highlight's brightest specular value is `k * peak = 0.9`.
+    pub const SPECULAR_PER_PEAK: f32 = 0.9;
+
+    /// A material from eq. 7's coefficients; each must be finite and `>= 0`, colours too.
+    pub fn new(
+        ambient: f32,
+        diffuse: f32,
+        specular: f32,
+        colour_value: Vec3,
+        specular_colour: Vec3,
+        model: Specular,
+    ) -> Result<Self, ParamError> {
+        Ok(Self {
+            ambient: non_negative("d", ambient)?,
+            diffuse: non_negative("k_d", diffuse)?,
+            specular: non_negative("k", specular)?,
+            colour: colour("C_d", colour_value)?,
+            specular_colour: colour("C_s", specular_colour)?,
+            model,
+        })
+    }
+
+    /// Plastic (section 3): `C_d` the object's colour, `C_s` white.
+    pub fn plastic(colour_value: Vec3, model: Specular) -> Result<Self, ParamError> {
+        let k = Self::SPECULAR_PER_PEAK / model.peak();
+        Self::new(Self::PLASTIC_AMBIENT, Self::DIFFUSE, k, colour_value, Vec3::ONE, model)
+    }
+
+    /// Metal (section 3): no diffuse colour (`C_d = 0`), only the specular term, coloured by
+    /// the metal's `C_s`. A small ambient share keeps eq. 7's first factor.
+    pub fn metal(specular_colour: Vec3, model: Specular) -> Result<Self, ParamError> {
+        let k = Self::SPECULAR_PER_PEAK / model.peak();
+        Self::new(Self::PLASTIC_AMBIENT, Self::DIFFUSE, k, Vec3::ZERO, specular_colour, model)
+    }
+
+    /// The same material with another specular model.
+    pub fn with_model(mut self, model: Specular) -> Self {
+        self.model = model;
+        self
+    }
+
+    /// The same material with `k` rescaled so that the new model's peak gives the same
+    /// brightest highlight as before (for side-by-side comparisons).
+    pub fn with_model_matched_peak(self, model: Specular) -> Self {
+        let specular = self.specular * self.model.peak() / model.peak();
+        Self { specular, model, ..self }
+    }
+
+    /// Ambient share `d`.
+    pub fn ambient(&self) -> f32 {
+        self.ambient
+    }
+    /// Diffuse coefficient `k_d`.
+    pub fn diffuse(&self) -> f32 {
+        self.diffuse
+    }
+    /// Specular constant `k`.
+    pub fn specular(&self) -> f32 {
+        self.specular
+    }
+    /// Object colour `C_d`.
+    pub fn colour(&self) -> Vec3 {
+        self.colour
+    }
+    /// Specular colour `C_s`.
+    pub fn specular_colour(&self) -> Vec3 {
+        self.specular_colour
+    }
+    /// The specular model.
+    pub fn model(&self) -> &Specular {
+        &self.model
+    }
+
+    /// Eq. 7 at a shading point, linear RGB. Inputs need not be unit length.
+    #[inline]
+    pub fn shade(&self, normal: Vec3, tangent: Vec3, light: Vec3, view: Vec3) -> Vec3 {
+        let (Some(w), Some(light), Some(view)) = (direction(normal), direction(light), direction(view)) else {
+            return self.ambient * self.colour;
+        };
+        let cos_light = w.dot(light);
+        let cos_view = w.dot(view);
+        let mut specular = 0.0;
+        if cos_light > 0.0 && cos_view > 0.0 {
+            if let Some(frame) = Frame::new(normal, tangent) {
+                specular = self.model.eval_in_frame(&frame, light, view);
+            }
+        }
+        self.combine(cos_light.max(0.0), specular)
+    }
+
+    /// Eq. 7 from `cos(theta)` (already clamped) and the specular factor.
+    #[inline]
+    pub(crate) fn combine(&self, cos_light: f32, specular: f32) -> Vec3 {
+        let lit = self.ambient + self.diffuse * cos_light;
+        let specular = self.specular * specular;
+        Vec3::new(
+            lit * (self.colour.x + specular * self.specular_colour.x),
+            lit * (self.colour.y + specular * self.specular_colour.y),
+            lit * (self.colour.z + specular * self.specular_colour.z),
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn plastic() -> Material {
+        Material::plastic(Vec3::new(0.8, 0.2, 0.1), Specular::Microfacet(Microfacet::default())).unwrap()
+    }
+
+    #[test]
+    fn light_below_surface_leaves_ambient_only() {
+        let m = plastic();
+        let c = m.shade(Vec3::Y, Vec3::X, Vec3::new(0.0, -1.0, 0.2), Vec3::Y);
+        assert_eq!(c, m.ambient() * m.colour());
+        let metal = Material::metal(Vec3::ONE, Specular::Microfacet(Microfacet::default())).unwrap();
+        assert_eq!(metal.shade(Vec3::Y, Vec3::X, -Vec3::Y, Vec3::Y), Vec3::ZERO);
+    }
+
+    #[test]
+    fn eye_below_surface_removes_the_specular_term_only() {
+        let m = plastic();
+        let light = Vec3::new(0.3, 1.0, 0.0).normalize();
+        let c = m.shade(Vec3::Y, Vec3::X, light, Vec3::new(0.0, -1.0, 1.0));
+        let expected = (m.ambient() + m.diffuse() * light.y) * m.colour();
+        assert!((c - expected).length() < 1e-6);
+    }
+
+    #[test]
+    fn mirror_configuration_peaks_at_the_preset_brightness() {
+        let m = Material::metal(Vec3::ONE, Specular::Microfacet(Microfacet::default())).unwrap();
+        let c = m.shade(Vec3::Y, Vec3::X, Vec3::Y, Vec3::Y);
+        let expected = (m.ambient() + m.diffuse()) * Material::SPECULAR_PER_PEAK;
+        assert!((c.x - expected).abs() < 1e-5, "{c}");
+    }
+
+    #[test]
+    fn rejects_negative_coefficients() {
+        let model = Specular::Microfacet(Microfacet::default());
+        assert!(Material::new(-0.1, 1.0, 1.0, Vec3::ONE, Vec3::ONE, model).is_err());
+        assert!(Material::new(0.1, f32::NAN, 1.0, Vec3::ONE, Vec3::ONE, model).is_err());
+        assert!(Material::new(0.1, 1.0, 1.0, Vec3::new(0.0, -1.0, 0.0), Vec3::ONE, model).is_err());
+        let err = Material::new(0.1, 1.0, f32::INFINITY, Vec3::ONE, Vec3::ONE, model).unwrap_err();
+        assert!(err.to_string().contains("`k`"));
+    }
+
+    #[test]
+    fn matched_peak_keeps_the_brightest_highlight() {
+        let m = plastic();
+        let o = m.with_model_matched_peak(Specular::Ohira(Ohira::default()));
+        assert!((o.specular() * o.model().peak() - m.specular() * m.model().peak()).abs() < 1e-6);
+    }
+}

@@ -1,0 +1,189 @@
+//! The proposed microfacet model (section 3, eq. 6-9).
+
+use glam::Vec3;
+
+use crate::error::ParamError;
+use crate::frame::{Frame, direction};
+
+/// Smallest squared length of `L + E` (unit `L`, `E`) that still has a direction: below it
+/// the light and the eye are opposite and no half vector exists (eq. 14).
+pub const MIN_HALF_VECTOR_LENGTH_SQUARED: f32 = 1e-10;
+
+/// The ellipsoid of facet normals of eq. 6: `u^2/a^2 + v^2/b^2 + (w-c)^2/c^2 = 1`,
+/// tangent to the surface at the shading point.
+///
+/// `a` is the semi-axis along the scratches, `b` across them, `c` along the normal.
+/// Every parameter must be finite and positive; `c/a` and `c/b` must be finite.
+///
+/// The paper's regime is `0 < a <= b <= c` (facets tilted across the scratches outnumber
+/// those tilted along them). It is documented, not enforced. The proofs of section 4.2 need:
+/// - top face (eq. 18, appendix eq. 26-29): `a <= b`; the maximum at `theta = alpha` does not
+///   depend on `a`;
+/// - side face (eq. 22, appendix eq. 30-31): any `a`, `b`;
+/// - `phi <= 2c` everywhere needs `a <= c` and `b <= c`.
+///
+/// In slope form (unit `H`, `s_u = h_u/h_w`, `s_v = h_v/h_w`):
+/// `phi = 2c cos(theta_h) / (1 + (c s_u / a)^2 + (c s_v / b)^2)`, a lobe of width `a/c`
+/// along the scratches and `b/c` across them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Microfacet {
+    a: f32,
+    b: f32,
+    c: f32,
+    /// `(c/a)^2`, `(c/b)^2` and `2c`: eq. 9 multiplied through by `c^2`.
+    pub(crate) along_squared: f32,
+    pub(crate) across_squared: f32,
+    pub(crate) two_c: f32,
+}
+
+/// Checks that a parameter is finite and strictly positive.
+pub(crate) fn positive(model: &'static str, name: &'static str, value: f32) -> Result<f32, ParamError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(ParamError::NotPositive { model, name, value })
+    }
+}
+
+/// `(numerator/denominator)^2`, which must be finite.
+pub(crate) fn squared_ratio(
+    model: &'static str,
+    ratio: &'static str,
+    numerator: f32,
+    denominator: f32,
+) -> Result<f32, ParamError> {
+    let value = (numerator / denominator) * (numerator / denominator);
+    if value.is_finite() && numerator.is_finite() && (2.0 * numerator).is_finite() {
+        Ok(value)
+    } else {
+        Err(ParamError::RatioOverflow { model, ratio, value })
+    }
+}
+
+/// The part of eq. 9 shared with Ohira's eq. 5: `2 k_w x_w / (k_u^2 x_u^2 + k_v^2 x_v^2 + x_w^2)`,
+/// with `x` in frame components. Returns 0 where `x_w <= 0` or the value is not finite.
+#[inline]
+pub(crate) fn ellipsoid_chord(local: Vec3, along_squared: f32, across_squared: f32, two_w: f32) -> f32 {
+    if !(local.z > 0.0) {
+        return 0.0;
+    }
+    let denominator = along_squared * (local.x * local.x) + across_squared * (local.y * local.y) + local.z * local.z;
+    let chord = (two_w * local.z) / denominator;
+    if (0.0..=f32::MAX).contains(&chord) { chord } else { 0.0 }
+}
+
+impl Microfacet {
+    /// Creates the model; fails when a parameter is not finite and > 0, or `c/a`, `c/b`
+    /// or `2c` overflow.
+    pub fn new(a: f32, b: f32, c: f32) -> Result<Self, ParamError> {
+        const MODEL: &str = "microfacet";
+        let a = positive(MODEL, "a", a)?;
+        let b = positive(MODEL, "b", b)?;
+        let c = positive(MODEL, "c", c)?;
+        Ok(Self {
+            a,
+            b,
+            c,
+            along_squared: squared_ratio(MODEL, "c/a", c, a)?,
+            across_squared: squared_ratio(MODEL, "c/b", c, b)?,
+            two_c: 2.0 * c,
+        })
+    }
+
+    /// The semi-axis along the scratches.
+    pub fn a(&self) -> f32 {
+        self.a
+    }
+    /// The semi-axis across the scratches.
+    pub fn b(&self) -> f32 {
+        self.b
+    }
+    /// The semi-axis along the normal.
+    pub fn c(&self) -> f32 {
+        self.c
+    }
+
+    /// `phi(H)`, eq. 9: the length of the chord of the facet ellipsoid along `h`, the share of
+    /// facets that face `h`. `h` need not be unit length (eq. 9 is unchanged by scaling `h`).
+    ///
+    /// Computed as `2c h_w |h| / ((c/a)^2 h_u^2 + (c/b)^2 h_v^2 + h_w^2)`, eq. 9 times
+    /// `c^2/c^2`. No facet faces a direction with `h_w <= 0` (appendix eq. 32-33): `phi = 0`
+    /// there. Non-finite `h` gives 0.
+    #[inline]
+    pub fn phi(&self, h: Vec3, frame: &Frame) -> f32 {
+        let length_squared = h.length_squared();
+        if !crate::frame::is_usable_length_squared(length_squared) {
+            return 0.0;
+        }
+        let local = frame.to_local(h);
+        ellipsoid_chord(local, self.along_squared, self.across_squared, self.two_c * length_squared.sqrt())
+    }
+
+    /// The specular factor at a shading point: `phi(H)` with `H = normalize(L + E)` (eq. 14)
+    /// in the frame of `normal` and `tangent`.
+    ///
+    /// `light` and `view` point away from the surface and need not be unit length: each is
+    /// normalized before forming `H`. No hemisphere masking is done here (a light or eye below
+    /// the surface still gives eq. 9; see [`crate::Material`]). Degenerate input (see
+    /// [`Frame::new`] and [`crate::frame::direction`]) or opposite `L` and `E` give 0.
+    #[inline]
+    pub fn eval(&self, normal: Vec3, tangent: Vec3, light: Vec3, view: Vec3) -> f32 {
+        match (Frame::new(normal, tangent), direction(light), direction(view)) {
+            (Some(frame), Some(light), Some(view)) => self.eval_in_frame(&frame, light, view),
+            _ => 0.0,
+        }
+    }
+
+    /// [`Self::eval`] with the frame built and `light`, `view` already unit length.
+    #[inline]
+    pub fn eval_in_frame(&self, frame: &Frame, light: Vec3, view: Vec3) -> f32 {
+        let h = light + view;
+        if !(h.length_squared() > MIN_HALF_VECTOR_LENGTH_SQUARED) {
+            return 0.0;
+        }
+        self.phi(h, frame)
+    }
+}
+
+/// The paper's figure 26 and cylinder parameters: `a = 1, b = 4, c = 40`.
+impl Default for Microfacet {
+    fn default() -> Self {
+        Self::new(1.0, 4.0, 40.0).expect("the paper's parameters are valid")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rejects_bad_parameters_naming_them() {
+        for (a, b, c, name) in [
+            (0.0, 1.0, 1.0, "a"),
+            (1.0, -1.0, 1.0, "b"),
+            (1.0, 1.0, f32::NAN, "c"),
+            (f32::INFINITY, 1.0, 1.0, "a"),
+        ] {
+            match Microfacet::new(a, b, c) {
+                Err(ParamError::NotPositive { name: got, .. }) => assert_eq!(got, name),
+                other => panic!("expected an error for {name}, got {other:?}"),
+            }
+        }
+        assert!(matches!(
+            Microfacet::new(1e-30, 1.0, 1e30),
+            Err(ParamError::RatioOverflow { ratio: "c/a", .. })
+        ));
+        let message = Microfacet::new(1.0, 0.0, 1.0).unwrap_err().to_string();
+        assert!(message.contains("`b`") && message.contains('0'), "{message}");
+    }
+
+    #[test]
+    fn phi_along_normal_is_two_c() {
+        let model = Microfacet::new(1.0, 4.0, 40.0).unwrap();
+        let frame = Frame::new(Vec3::Z, Vec3::X).unwrap();
+        assert_eq!(model.phi(Vec3::Z, &frame), 80.0);
+        assert_eq!(model.phi(Vec3::Z * 7.5, &frame), 80.0);
+        assert_eq!(model.phi(-Vec3::Z, &frame), 0.0);
+        assert_eq!(model.phi(Vec3::X, &frame), 0.0);
+    }
+}

@@ -1,0 +1,195 @@
+//! SIMD batch evaluation with runtime CPU dispatch.
+//!
+//! One scalar reference (the single-point functions, on `glam`) and, side by side, backends
+//! for SSE2, AVX2+FMA and AVX-512F on x86-64 and NEON on aarch64. Every backend runs the same
+//! generic lane kernel ([`kernel`]) over its own vector type, so the model mathematics is
+//! written once for all of them.
+//!
+//! Mechanism: `std::arch` intrinsics inside `#[target_feature]` entry functions, chosen at
+//! run time with `is_x86_feature_detected!`. It needs no extra dependency, reaches AVX-512 on
+//! stable Rust, and keeps every instruction visible. The generic kernel is `#[inline(always)]`
+//! so that it is compiled into each entry function with that function's features.
+//!
+//! Accuracy: the backends use the CPU's reciprocal square-root and reciprocal estimates,
+//! refined by Newton steps (AVX-512: `rsqrt14`/`rcp14` and one step; SSE2/AVX2: one step;
+//! NEON: two). Results agree with the scalar reference to [`TOLERANCE`] relative or
+//! `TOLERANCE * 2c` absolute (`2r` for Ohira), whichever is larger. Degenerate points give
+//! exactly 0, as in the scalar reference.
+//!
+//! `ANISO_SIMD=scalar|sse2|avx2|avx512|neon|auto` picks the level of the dispatching batch
+//! functions (read once per process). Asking for a level the CPU lacks is an error.
+
+use std::str::FromStr;
+use std::sync::OnceLock;
+
+use glam::Vec3;
+
+use crate::batch::ShadingBatch;
+use crate::error::{BatchError, SimdError};
+
+mod kernel;
+mod lanes;
+#[cfg(target_arch = "aarch64")]
+mod neon;
+#[cfg(target_arch = "x86_64")]
+mod x86;
+
+pub(crate) use kernel::Kernel;
+
+/// The stated agreement of every SIMD level with the scalar reference (see the module docs).
+pub const TOLERANCE: f32 = 1e-5;
+
+/// An instruction-set level a batch can run at.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Level {
+    /// The scalar reference, one point at a time.
+    Scalar,
+    /// SSE2, 4 lanes (the x86-64 baseline).
+    Sse2,
+    /// AVX2 with FMA, 8 lanes.
+    Avx2,
+    /// AVX-512F, 16 lanes.
+    Avx512,
+    /// NEON, 4 lanes (the aarch64 baseline).
+    Neon,
+}
+
+impl Level {
+    /// Every level, supported here or not.
+    pub const ALL: [Level; 5] = [Level::Scalar, Level::Sse2, Level::Avx2, Level::Avx512, Level::Neon];
+
+    /// The level's name, as `ANISO_SIMD` spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Scalar => "scalar",
+            Self::Sse2 => "sse2",
+            Self::Avx2 => "avx2",
+            Self::Avx512 => "avx512",
+            Self::Neon => "neon",
+        }
+    }
+
+    /// How many points one instruction handles.
+    pub fn lanes(self) -> usize {
+        match self {
+            Self::Scalar => 1,
+            Self::Sse2 | Self::Neon => 4,
+            Self::Avx2 => 8,
+            Self::Avx512 => 16,
+        }
+    }
+
+    /// Whether this CPU and this build can run the level.
+    pub fn is_supported(self) -> bool {
+        match self {
+            Self::Scalar => true,
+            #[cfg(target_arch = "x86_64")]
+            Self::Sse2 => true,
+            #[cfg(target_arch = "x86_64")]
+            Self::Avx2 => is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma"),
+            #[cfg(target_arch = "x86_64")]
+            Self::Avx512 => {
+                is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")
+            }
+            #[cfg(target_arch = "aarch64")]
+            Self::Neon => true,
+            #[allow(unreachable_patterns)]
+            _ => false,
+        }
+    }
+
+    /// `Ok(self)` when supported, else [`SimdError::Unsupported`].
+    pub fn checked(self) -> Result<Self, SimdError> {
+        if self.is_supported() { Ok(self) } else { Err(SimdError::Unsupported(self.name())) }
+    }
+
+    /// The levels this CPU supports, scalar first.
+    pub fn supported() -> impl Iterator<Item = Level> {
+        Self::ALL.into_iter().filter(|level| level.is_supported())
+    }
+
+    /// The fastest supported level, detected once and cached.
+    pub fn best() -> Level {
+        static BEST: OnceLock<Level> = OnceLock::new();
+        *BEST.get_or_init(|| Self::supported().max_by_key(|level| level.lanes()).unwrap_or(Level::Scalar))
+    }
+
+    /// Parses a choice: a level name, or `auto` (`None`: the best level).
+    pub fn parse_choice(text: &str) -> Result<Option<Level>, SimdError> {
+        match text.trim().to_ascii_lowercase().as_str() {
+            "auto" | "" => Ok(None),
+            name => Self::ALL
+                .into_iter()
+                .find(|level| level.name() == name)
+                .map(Some)
+                .ok_or_else(|| SimdError::UnknownName(text.to_owned())),
+        }
+    }
+}
+
+impl FromStr for Level {
+    type Err = SimdError;
+    fn from_str(text: &str) -> Result<Self, Self::Err> {
+        Ok(Self::parse_choice(text)?.unwrap_or_else(Level::best))
+    }
+}
+
+impl std::fmt::Display for Level {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The level the dispatching batch functions use: `ANISO_SIMD` if set (it must name a
+/// supported level, or `auto`), else [`Level::best`]. Read once per process.
+pub fn active_level() -> Result<Level, SimdError> {
+    static ACTIVE: OnceLock<Result<Level, SimdError>> = OnceLock::new();
+    ACTIVE
+        .get_or_init(|| match std::env::var("ANISO_SIMD") {
+            Ok(text) => Ok(Level::parse_choice(&text)?.unwrap_or_else(Level::best)).and_then(Level::checked),
+            Err(_) => Ok(Level::best()),
+        })
+        .clone()
+}
+
+/// Runs a kernel over a length-checked batch at `level`, which is checked here.
+pub(crate) fn run<const K: usize, F: Kernel<K>>(
+    level: Level,
+    kernel: &F,
+    input: &ShadingBatch<'_>,
+    out: [&mut [f32]; K],
+) -> Result<(), BatchError> {
+    let level = level.checked()?;
+    match level {
+        Level::Scalar => run_scalar(kernel, input, out),
+        #[cfg(target_arch = "x86_64")]
+        Level::Sse2 => x86::run_sse2(kernel, input, out),
+        #[cfg(target_arch = "x86_64")]
+        Level::Avx2 => {
+            // SAFETY: `checked` confirmed AVX2 and FMA at run time.
+            unsafe { x86::run_avx2(kernel, input, out) }
+        }
+        #[cfg(target_arch = "x86_64")]
+        Level::Avx512 => {
+            // SAFETY: `checked` confirmed AVX-512F at run time.
+            unsafe { x86::run_avx512(kernel, input, out) }
+        }
+        #[cfg(target_arch = "aarch64")]
+        Level::Neon => neon::run_neon(kernel, input, out),
+        #[allow(unreachable_patterns)]
+        _ => return Err(SimdError::Unsupported(level.name()).into()),
+    }
+    Ok(())
+}
+
+/// The scalar level: the reference functions, point by point.
+fn run_scalar<const K: usize, F: Kernel<K>>(kernel: &F, input: &ShadingBatch<'_>, out: [&mut [f32]; K]) {
+    let mut out = out;
+    for i in 0..out[0].len() {
+        let [normal, tangent, light, view]: [Vec3; 4] = input.point(i);
+        let values = kernel.point(normal, tangent, light, view);
+        for (slot, value) in out.iter_mut().zip(values) {
+            slot[i] = value;
+        }
+    }
+}

@@ -1,0 +1,103 @@
+//! aarch64 backend: NEON, 4 lanes. NEON is part of aarch64, so it needs no detection.
+
+use std::arch::aarch64::*;
+use std::ops::{Add, BitAnd, Mul, Sub};
+
+use super::kernel::{Kernel, drive};
+use super::lanes::Lanes;
+use crate::batch::ShadingBatch;
+
+#[derive(Clone, Copy)]
+pub(super) struct Neon(float32x4_t);
+
+/// A NEON comparison result: all bits set per true lane.
+#[derive(Clone, Copy)]
+pub(super) struct NeonMask(uint32x4_t);
+
+impl Add for Neon {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        Self(vaddq_f32(self.0, o.0))
+    }
+}
+
+impl Sub for Neon {
+    type Output = Self;
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        Self(vsubq_f32(self.0, o.0))
+    }
+}
+
+impl Mul for Neon {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, o: Self) -> Self {
+        Self(vmulq_f32(self.0, o.0))
+    }
+}
+
+impl BitAnd for NeonMask {
+    type Output = Self;
+    #[inline(always)]
+    fn bitand(self, o: Self) -> Self {
+        Self(vandq_u32(self.0, o.0))
+    }
+}
+
+impl Lanes for Neon {
+    const WIDTH: usize = 4;
+    /// `vrsqrte`/`vrecpe` give about 8 bits; two steps reach full precision.
+    const NEWTON_STEPS: usize = 2;
+    type Mask = NeonMask;
+
+    #[inline(always)]
+    fn splat(value: f32) -> Self {
+        Self(vdupq_n_f32(value))
+    }
+    #[inline(always)]
+    fn load(values: &[f32]) -> Self {
+        let values = &values[..Self::WIDTH];
+        // SAFETY: `values` holds WIDTH floats; `vld1q` takes any alignment of f32.
+        Self(unsafe { vld1q_f32(values.as_ptr()) })
+    }
+    #[inline(always)]
+    fn store(self, values: &mut [f32]) {
+        let values = &mut values[..Self::WIDTH];
+        // SAFETY: `values` holds WIDTH floats.
+        unsafe { vst1q_f32(values.as_mut_ptr(), self.0) }
+    }
+    #[inline(always)]
+    fn max(self, other: Self) -> Self {
+        Self(vmaxq_f32(self.0, other.0))
+    }
+    #[inline(always)]
+    fn rsqrt_estimate(self) -> Self {
+        Self(vrsqrteq_f32(self.0))
+    }
+    #[inline(always)]
+    fn recip_estimate(self) -> Self {
+        Self(vrecpeq_f32(self.0))
+    }
+    #[inline(always)]
+    fn gt(self, other: Self) -> Self::Mask {
+        NeonMask(vcgtq_f32(self.0, other.0))
+    }
+    #[inline(always)]
+    fn ge(self, other: Self) -> Self::Mask {
+        NeonMask(vcgeq_f32(self.0, other.0))
+    }
+    #[inline(always)]
+    fn le(self, other: Self) -> Self::Mask {
+        NeonMask(vcleq_f32(self.0, other.0))
+    }
+    #[inline(always)]
+    fn select(mask: Self::Mask, yes: Self, no: Self) -> Self {
+        Self(vbslq_f32(mask.0, yes.0, no.0))
+    }
+}
+
+pub(super) fn run_neon<const K: usize, F: Kernel<K>>(kernel: &F, input: &ShadingBatch<'_>, out: [&mut [f32]; K]) {
+    drive::<Neon, K, F>(kernel, input, out)
+}

@@ -1,0 +1,318 @@
+//! x86-64 backends: SSE2 (4 lanes), AVX2+FMA (8 lanes) and AVX-512F (16 lanes).
+
+use std::arch::x86_64::*;
+use std::ops::{Add, BitAnd, Mul, Sub};
+
+use super::kernel::{Kernel, drive};
+use super::lanes::Lanes;
+use crate::batch::ShadingBatch;
+
+/// Implements the arithmetic operators of a lane type with the given intrinsics.
+macro_rules! lane_operators {
+    ($lanes:ident, $add:ident, $sub:ident, $mul:ident) => {
+        impl Add for $lanes {
+            type Output = Self;
+            #[inline(always)]
+            fn add(self, o: Self) -> Self {
+                // SAFETY: a lane value only exists where its features were detected (`Lanes`).
+                Self(unsafe { $add(self.0, o.0) })
+            }
+        }
+        impl Sub for $lanes {
+            type Output = Self;
+            #[inline(always)]
+            fn sub(self, o: Self) -> Self {
+                // SAFETY: as for `add`.
+                Self(unsafe { $sub(self.0, o.0) })
+            }
+        }
+        impl Mul for $lanes {
+            type Output = Self;
+            #[inline(always)]
+            fn mul(self, o: Self) -> Self {
+                // SAFETY: as for `add`.
+                Self(unsafe { $mul(self.0, o.0) })
+            }
+        }
+    };
+}
+
+/// A vector-register mask (all bits set per true lane), as SSE2 and AVX2 compare into.
+#[derive(Clone, Copy)]
+pub(super) struct VectorMask<T>(T);
+
+#[derive(Clone, Copy)]
+pub(super) struct Sse2(__m128);
+lane_operators!(Sse2, _mm_add_ps, _mm_sub_ps, _mm_mul_ps);
+
+impl BitAnd for VectorMask<__m128> {
+    type Output = Self;
+    #[inline(always)]
+    fn bitand(self, o: Self) -> Self {
+        // SAFETY: SSE2 is part of x86-64.
+        Self(unsafe { _mm_and_ps(self.0, o.0) })
+    }
+}
+
+impl Lanes for Sse2 {
+    const WIDTH: usize = 4;
+    const NEWTON_STEPS: usize = 1;
+    type Mask = VectorMask<__m128>;
+
+    #[inline(always)]
+    fn splat(value: f32) -> Self {
+        // SAFETY: SSE2 is part of x86-64.
+        Self(unsafe { _mm_set1_ps(value) })
+    }
+    #[inline(always)]
+    fn load(values: &[f32]) -> Self {
+        let values = &values[..Self::WIDTH];
+        // SAFETY: `values` holds WIDTH floats; `loadu` takes any alignment.
+        Self(unsafe { _mm_loadu_ps(values.as_ptr()) })
+    }
+    #[inline(always)]
+    fn store(self, values: &mut [f32]) {
+        let values = &mut values[..Self::WIDTH];
+        // SAFETY: `values` holds WIDTH floats; `storeu` takes any alignment.
+        unsafe { _mm_storeu_ps(values.as_mut_ptr(), self.0) }
+    }
+    #[inline(always)]
+    fn max(self, other: Self) -> Self {
+        // SAFETY: SSE2 is part of x86-64.
+        Self(unsafe { _mm_max_ps(self.0, other.0) })
+    }
+    #[inline(always)]
+    fn rsqrt_estimate(self) -> Self {
+        // SAFETY: SSE2 is part of x86-64.
+        Self(unsafe { _mm_rsqrt_ps(self.0) })
+    }
+    #[inline(always)]
+    fn recip_estimate(self) -> Self {
+        // SAFETY: SSE2 is part of x86-64.
+        Self(unsafe { _mm_rcp_ps(self.0) })
+    }
+    #[inline(always)]
+    fn gt(self, other: Self) -> Self::Mask {
+        // SAFETY: SSE2 is part of x86-64.
+        VectorMask(unsafe { _mm_cmpgt_ps(self.0, other.0) })
+    }
+    #[inline(always)]
+    fn ge(self, other: Self) -> Self::Mask {
+        // SAFETY: SSE2 is part of x86-64.
+        VectorMask(unsafe { _mm_cmpge_ps(self.0, other.0) })
+    }
+    #[inline(always)]
+    fn le(self, other: Self) -> Self::Mask {
+        // SAFETY: SSE2 is part of x86-64.
+        VectorMask(unsafe { _mm_cmple_ps(self.0, other.0) })
+    }
+    #[inline(always)]
+    fn select(mask: Self::Mask, yes: Self, no: Self) -> Self {
+        // SAFETY: SSE2 is part of x86-64.
+        Self(unsafe { _mm_or_ps(_mm_and_ps(mask.0, yes.0), _mm_andnot_ps(mask.0, no.0)) })
+    }
+}
+
+#[derive(Clone, Copy)]
+pub(super) struct Avx2(__m256);
+lane_operators!(Avx2, _mm256_add_ps, _mm256_sub_ps, _mm256_mul_ps);
+
+impl BitAnd for VectorMask<__m256> {
+    type Output = Self;
+    #[inline(always)]
+    fn bitand(self, o: Self) -> Self {
+        // SAFETY: as for `Avx2`'s operators.
+        Self(unsafe { _mm256_and_ps(self.0, o.0) })
+    }
+}
+
+impl Lanes for Avx2 {
+    const WIDTH: usize = 8;
+    const NEWTON_STEPS: usize = 1;
+    type Mask = VectorMask<__m256>;
+
+    #[inline(always)]
+    fn splat(value: f32) -> Self {
+        // SAFETY: only called inside the AVX2 entry function (see `Lanes`).
+        Self(unsafe { _mm256_set1_ps(value) })
+    }
+    #[inline(always)]
+    fn load(values: &[f32]) -> Self {
+        let values = &values[..Self::WIDTH];
+        // SAFETY: `values` holds WIDTH floats; `loadu` takes any alignment; AVX detected.
+        Self(unsafe { _mm256_loadu_ps(values.as_ptr()) })
+    }
+    #[inline(always)]
+    fn store(self, values: &mut [f32]) {
+        let values = &mut values[..Self::WIDTH];
+        // SAFETY: `values` holds WIDTH floats; `storeu` takes any alignment; AVX detected.
+        unsafe { _mm256_storeu_ps(values.as_mut_ptr(), self.0) }
+    }
+    #[inline(always)]
+    fn max(self, other: Self) -> Self {
+        // SAFETY: AVX detected (see `Lanes`).
+        Self(unsafe { _mm256_max_ps(self.0, other.0) })
+    }
+    #[inline(always)]
+    fn rsqrt_estimate(self) -> Self {
+        // SAFETY: AVX detected.
+        Self(unsafe { _mm256_rsqrt_ps(self.0) })
+    }
+    #[inline(always)]
+    fn recip_estimate(self) -> Self {
+        // SAFETY: AVX detected.
+        Self(unsafe { _mm256_rcp_ps(self.0) })
+    }
+    #[inline(always)]
+    fn gt(self, other: Self) -> Self::Mask {
+        // SAFETY: AVX detected.
+        VectorMask(unsafe { _mm256_cmp_ps::<_CMP_GT_OQ>(self.0, other.0) })
+    }
+    #[inline(always)]
+    fn ge(self, other: Self) -> Self::Mask {
+        // SAFETY: AVX detected.
+        VectorMask(unsafe { _mm256_cmp_ps::<_CMP_GE_OQ>(self.0, other.0) })
+    }
+    #[inline(always)]
+    fn le(self, other: Self) -> Self::Mask {
+        // SAFETY: AVX detected.
+        VectorMask(unsafe { _mm256_cmp_ps::<_CMP_LE_OQ>(self.0, other.0) })
+    }
+    #[inline(always)]
+    fn select(mask: Self::Mask, yes: Self, no: Self) -> Self {
+        // SAFETY: AVX detected.
+        Self(unsafe { _mm256_blendv_ps(no.0, yes.0, mask.0) })
+    }
+    #[inline(always)]
+    fn rsqrt(self) -> Self {
+        // SAFETY: AVX2 and FMA detected. One Newton step, fused: y (1.5 - (x/2) y y).
+        unsafe {
+            let y = _mm256_rsqrt_ps(self.0);
+            let half_x_y = _mm256_mul_ps(_mm256_mul_ps(_mm256_set1_ps(0.5), self.0), y);
+            Self(_mm256_mul_ps(y, _mm256_fnmadd_ps(half_x_y, y, _mm256_set1_ps(1.5))))
+        }
+    }
+    #[inline(always)]
+    fn recip(self) -> Self {
+        // SAFETY: AVX2 and FMA detected. One Newton step, fused: y (2 - x y).
+        unsafe {
+            let y = _mm256_rcp_ps(self.0);
+            Self(_mm256_mul_ps(y, _mm256_fnmadd_ps(self.0, y, _mm256_set1_ps(2.0))))
+        }
+    }
+}
+
+#[derive(Clone, Copy)]
+pub(super) struct Avx512(__m512);
+lane_operators!(Avx512, _mm512_add_ps, _mm512_sub_ps, _mm512_mul_ps);
+
+/// An AVX-512 opmask, one bit per lane.
+#[derive(Clone, Copy)]
+pub(super) struct OpMask(__mmask16);
+
+impl BitAnd for OpMask {
+    type Output = Self;
+    #[inline(always)]
+    fn bitand(self, o: Self) -> Self {
+        Self(self.0 & o.0)
+    }
+}
+
+impl Lanes for Avx512 {
+    const WIDTH: usize = 16;
+    const NEWTON_STEPS: usize = 1;
+    type Mask = OpMask;
+
+    #[inline(always)]
+    fn splat(value: f32) -> Self {
+        // SAFETY: only called inside the AVX-512 entry function (see `Lanes`).
+        Self(unsafe { _mm512_set1_ps(value) })
+    }
+    #[inline(always)]
+    fn load(values: &[f32]) -> Self {
+        let values = &values[..Self::WIDTH];
+        // SAFETY: `values` holds WIDTH floats; `loadu` takes any alignment; AVX-512F detected.
+        Self(unsafe { _mm512_loadu_ps(values.as_ptr()) })
+    }
+    #[inline(always)]
+    fn store(self, values: &mut [f32]) {
+        let values = &mut values[..Self::WIDTH];
+        // SAFETY: `values` holds WIDTH floats; `storeu` takes any alignment; AVX-512F detected.
+        unsafe { _mm512_storeu_ps(values.as_mut_ptr(), self.0) }
+    }
+    #[inline(always)]
+    fn max(self, other: Self) -> Self {
+        // SAFETY: AVX-512F detected (see `Lanes`).
+        Self(unsafe { _mm512_max_ps(self.0, other.0) })
+    }
+    #[inline(always)]
+    fn rsqrt_estimate(self) -> Self {
+        // SAFETY: AVX-512F detected. Relative error below 2^-14.
+        Self(unsafe { _mm512_rsqrt14_ps(self.0) })
+    }
+    #[inline(always)]
+    fn recip_estimate(self) -> Self {
+        // SAFETY: AVX-512F detected. Relative error below 2^-14.
+        Self(unsafe { _mm512_rcp14_ps(self.0) })
+    }
+    #[inline(always)]
+    fn gt(self, other: Self) -> Self::Mask {
+        // SAFETY: AVX-512F detected.
+        OpMask(unsafe { _mm512_cmp_ps_mask::<_CMP_GT_OQ>(self.0, other.0) })
+    }
+    #[inline(always)]
+    fn ge(self, other: Self) -> Self::Mask {
+        // SAFETY: AVX-512F detected.
+        OpMask(unsafe { _mm512_cmp_ps_mask::<_CMP_GE_OQ>(self.0, other.0) })
+    }
+    #[inline(always)]
+    fn le(self, other: Self) -> Self::Mask {
+        // SAFETY: AVX-512F detected.
+        OpMask(unsafe { _mm512_cmp_ps_mask::<_CMP_LE_OQ>(self.0, other.0) })
+    }
+    #[inline(always)]
+    fn select(mask: Self::Mask, yes: Self, no: Self) -> Self {
+        // SAFETY: AVX-512F detected.
+        Self(unsafe { _mm512_mask_blend_ps(mask.0, no.0, yes.0) })
+    }
+    #[inline(always)]
+    fn rsqrt(self) -> Self {
+        // SAFETY: AVX-512F detected. One fused Newton step: y (1.5 - (x/2) y y).
+        unsafe {
+            let y = _mm512_rsqrt14_ps(self.0);
+            let half_x_y = _mm512_mul_ps(_mm512_mul_ps(_mm512_set1_ps(0.5), self.0), y);
+            Self(_mm512_mul_ps(y, _mm512_fnmadd_ps(half_x_y, y, _mm512_set1_ps(1.5))))
+        }
+    }
+    #[inline(always)]
+    fn recip(self) -> Self {
+        // SAFETY: AVX-512F detected. One fused Newton step: y (2 - x y).
+        unsafe {
+            let y = _mm512_rcp14_ps(self.0);
+            Self(_mm512_mul_ps(y, _mm512_fnmadd_ps(self.0, y, _mm512_set1_ps(2.0))))
+        }
+    }
+}
+
+/// SSE2 is part of x86-64, so this level needs no detection.
+pub(super) fn run_sse2<const K: usize, F: Kernel<K>>(kernel: &F, input: &ShadingBatch<'_>, out: [&mut [f32]; K]) {
+    drive::<Sse2, K, F>(kernel, input, out)
+}
+
+/// # Safety
+/// The CPU must support AVX2 and FMA.
+#[target_feature(enable = "avx2,fma")]
+pub(super) unsafe fn run_avx2<const K: usize, F: Kernel<K>>(kernel: &F, input: &ShadingBatch<'_>, out: [&mut [f32]; K]) {
+    drive::<Avx2, K, F>(kernel, input, out)
+}
+
+/// # Safety
+/// The CPU must support AVX-512F.
+#[target_feature(enable = "avx512f,avx2,fma")]
+pub(super) unsafe fn run_avx512<const K: usize, F: Kernel<K>>(
+    kernel: &F,
+    input: &ShadingBatch<'_>,
+    out: [&mut [f32]; K],
+) {
+    drive::<Avx512, K, F>(kernel, input, out)
+}
