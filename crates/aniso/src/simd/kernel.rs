@@ -1,5 +1,5 @@
-//! The models written once over [`Lanes`], mirroring the scalar reference step by step, and
-//! the loop that feeds them a batch.
+//! The models written once over [`Lanes`], mirroring the scalar reference operation by
+//! operation (same IEEE operations, same order), and the loop that feeds them a batch.
 
 use glam::Vec3;
 
@@ -89,7 +89,7 @@ fn usable<S: Lanes>(length_squared: S) -> S::Mask {
 #[inline(always)]
 fn direction<S: Lanes>(v: V3<S>) -> (V3<S>, S::Mask) {
     let length_squared = v.dot(v);
-    (v.scale(length_squared.rsqrt()), usable(length_squared))
+    (v.scale(S::splat(1.0) / length_squared.sqrt()), usable(length_squared))
 }
 
 /// The surface frame (`Frame::new`) and the unit light and view directions.
@@ -118,7 +118,7 @@ fn geometry<S: Lanes>(normal: V3<S>, tangent: V3<S>, light: V3<S>, view: V3<S>) 
     let (view, view_ok) = direction(view);
     Geometry {
         w,
-        u: across.scale(across_length_squared.rsqrt()),
+        u: across.scale(S::splat(1.0) / across_length_squared.sqrt()),
         light,
         view,
         directions_ok: normal_ok & light_ok & view_ok,
@@ -132,7 +132,7 @@ fn geometry<S: Lanes>(normal: V3<S>, tangent: V3<S>, light: V3<S>, view: V3<S>) 
 fn ellipsoid_chord<S: Lanes>(local: V3<S>, along_squared: f32, across_squared: f32, two_w: S) -> S {
     let denominator =
         S::splat(along_squared) * (local.x * local.x) + S::splat(across_squared) * (local.y * local.y) + local.z * local.z;
-    let chord = (two_w * local.z) * denominator.recip();
+    let chord = (two_w * local.z) / denominator;
     let ok = local.z.gt(S::splat(0.0)) & chord.ge(S::splat(0.0)) & chord.le(S::splat(f32::MAX));
     S::select(ok, chord, S::splat(0.0))
 }
@@ -152,7 +152,7 @@ fn microfacet<S: Lanes>(model: &Microfacet, g: &Geometry<S>) -> S {
         & length_squared.gt(S::splat(MIN_HALF_VECTOR_LENGTH_SQUARED))
         & usable(length_squared);
     let v = g.w.cross(g.u);
-    let length = length_squared * length_squared.rsqrt();
+    let length = length_squared.sqrt();
     let phi = ellipsoid_chord(to_local(h, g.u, v, g.w), model.along_squared, model.across_squared, S::splat(model.two_c) * length);
     S::select(ok, phi, S::splat(0.0))
 }
@@ -166,7 +166,7 @@ fn ohira<S: Lanes>(model: &Ohira, g: &Geometry<S>) -> S {
     let not_parallel = across_scratches.dot(across_scratches).gt(S::splat(PARALLEL_MIRROR_SINE_SQUARED));
     let across = V3::select(not_parallel, across_scratches, w.cross(g.w));
     let across_length_squared = across.dot(across);
-    let v = across.scale(across_length_squared.rsqrt());
+    let v = across.scale(S::splat(1.0) / across_length_squared.sqrt());
     let u = v.cross(w);
     let ok = g.directions_ok & g.frame_ok & mirror_ok & usable(across_length_squared);
     let rho = ellipsoid_chord(to_local(g.view, u, v, w), model.along_squared, model.across_squared, S::splat(model.two_r));

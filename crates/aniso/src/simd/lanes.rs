@@ -1,17 +1,17 @@
 //! The vector abstraction the generic kernel is written in, and a 3-vector of lanes.
 
-use std::ops::{Add, BitAnd, Mul, Sub};
+use std::ops::{Add, BitAnd, Div, Mul, Sub};
 
 /// A vector of `f32` lanes.
 ///
 /// Implementations wrap an intrinsic vector type and may only be created (and so used) inside
 /// a function whose target features cover that type, after run-time detection: every method
 /// is `#[inline(always)]` so that it compiles into such a function.
-pub(crate) trait Lanes: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> {
+pub(crate) trait Lanes:
+    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self>
+{
     /// Number of lanes.
     const WIDTH: usize;
-    /// Newton steps after the hardware estimates.
-    const NEWTON_STEPS: usize;
     /// A per-lane boolean.
     type Mask: Copy + BitAnd<Output = Self::Mask>;
 
@@ -22,10 +22,8 @@ pub(crate) trait Lanes: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Out
     fn store(self, values: &mut [f32]);
     /// Lane-wise maximum (operands are never NaN where the result is used).
     fn max(self, other: Self) -> Self;
-    /// Estimate of `1/sqrt(x)`.
-    fn rsqrt_estimate(self) -> Self;
-    /// Estimate of `1/x`.
-    fn recip_estimate(self) -> Self;
+    /// Correctly rounded square root (IEEE 754), as `f32::sqrt`.
+    fn sqrt(self) -> Self;
     /// Ordered comparisons: false where either side is NaN.
     fn gt(self, other: Self) -> Self::Mask;
     fn ge(self, other: Self) -> Self::Mask;
@@ -33,26 +31,6 @@ pub(crate) trait Lanes: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Out
     /// `if mask { yes } else { no }` per lane.
     fn select(mask: Self::Mask, yes: Self, no: Self) -> Self;
 
-    /// `1/sqrt(x)`, the estimate refined by Newton's method: `y (3 - x y^2) / 2`.
-    #[inline(always)]
-    fn rsqrt(self) -> Self {
-        let mut y = self.rsqrt_estimate();
-        let half_x = Self::splat(0.5) * self;
-        for _ in 0..Self::NEWTON_STEPS {
-            y = y * (Self::splat(1.5) - half_x * y * y);
-        }
-        y
-    }
-
-    /// `1/x`, the estimate refined by Newton's method: `y (2 - x y)`.
-    #[inline(always)]
-    fn recip(self) -> Self {
-        let mut y = self.recip_estimate();
-        for _ in 0..Self::NEWTON_STEPS {
-            y = y * (Self::splat(2.0) - self * y);
-        }
-        y
-    }
 }
 
 /// Three lane vectors: `WIDTH` 3-vectors in structure-of-arrays form.

@@ -1,7 +1,7 @@
 //! SIMD batch evaluation with runtime CPU dispatch.
 //!
 //! One scalar reference (the single-point functions, on `glam`) and, side by side, backends
-//! for SSE2, AVX2+FMA and AVX-512F on x86-64 and NEON on aarch64. Every backend runs the same
+//! for SSE2, AVX2 and AVX-512F on x86-64 and NEON on aarch64. Every backend runs the same
 //! generic lane kernel ([`kernel`]) over its own vector type, so the model mathematics is
 //! written once for all of them.
 //!
@@ -10,11 +10,16 @@
 //! stable Rust, and keeps every instruction visible. The generic kernel is `#[inline(always)]`
 //! so that it is compiled into each entry function with that function's features.
 //!
-//! Accuracy: the backends use the CPU's reciprocal square-root and reciprocal estimates,
-//! refined by Newton steps (AVX-512: `rsqrt14`/`rcp14` and one step; SSE2/AVX2: one step;
-//! NEON: two). Results agree with the scalar reference to [`TOLERANCE`] relative or
-//! `TOLERANCE * 2c` absolute (`2r` for Ohira), whichever is larger. Degenerate points give
-//! exactly 0, as in the scalar reference.
+//! Accuracy: every backend performs the scalar reference's IEEE operations in the same order
+//! (correctly rounded `sqrt` and division, no fused multiply-add), so its results are
+//! bit-identical to the scalar reference. The stated contract is looser, [`TOLERANCE`]
+//! relative or `TOLERANCE` of the lobe's peak (`2c`, or `2r` for Ohira) near zero, so that
+//! faster approximations stay possible. Why not `rsqrt`/`rcp` estimates: near a sharp highlight
+//! (`c/a` = 400 at `a = 0.1, c = 40`) `phi` turns a rotation of 5e-8 in `H` into an error of
+//! 1e-5 of `2c`, below one rounding of `f32`. Two different roundings of the frame cannot
+//! meet the bound there, so the backends round exactly as the reference does. On AVX-512
+//! hardware the exact `sqrt`/`div` cost little (measured in `benches/`).
+//! Degenerate points give exactly 0, as in the scalar reference.
 //!
 //! `ANISO_SIMD=scalar|sse2|avx2|avx512|neon|auto` picks the level of the dispatching batch
 //! functions (read once per process). Asking for a level the CPU lacks is an error.
@@ -46,7 +51,7 @@ pub enum Level {
     Scalar,
     /// SSE2, 4 lanes (the x86-64 baseline).
     Sse2,
-    /// AVX2 with FMA, 8 lanes.
+    /// AVX2, 8 lanes.
     Avx2,
     /// AVX-512F, 16 lanes.
     Avx512,
@@ -86,10 +91,10 @@ impl Level {
             #[cfg(target_arch = "x86_64")]
             Self::Sse2 => true,
             #[cfg(target_arch = "x86_64")]
-            Self::Avx2 => is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma"),
+            Self::Avx2 => is_x86_feature_detected!("avx2"),
             #[cfg(target_arch = "x86_64")]
             Self::Avx512 => {
-                is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")
+                is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("avx2")
             }
             #[cfg(target_arch = "aarch64")]
             Self::Neon => true,
@@ -166,12 +171,12 @@ pub(crate) fn run<const K: usize, F: Kernel<K>>(
         Level::Sse2 => x86::run_sse2(kernel, input, out),
         #[cfg(target_arch = "x86_64")]
         Level::Avx2 => {
-            // SAFETY: `checked` confirmed AVX2 and FMA at run time.
+            // SAFETY: `checked` confirmed AVX2 at run time.
             unsafe { x86::run_avx2(kernel, input, out) }
         }
         #[cfg(target_arch = "x86_64")]
         Level::Avx512 => {
-            // SAFETY: `checked` confirmed AVX-512F at run time.
+            // SAFETY: `checked` confirmed AVX-512F and AVX2 at run time.
             unsafe { x86::run_avx512(kernel, input, out) }
         }
         #[cfg(target_arch = "aarch64")]

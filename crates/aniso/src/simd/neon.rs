@@ -1,7 +1,7 @@
 //! aarch64 backend: NEON, 4 lanes. NEON is part of aarch64, so it needs no detection.
 
 use std::arch::aarch64::*;
-use std::ops::{Add, BitAnd, Mul, Sub};
+use std::ops::{Add, BitAnd, Div, Mul, Sub};
 
 use super::kernel::{Kernel, drive};
 use super::lanes::Lanes;
@@ -38,6 +38,14 @@ impl Mul for Neon {
     }
 }
 
+impl Div for Neon {
+    type Output = Self;
+    #[inline(always)]
+    fn div(self, o: Self) -> Self {
+        Self(vdivq_f32(self.0, o.0))
+    }
+}
+
 impl BitAnd for NeonMask {
     type Output = Self;
     #[inline(always)]
@@ -48,8 +56,6 @@ impl BitAnd for NeonMask {
 
 impl Lanes for Neon {
     const WIDTH: usize = 4;
-    /// `vrsqrte`/`vrecpe` give about 8 bits; two steps reach full precision.
-    const NEWTON_STEPS: usize = 2;
     type Mask = NeonMask;
 
     #[inline(always)]
@@ -73,12 +79,8 @@ impl Lanes for Neon {
         Self(vmaxq_f32(self.0, other.0))
     }
     #[inline(always)]
-    fn rsqrt_estimate(self) -> Self {
-        Self(vrsqrteq_f32(self.0))
-    }
-    #[inline(always)]
-    fn recip_estimate(self) -> Self {
-        Self(vrecpeq_f32(self.0))
+    fn sqrt(self) -> Self {
+        Self(vsqrtq_f32(self.0))
     }
     #[inline(always)]
     fn gt(self, other: Self) -> Self::Mask {

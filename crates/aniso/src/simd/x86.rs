@@ -1,7 +1,7 @@
-//! x86-64 backends: SSE2 (4 lanes), AVX2+FMA (8 lanes) and AVX-512F (16 lanes).
+//! x86-64 backends: SSE2 (4 lanes), AVX2 (8 lanes) and AVX-512F (16 lanes).
 
 use std::arch::x86_64::*;
-use std::ops::{Add, BitAnd, Mul, Sub};
+use std::ops::{Add, BitAnd, Div, Mul, Sub};
 
 use super::kernel::{Kernel, drive};
 use super::lanes::Lanes;
@@ -9,7 +9,7 @@ use crate::batch::ShadingBatch;
 
 /// Implements the arithmetic operators of a lane type with the given intrinsics.
 macro_rules! lane_operators {
-    ($lanes:ident, $add:ident, $sub:ident, $mul:ident) => {
+    ($lanes:ident, $add:ident, $sub:ident, $mul:ident, $div:ident) => {
         impl Add for $lanes {
             type Output = Self;
             #[inline(always)]
@@ -34,6 +34,14 @@ macro_rules! lane_operators {
                 Self(unsafe { $mul(self.0, o.0) })
             }
         }
+        impl Div for $lanes {
+            type Output = Self;
+            #[inline(always)]
+            fn div(self, o: Self) -> Self {
+                // SAFETY: as for `add`.
+                Self(unsafe { $div(self.0, o.0) })
+            }
+        }
     };
 }
 
@@ -43,7 +51,7 @@ pub(super) struct VectorMask<T>(T);
 
 #[derive(Clone, Copy)]
 pub(super) struct Sse2(__m128);
-lane_operators!(Sse2, _mm_add_ps, _mm_sub_ps, _mm_mul_ps);
+lane_operators!(Sse2, _mm_add_ps, _mm_sub_ps, _mm_mul_ps, _mm_div_ps);
 
 impl BitAnd for VectorMask<__m128> {
     type Output = Self;
@@ -56,7 +64,6 @@ impl BitAnd for VectorMask<__m128> {
 
 impl Lanes for Sse2 {
     const WIDTH: usize = 4;
-    const NEWTON_STEPS: usize = 1;
     type Mask = VectorMask<__m128>;
 
     #[inline(always)]
@@ -82,14 +89,9 @@ impl Lanes for Sse2 {
         Self(unsafe { _mm_max_ps(self.0, other.0) })
     }
     #[inline(always)]
-    fn rsqrt_estimate(self) -> Self {
+    fn sqrt(self) -> Self {
         // SAFETY: SSE2 is part of x86-64.
-        Self(unsafe { _mm_rsqrt_ps(self.0) })
-    }
-    #[inline(always)]
-    fn recip_estimate(self) -> Self {
-        // SAFETY: SSE2 is part of x86-64.
-        Self(unsafe { _mm_rcp_ps(self.0) })
+        Self(unsafe { _mm_sqrt_ps(self.0) })
     }
     #[inline(always)]
     fn gt(self, other: Self) -> Self::Mask {
@@ -115,7 +117,7 @@ impl Lanes for Sse2 {
 
 #[derive(Clone, Copy)]
 pub(super) struct Avx2(__m256);
-lane_operators!(Avx2, _mm256_add_ps, _mm256_sub_ps, _mm256_mul_ps);
+lane_operators!(Avx2, _mm256_add_ps, _mm256_sub_ps, _mm256_mul_ps, _mm256_div_ps);
 
 impl BitAnd for VectorMask<__m256> {
     type Output = Self;
@@ -128,7 +130,6 @@ impl BitAnd for VectorMask<__m256> {
 
 impl Lanes for Avx2 {
     const WIDTH: usize = 8;
-    const NEWTON_STEPS: usize = 1;
     type Mask = VectorMask<__m256>;
 
     #[inline(always)]
@@ -154,14 +155,9 @@ impl Lanes for Avx2 {
         Self(unsafe { _mm256_max_ps(self.0, other.0) })
     }
     #[inline(always)]
-    fn rsqrt_estimate(self) -> Self {
-        // SAFETY: AVX detected.
-        Self(unsafe { _mm256_rsqrt_ps(self.0) })
-    }
-    #[inline(always)]
-    fn recip_estimate(self) -> Self {
-        // SAFETY: AVX detected.
-        Self(unsafe { _mm256_rcp_ps(self.0) })
+    fn sqrt(self) -> Self {
+        // SAFETY: AVX detected (see `Lanes`).
+        Self(unsafe { _mm256_sqrt_ps(self.0) })
     }
     #[inline(always)]
     fn gt(self, other: Self) -> Self::Mask {
@@ -183,28 +179,11 @@ impl Lanes for Avx2 {
         // SAFETY: AVX detected.
         Self(unsafe { _mm256_blendv_ps(no.0, yes.0, mask.0) })
     }
-    #[inline(always)]
-    fn rsqrt(self) -> Self {
-        // SAFETY: AVX2 and FMA detected. One Newton step, fused: y (1.5 - (x/2) y y).
-        unsafe {
-            let y = _mm256_rsqrt_ps(self.0);
-            let half_x_y = _mm256_mul_ps(_mm256_mul_ps(_mm256_set1_ps(0.5), self.0), y);
-            Self(_mm256_mul_ps(y, _mm256_fnmadd_ps(half_x_y, y, _mm256_set1_ps(1.5))))
-        }
-    }
-    #[inline(always)]
-    fn recip(self) -> Self {
-        // SAFETY: AVX2 and FMA detected. One Newton step, fused: y (2 - x y).
-        unsafe {
-            let y = _mm256_rcp_ps(self.0);
-            Self(_mm256_mul_ps(y, _mm256_fnmadd_ps(self.0, y, _mm256_set1_ps(2.0))))
-        }
-    }
 }
 
 #[derive(Clone, Copy)]
 pub(super) struct Avx512(__m512);
-lane_operators!(Avx512, _mm512_add_ps, _mm512_sub_ps, _mm512_mul_ps);
+lane_operators!(Avx512, _mm512_add_ps, _mm512_sub_ps, _mm512_mul_ps, _mm512_div_ps);
 
 /// An AVX-512 opmask, one bit per lane.
 #[derive(Clone, Copy)]
@@ -220,7 +199,6 @@ impl BitAnd for OpMask {
 
 impl Lanes for Avx512 {
     const WIDTH: usize = 16;
-    const NEWTON_STEPS: usize = 1;
     type Mask = OpMask;
 
     #[inline(always)]
@@ -246,14 +224,9 @@ impl Lanes for Avx512 {
         Self(unsafe { _mm512_max_ps(self.0, other.0) })
     }
     #[inline(always)]
-    fn rsqrt_estimate(self) -> Self {
-        // SAFETY: AVX-512F detected. Relative error below 2^-14.
-        Self(unsafe { _mm512_rsqrt14_ps(self.0) })
-    }
-    #[inline(always)]
-    fn recip_estimate(self) -> Self {
-        // SAFETY: AVX-512F detected. Relative error below 2^-14.
-        Self(unsafe { _mm512_rcp14_ps(self.0) })
+    fn sqrt(self) -> Self {
+        // SAFETY: AVX-512F detected (see `Lanes`).
+        Self(unsafe { _mm512_sqrt_ps(self.0) })
     }
     #[inline(always)]
     fn gt(self, other: Self) -> Self::Mask {
@@ -275,23 +248,6 @@ impl Lanes for Avx512 {
         // SAFETY: AVX-512F detected.
         Self(unsafe { _mm512_mask_blend_ps(mask.0, no.0, yes.0) })
     }
-    #[inline(always)]
-    fn rsqrt(self) -> Self {
-        // SAFETY: AVX-512F detected. One fused Newton step: y (1.5 - (x/2) y y).
-        unsafe {
-            let y = _mm512_rsqrt14_ps(self.0);
-            let half_x_y = _mm512_mul_ps(_mm512_mul_ps(_mm512_set1_ps(0.5), self.0), y);
-            Self(_mm512_mul_ps(y, _mm512_fnmadd_ps(half_x_y, y, _mm512_set1_ps(1.5))))
-        }
-    }
-    #[inline(always)]
-    fn recip(self) -> Self {
-        // SAFETY: AVX-512F detected. One fused Newton step: y (2 - x y).
-        unsafe {
-            let y = _mm512_rcp14_ps(self.0);
-            Self(_mm512_mul_ps(y, _mm512_fnmadd_ps(self.0, y, _mm512_set1_ps(2.0))))
-        }
-    }
 }
 
 /// SSE2 is part of x86-64, so this level needs no detection.
@@ -300,15 +256,15 @@ pub(super) fn run_sse2<const K: usize, F: Kernel<K>>(kernel: &F, input: &Shading
 }
 
 /// # Safety
-/// The CPU must support AVX2 and FMA.
-#[target_feature(enable = "avx2,fma")]
+/// The CPU must support AVX2.
+#[target_feature(enable = "avx2")]
 pub(super) unsafe fn run_avx2<const K: usize, F: Kernel<K>>(kernel: &F, input: &ShadingBatch<'_>, out: [&mut [f32]; K]) {
     drive::<Avx2, K, F>(kernel, input, out)
 }
 
 /// # Safety
-/// The CPU must support AVX-512F.
-#[target_feature(enable = "avx512f,avx2,fma")]
+/// The CPU must support AVX-512F and AVX2.
+#[target_feature(enable = "avx512f,avx2")]
 pub(super) unsafe fn run_avx512<const K: usize, F: Kernel<K>>(
     kernel: &F,
     input: &ShadingBatch<'_>,

@@ -1,0 +1,113 @@
+//! Properties of eq. 9 and eq. 5 that hold for every input.
+
+use aniso::glam::{Quat, Vec3};
+use aniso::{Frame, Material, Microfacet, Ohira, Specular};
+use proptest::prelude::*;
+
+fn finite_vector() -> impl Strategy<Value = Vec3> {
+    let component = prop_oneof![-1e3f32..1e3, proptest::num::f32::NORMAL | proptest::num::f32::ZERO];
+    (component.clone(), component.clone(), component).prop_map(|(x, y, z)| Vec3::new(x, y, z))
+}
+
+fn unit_vector() -> impl Strategy<Value = Vec3> {
+    (-1.0f32..1.0, -1.0f32..1.0, -1.0f32..1.0)
+        .prop_filter("not near zero", |(x, y, z)| x * x + y * y + z * z > 1e-2)
+        .prop_map(|(x, y, z)| Vec3::new(x, y, z).normalize())
+}
+
+/// Every kind of awkward value: zeros of both signs, NaN, infinities, huge, tiny, subnormal.
+fn special_component() -> impl Strategy<Value = f32> {
+    prop_oneof![
+        Just(0.0f32),
+        Just(-0.0f32),
+        Just(f32::NAN),
+        Just(f32::INFINITY),
+        Just(f32::NEG_INFINITY),
+        Just(f32::MAX),
+        Just(-f32::MAX),
+        Just(f32::MIN_POSITIVE),
+        Just(1e-40f32),
+        Just(-1e-45f32),
+        Just(1e30f32),
+        Just(1.0f32),
+        -1.0f32..1.0,
+        proptest::num::f32::ANY,
+    ]
+}
+
+fn special_vector() -> impl Strategy<Value = Vec3> {
+    (special_component(), special_component(), special_component()).prop_map(|(x, y, z)| Vec3::new(x, y, z))
+}
+
+fn paper_microfacet() -> impl Strategy<Value = Microfacet> {
+    (0.1f32..1.0, 2.0f32..10.0, 40.0f32..120.0).prop_map(|(a, b, c)| Microfacet::new(a, b, c).unwrap())
+}
+
+fn any_microfacet() -> impl Strategy<Value = Microfacet> {
+    (1e-3f32..1e3, 1e-3f32..1e3, 1e-3f32..1e3).prop_map(|(a, b, c)| Microfacet::new(a, b, c).unwrap())
+}
+
+fn models() -> impl Strategy<Value = Specular> {
+    prop_oneof![
+        any_microfacet().prop_map(Specular::Microfacet),
+        any_microfacet().prop_map(|m| Specular::Ohira(Ohira::matched_to(&m))),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+
+    #[test]
+    fn phi_is_non_negative_and_finite_for_finite_input(
+        model in models(), n in finite_vector(), t in finite_vector(), l in finite_vector(), v in finite_vector()
+    ) {
+        let value = model.eval(n, t, l, v);
+        prop_assert!(value.is_finite() && value >= 0.0, "{value}");
+    }
+
+    #[test]
+    fn awkward_input_never_gives_nan(
+        model in models(), n in special_vector(), t in special_vector(), l in special_vector(), v in special_vector()
+    ) {
+        let value = model.eval(n, t, l, v);
+        prop_assert!(value.is_finite() && value >= 0.0, "{value}");
+        let material = Material::plastic(Vec3::new(0.7, 0.3, 0.2), model).unwrap();
+        let colour = material.shade(n, t, l, v);
+        prop_assert!(colour.is_finite() && colour.min_element() >= 0.0, "{colour}");
+    }
+
+    #[test]
+    fn phi_is_even_in_h_u_and_h_v(model in paper_microfacet(), n in unit_vector(), t in unit_vector(), h in unit_vector()) {
+        let Some(frame) = Frame::new(n, t) else { return Ok(()) };
+        let local = frame.to_local(h);
+        let rebuild = |x: f32, y: f32| frame.u * x + frame.v * y + frame.w * local.z;
+        let base = model.phi(rebuild(local.x, local.y), &frame);
+        let tolerance = 1e-4 * model.c();
+        prop_assert!((model.phi(rebuild(-local.x, local.y), &frame) - base).abs() <= tolerance);
+        prop_assert!((model.phi(rebuild(local.x, -local.y), &frame) - base).abs() <= tolerance);
+    }
+
+    #[test]
+    fn phi_is_unchanged_by_scaling_h(model in any_microfacet(), h in unit_vector(), scale in 1e-3f32..1e3) {
+        // Eq. 9 is homogeneous of degree 0 in H: its |h| factor cancels the scale.
+        let frame = Frame { u: Vec3::X, v: Vec3::Y, w: Vec3::Z };
+        let base = model.phi(h, &frame);
+        let scaled = model.phi(h * scale, &frame);
+        prop_assert!((scaled - base).abs() <= 1e-5 * base.max(1e-6 * model.c()), "{base} {scaled}");
+    }
+
+    #[test]
+    fn a_common_rotation_changes_nothing(
+        microfacet in paper_microfacet(), axis in unit_vector(), angle in -3.1f32..3.1,
+        n in unit_vector(), t in unit_vector(), l in unit_vector(), v in unit_vector()
+    ) {
+        let turn = Quat::from_axis_angle(axis, angle);
+        for model in [Specular::Microfacet(microfacet), Specular::Ohira(Ohira::matched_to(&microfacet))] {
+            let before = model.eval(n, t, l, v);
+            let after = model.eval(turn * n, turn * t, turn * l, turn * v);
+            // Rounding of the rotated inputs (about 1e-7) is amplified at most c/a times.
+            let tolerance = 2.0 * model.peak() * 2e-7 * (microfacet.c() / microfacet.a()) + 1e-5 * before;
+            prop_assert!((before - after).abs() <= tolerance, "{before} vs {after}");
+        }
+    }
+}
