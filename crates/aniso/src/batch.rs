@@ -102,12 +102,6 @@ impl ShadingBatch<'_> {
         self.view.check(["view.x", "view.y", "view.z"], n)?;
         Ok(n)
     }
-
-    /// The four input vectors of point `index`.
-    #[inline]
-    pub(crate) fn point(&self, index: usize) -> [Vec3; 4] {
-        [self.normal.get(index), self.tangent.get(index), self.light.get(index), self.view.get(index)]
-    }
 }
 
 impl Microfacet {

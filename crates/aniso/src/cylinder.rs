@@ -69,11 +69,11 @@ pub fn highlight_centre(model: &Specular, face: Face, light: Vec3, eye: Vec3, sa
     let mut best: Option<(f32, f32)> = None;
     for index in 0..samples {
         let theta = sample_angle(index, samples);
-        let frame = frame(face, theta);
-        if frame.w.dot(light) <= 0.0 || frame.w.dot(eye) <= 0.0 {
+        let normal = normal(face, theta);
+        if normal.dot(light) <= 0.0 || normal.dot(eye) <= 0.0 {
             continue;
         }
-        let value = model.eval_in_frame(&frame, light, eye);
+        let value = model.eval(normal, brush().tangent(point(face, theta), normal), light, eye);
         if value > 0.0 && best.is_none_or(|(_, top)| value > top) {
             best = Some((theta, value));
         }

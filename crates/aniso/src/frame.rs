@@ -2,14 +2,14 @@
 
 use glam::Vec3;
 
-/// Smallest squared length a vector may have. Below it (or above [`MAX_LENGTH_SQUARED`],
-/// or when a component is not finite) the vector is degenerate: it has no direction.
-///
-/// These are the squared lengths that are normal `f32` values, so a length between
-/// about `1.1e-19` and `1.8e19` is accepted.
-pub const MIN_LENGTH_SQUARED: f32 = f32::MIN_POSITIVE;
-/// Largest squared length a vector may have; see [`MIN_LENGTH_SQUARED`].
-pub const MAX_LENGTH_SQUARED: f32 = f32::MAX;
+/// A vector is degenerate, with no direction, when it is zero or has a NaN or infinite
+/// component. Any other vector, however long or short (subnormal included), has a direction:
+/// it is first scaled by an exact power of two that brings its largest component into
+/// `[1, 2)`, and these bounds on the squared length of the scaled vector then reject only zero
+/// and non-finite vectors.
+pub(crate) const MIN_LENGTH_SQUARED: f32 = f32::MIN_POSITIVE;
+/// See [`MIN_LENGTH_SQUARED`].
+pub(crate) const MAX_LENGTH_SQUARED: f32 = f32::MAX;
 /// A tangent whose component across the normal has a squared sine of its angle to the
 /// normal at or below this is taken as parallel to the normal (angle below about 1e-5 rad).
 pub const PARALLEL_SINE_SQUARED: f32 = 1e-10;
@@ -20,9 +20,17 @@ pub(crate) fn is_usable_length_squared(length_squared: f32) -> bool {
     (MIN_LENGTH_SQUARED..=MAX_LENGTH_SQUARED).contains(&length_squared)
 }
 
-/// The unit vector along `v`, or `None` when `v` is degenerate (zero, tiny, huge, NaN, ±inf).
+/// `v` scaled by the exact power of two that brings its largest component into `[1, 2)`.
+#[inline]
+pub(crate) fn prescaled(v: Vec3) -> Vec3 {
+    let v = crate::simd::prescaled_scalar(v);
+    Vec3::new(v[0], v[1], v[2])
+}
+
+/// The unit vector along `v`, or `None` when `v` is degenerate (zero, NaN, ±inf).
 #[inline]
 pub fn direction(v: Vec3) -> Option<Vec3> {
+    let v = prescaled(v);
     let length_squared = v.length_squared();
     is_usable_length_squared(length_squared).then(|| v * length_squared.sqrt().recip())
 }
@@ -48,6 +56,7 @@ impl Frame {
     #[inline]
     pub fn new(normal: Vec3, tangent: Vec3) -> Option<Self> {
         let w = direction(normal)?;
+        let tangent = prescaled(tangent);
         let tangent_length_squared = tangent.length_squared();
         if !is_usable_length_squared(tangent_length_squared) {
             return None;
@@ -91,8 +100,10 @@ mod tests {
         assert!(Frame::new(n, Vec3::new(0.0, 2.0, 0.0)).is_none());
         assert!(Frame::new(n, Vec3::new(f32::NAN, 0.0, 1.0)).is_none());
         assert!(Frame::new(Vec3::new(0.0, f32::INFINITY, 0.0), Vec3::X).is_none());
-        assert!(Frame::new(Vec3::new(0.0, 1e20, 0.0), Vec3::X).is_none());
-        assert!(Frame::new(Vec3::new(0.0, 1e-20, 0.0), Vec3::X).is_none());
-        assert!(Frame::new(Vec3::new(0.0, 1e-15, 0.0), Vec3::X).is_some());
+        // Length alone never makes a vector degenerate.
+        for scale in [1e-40f32, 1e-20, 1e20, f32::MAX] {
+            let frame = Frame::new(Vec3::new(0.0, scale, 0.0), Vec3::new(scale, 0.0, 0.0)).unwrap();
+            assert!((frame.w - Vec3::Y).length() < 1e-6 && (frame.u - Vec3::X).length() < 1e-6);
+        }
     }
 }

@@ -3,7 +3,7 @@
 use glam::Vec3;
 
 use crate::error::ParamError;
-use crate::frame::{Frame, direction};
+use crate::frame::Frame;
 use crate::microfacet::Microfacet;
 use crate::ohira::Ohira;
 
@@ -29,10 +29,7 @@ impl Specular {
     /// The model's value at a shading point (see [`Microfacet::eval`], [`Ohira::eval`]).
     #[inline]
     pub fn eval(&self, normal: Vec3, tangent: Vec3, light: Vec3, view: Vec3) -> f32 {
-        match self {
-            Self::Microfacet(model) => model.eval(normal, tangent, light, view),
-            Self::Ohira(model) => model.eval(normal, tangent, light, view),
-        }
+        crate::simd::Kernel::point(self, normal, tangent, light, view)[0]
     }
 
     /// The largest value the lobe reaches in the paper's regime: `2c` (eq. 9) or `2r` (eq. 5).
@@ -162,30 +159,7 @@ impl Material {
     /// Eq. 7 at a shading point, linear RGB. Inputs need not be unit length.
     #[inline]
     pub fn shade(&self, normal: Vec3, tangent: Vec3, light: Vec3, view: Vec3) -> Vec3 {
-        let (Some(w), Some(light), Some(view)) = (direction(normal), direction(light), direction(view)) else {
-            return self.ambient * self.colour;
-        };
-        let cos_light = w.dot(light);
-        let cos_view = w.dot(view);
-        let mut specular = 0.0;
-        if cos_light > 0.0 && cos_view > 0.0 {
-            if let Some(frame) = Frame::new(normal, tangent) {
-                specular = self.model.eval_in_frame(&frame, light, view);
-            }
-        }
-        self.combine(cos_light.max(0.0), specular)
-    }
-
-    /// Eq. 7 from `cos(theta)` (already clamped) and the specular factor.
-    #[inline]
-    pub(crate) fn combine(&self, cos_light: f32, specular: f32) -> Vec3 {
-        let lit = self.ambient + self.diffuse * cos_light;
-        let specular = self.specular * specular;
-        Vec3::new(
-            lit * (self.colour.x + specular * self.specular_colour.x),
-            lit * (self.colour.y + specular * self.specular_colour.y),
-            lit * (self.colour.z + specular * self.specular_colour.z),
-        )
+        Vec3::from_array(crate::simd::Kernel::point(self, normal, tangent, light, view))
     }
 }
 

@@ -3,7 +3,9 @@
 use glam::Vec3;
 
 use crate::error::ParamError;
-use crate::frame::{Frame, direction};
+use crate::frame::Frame;
+#[cfg(doc)]
+use crate::frame::direction;
 
 /// Smallest squared length of `L + E` (unit `L`, `E`) that still has a direction: below it
 /// the light and the eye are opposite and no half vector exists (eq. 14).
@@ -126,15 +128,16 @@ impl Microfacet {
     /// normalized before forming `H`. No hemisphere masking is done here (a light or eye below
     /// the surface still gives eq. 9; see [`crate::Material`]). Degenerate input (see
     /// [`Frame::new`] and [`crate::frame::direction`]) or opposite `L` and `E` give 0.
+    ///
+    /// This is the production form that the batch functions run (see [`crate::simd`]): eq. 9
+    /// multiplied through by squared lengths. [`Self::eval_in_frame`] is the textbook form.
     #[inline]
     pub fn eval(&self, normal: Vec3, tangent: Vec3, light: Vec3, view: Vec3) -> f32 {
-        match (Frame::new(normal, tangent), direction(light), direction(view)) {
-            (Some(frame), Some(light), Some(view)) => self.eval_in_frame(&frame, light, view),
-            _ => 0.0,
-        }
+        crate::simd::Kernel::point(self, normal, tangent, light, view)[0]
     }
 
-    /// [`Self::eval`] with the frame built and `light`, `view` already unit length.
+    /// The textbook form of [`Self::eval`]: `phi(L + E)` in a built [`Frame`], with `light`
+    /// and `view` unit length (see [`direction`]).
     #[inline]
     pub fn eval_in_frame(&self, frame: &Frame, light: Vec3, view: Vec3) -> f32 {
         let h = light + view;

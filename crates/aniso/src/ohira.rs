@@ -110,15 +110,16 @@ impl Ohira {
     /// The scratch direction `M` is the tangent projected into the tangent plane (as in
     /// [`Frame::new`]). `light` and `view` need not be unit length. No hemisphere masking.
     /// Degenerate input gives 0.
+    ///
+    /// This is the production form the batch functions run; [`Self::eval_in_frame`] is the
+    /// textbook form.
     #[inline]
     pub fn eval(&self, normal: Vec3, tangent: Vec3, light: Vec3, view: Vec3) -> f32 {
-        match (Frame::new(normal, tangent), direction(light), direction(view)) {
-            (Some(frame), Some(light), Some(view)) => self.eval_in_frame(&frame, light, view),
-            _ => 0.0,
-        }
+        crate::simd::Kernel::point(self, normal, tangent, light, view)[0]
     }
 
-    /// [`Self::eval`] with the surface frame built and `light`, `view` already unit length.
+    /// The textbook form of [`Self::eval`], in a built surface frame with unit `light` and
+    /// `view`.
     #[inline]
     pub fn eval_in_frame(&self, frame: &Frame, light: Vec3, view: Vec3) -> f32 {
         match Self::lobe_frame(frame, Self::mirror(frame.w, light)) {

@@ -111,3 +111,48 @@ proptest! {
         }
     }
 }
+
+/// Eq. 9 and eq. 5 in `f64`, textbook form: normalize everything, build the frames, evaluate.
+fn truth(model: &Specular, n: Vec3, t: Vec3, l: Vec3, v: Vec3) -> f64 {
+    let (n, t, l, v) = (n.as_dvec3().normalize(), t.as_dvec3(), l.as_dvec3().normalize(), v.as_dvec3().normalize());
+    let u = (t - n * t.dot(n)).normalize();
+    let chord = |x: aniso::glam::DVec3, p: f64, q: f64, r: f64| {
+        if x.z <= 0.0 { 0.0 } else { 2.0 * (x.z / r) / ((x.x / p).powi(2) + (x.y / q).powi(2) + (x.z / r).powi(2)) }
+    };
+    match model {
+        Specular::Microfacet(m) => {
+            let h = l + v;
+            let local = aniso::glam::DVec3::new(h.dot(u), h.dot(n.cross(u)), h.dot(n)) / h.length();
+            chord(local, m.a() as f64, m.b() as f64, m.c() as f64)
+        }
+        Specular::Ohira(m) => {
+            let w = (n * (2.0 * n.dot(l)) - l).normalize();
+            let across = w.cross(u).normalize();
+            let local = aniso::glam::DVec3::new(v.dot(across.cross(w)), v.dot(across), v.dot(w));
+            chord(local, m.p() as f64, m.q() as f64, m.r() as f64)
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(3000))]
+
+    /// The production form (squared lengths multiplied through, `eval`), the textbook form
+    /// (`eval_in_frame`) and `f64` all agree, within what `f32` rounding allows: a rotation of
+    /// about 1e-7 in `H` moves `phi` by up to `(c/a)` times that, relative to its peak.
+    #[test]
+    fn production_form_matches_textbook_form_and_f64(
+        microfacet in paper_microfacet(), n in unit_vector(), t in unit_vector(), l in unit_vector(), v in unit_vector(),
+        scale in prop_oneof![Just(1.0f32), 1e-3f32..1e3]
+    ) {
+        let Some(frame) = Frame::new(n, t) else { return Ok(()) };
+        for model in [Specular::Microfacet(microfacet), Specular::Ohira(Ohira::matched_to(&microfacet))] {
+            let production = model.eval(n * scale, t / scale, l * scale, v);
+            let textbook = model.eval_in_frame(&frame, l, v);
+            let exact = truth(&model, n, t, l, v);
+            let tolerance = (model.peak() * 4e-7 * (microfacet.c() / microfacet.a())) as f64 + 1e-5 * exact;
+            prop_assert!((production as f64 - exact).abs() <= tolerance, "production {production} vs {exact}");
+            prop_assert!((textbook as f64 - exact).abs() <= tolerance, "textbook {textbook} vs {exact}");
+        }
+    }
+}

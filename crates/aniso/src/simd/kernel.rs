@@ -1,5 +1,12 @@
-//! The models written once over [`Lanes`], mirroring the scalar reference operation by
-//! operation (same IEEE operations, same order), and the loop that feeds them a batch.
+//! The models' production form, written once over [`Lanes`]: at one `f32` lane it is the
+//! scalar reference, at 4, 8 or 16 lanes a SIMD backend, with the same operations in the same
+//! order. Also the loop that feeds a batch to it.
+//!
+//! The textbook forms ([`Microfacet::phi`] in a [`crate::Frame`], [`Ohira::chord`]) normalize
+//! every vector. Here eq. 9 and eq. 5 are multiplied through by the squared lengths instead, so
+//! that one evaluation needs only three square roots and one division (microfacet), one of
+//! each (Ohira). The inputs are first scaled by exact powers of two
+//! ([`V3::prescaled`]), which every model ignores, to keep the products in range.
 
 use glam::Vec3;
 
@@ -10,13 +17,17 @@ use crate::microfacet::MIN_HALF_VECTOR_LENGTH_SQUARED;
 use crate::ohira::PARALLEL_MIRROR_SINE_SQUARED;
 use crate::{Material, Microfacet, Ohira, Specular};
 
-/// Something evaluated per shading point into `K` outputs: the scalar reference and its
-/// lane form.
+/// Something evaluated per shading point into `K` outputs.
 pub(crate) trait Kernel<const K: usize> {
-    /// The scalar reference for one point.
-    fn point(&self, normal: Vec3, tangent: Vec3, light: Vec3, view: Vec3) -> [f32; K];
-    /// The same for `S::WIDTH` points.
+    /// `S::WIDTH` points at once; at `S = f32`, the scalar reference.
     fn lanes<S: Lanes>(&self, normal: V3<S>, tangent: V3<S>, light: V3<S>, view: V3<S>) -> [S; K];
+
+    /// One point, at the scalar level.
+    #[inline]
+    fn point(&self, normal: Vec3, tangent: Vec3, light: Vec3, view: Vec3) -> [f32; K] {
+        let v3 = |v: Vec3| V3 { x: v.x, y: v.y, z: v.z };
+        self.lanes::<f32>(v3(normal), v3(tangent), v3(light), v3(view))
+    }
 }
 
 /// The widest lane count of any backend.
@@ -61,9 +72,7 @@ pub(super) fn drive<S: Lanes, const K: usize, F: Kernel<K>>(
         return;
     }
     let mut padded = [[0.0f32; MAX_WIDTH]; 12];
-    let sources = [input.normal, input.tangent, input.light, input.view]
-        .into_iter()
-        .flat_map(|soa| [soa.x, soa.y, soa.z]);
+    let sources = [input.normal, input.tangent, input.light, input.view].into_iter().flat_map(|soa| [soa.x, soa.y, soa.z]);
     for (buffer, source) in padded.iter_mut().zip(sources) {
         buffer[..tail].copy_from_slice(&source[full..]);
     }
@@ -80,139 +89,157 @@ pub(super) fn drive<S: Lanes, const K: usize, F: Kernel<K>>(
     }
 }
 
+/// A squared length of a prescaled vector that has a direction (not zero, not NaN or inf).
 #[inline(always)]
 fn usable<S: Lanes>(length_squared: S) -> S::Mask {
     length_squared.ge(S::splat(MIN_LENGTH_SQUARED)) & length_squared.le(S::splat(MAX_LENGTH_SQUARED))
 }
 
-/// `crate::frame::direction`: the unit vector and whether it exists.
 #[inline(always)]
-fn direction<S: Lanes>(v: V3<S>) -> (V3<S>, S::Mask) {
-    let length_squared = v.dot(v);
-    (v.scale(S::splat(1.0) / length_squared.sqrt()), usable(length_squared))
+fn zero<S: Lanes>() -> S {
+    S::splat(0.0)
 }
 
-/// The surface frame (`Frame::new`) and the unit light and view directions.
+/// A shading point with its inputs prescaled and the frame in unnormalized form.
 #[derive(Clone, Copy)]
-struct Geometry<S: Lanes> {
-    w: V3<S>,
-    u: V3<S>,
+struct Point<S: Lanes> {
+    normal: V3<S>,
     light: V3<S>,
     view: V3<S>,
-    /// Normal, light and view all have a direction.
+    /// `|N|^2`, `|L|^2`, `|E|^2`.
+    normal_squared: S,
+    light_squared: S,
+    view_squared: S,
+    /// `T |N|^2 - N (T.N)`: the tangent's part across the normal, `|N|^2` times (the frame's
+    /// `u` direction), and `|across|^2`.
+    across: V3<S>,
+    across_squared: S,
+    /// Normal, light and view have a direction.
     directions_ok: S::Mask,
-    /// The frame exists (normal and tangent usable, not parallel).
+    /// The frame exists: the normal and tangent have directions and are not parallel.
     frame_ok: S::Mask,
 }
 
 #[inline(always)]
-fn geometry<S: Lanes>(normal: V3<S>, tangent: V3<S>, light: V3<S>, view: V3<S>) -> Geometry<S> {
-    let (w, normal_ok) = direction(normal);
-    let tangent_length_squared = tangent.dot(tangent);
-    let across = tangent - w.scale(tangent.dot(w));
-    let across_length_squared = across.dot(across);
-    let tangent_ok = usable(tangent_length_squared)
-        & usable(across_length_squared)
-        & across_length_squared.gt(tangent_length_squared * S::splat(PARALLEL_SINE_SQUARED));
-    let (light, light_ok) = direction(light);
-    let (view, view_ok) = direction(view);
-    Geometry {
-        w,
-        u: across.scale(S::splat(1.0) / across_length_squared.sqrt()),
+fn point<S: Lanes>(normal: V3<S>, tangent: V3<S>, light: V3<S>, view: V3<S>) -> Point<S> {
+    let (normal, tangent, light, view) = (normal.prescaled(), tangent.prescaled(), light.prescaled(), view.prescaled());
+    let normal_squared = normal.dot(normal);
+    let tangent_squared = tangent.dot(tangent);
+    let light_squared = light.dot(light);
+    let view_squared = view.dot(view);
+    let across = tangent.scale(normal_squared) - normal.scale(tangent.dot(normal));
+    let across_squared = across.dot(across);
+    // |across|^2 = |T|^2 |N|^4 sin^2(T, N).
+    let not_parallel =
+        across_squared.gt(S::splat(PARALLEL_SINE_SQUARED) * tangent_squared * (normal_squared * normal_squared));
+    let normal_ok = usable(normal_squared);
+    Point {
+        normal,
         light,
         view,
-        directions_ok: normal_ok & light_ok & view_ok,
-        frame_ok: normal_ok & tangent_ok,
+        normal_squared,
+        light_squared,
+        view_squared,
+        across,
+        across_squared,
+        directions_ok: normal_ok & usable(light_squared) & usable(view_squared),
+        frame_ok: normal_ok & usable(tangent_squared) & usable(across_squared) & not_parallel,
     }
 }
 
-/// `ellipsoid_chord`: `2 k_w x_w / (k_u^2 x_u^2 + k_v^2 x_v^2 + x_w^2)`, 0 where `x_w <= 0`
-/// or not finite.
+/// `numerator / denominator` where `ok` and the quotient is finite and `>= 0`, else 0.
 #[inline(always)]
-fn ellipsoid_chord<S: Lanes>(local: V3<S>, along_squared: f32, across_squared: f32, two_w: S) -> S {
-    let denominator =
-        S::splat(along_squared) * (local.x * local.x) + S::splat(across_squared) * (local.y * local.y) + local.z * local.z;
-    let chord = (two_w * local.z) / denominator;
-    let ok = local.z.gt(S::splat(0.0)) & chord.ge(S::splat(0.0)) & chord.le(S::splat(f32::MAX));
-    S::select(ok, chord, S::splat(0.0))
+fn guarded_quotient<S: Lanes>(ok: S::Mask, numerator: S, denominator: S) -> S {
+    let value = numerator / denominator;
+    S::select(ok & value.ge(zero()) & value.le(S::splat(f32::MAX)), value, zero())
+}
+
+/// Eq. 9 for `H = L/|L| + E/|E|`, multiplied through by `|N|^2 |across|^2`.
+///
+/// With `h = L|E| + E|L|` (`H` times `|L||E|`), `h_w = h.N / |N|`, `h_u = h.across / |across|`,
+/// `h_v = h.(N x across) / (|N| |across|)`:
+/// `phi = 2c (h.N) |N| |h| |across|^2 / ((c/a)^2 (h.across)^2 |N|^2 + (c/b)^2 (h.(N x across))^2 + (h.N)^2 |across|^2)`.
+#[inline(always)]
+fn microfacet<S: Lanes>(model: &Microfacet, p: &Point<S>) -> S {
+    let h = p.light.scale(p.view_squared.sqrt()) + p.view.scale(p.light_squared.sqrt());
+    let h_squared = h.dot(h);
+    // |h|^2 = |L|^2 |E|^2 |H|^2: the light and the eye must not be opposite.
+    let half_ok = h_squared.gt(S::splat(MIN_HALF_VECTOR_LENGTH_SQUARED) * (p.light_squared * p.view_squared));
+    let h_w = h.dot(p.normal);
+    let h_u = h.dot(p.across);
+    let h_v = h.dot(p.normal.cross(p.across));
+    let denominator = S::splat(model.along_squared) * (h_u * h_u) * p.normal_squared
+        + S::splat(model.across_squared) * (h_v * h_v)
+        + (h_w * h_w) * p.across_squared;
+    let numerator = S::splat(model.two_c) * h_w * (p.normal_squared * h_squared).sqrt() * p.across_squared;
+    guarded_quotient(p.directions_ok & p.frame_ok & half_ok & h_w.gt(zero()), numerator, denominator)
+}
+
+/// Eq. 1-5 multiplied through by the squared lengths.
+///
+/// `R = 2(N.L)N - L|N|^2` (eq. 1, times `|N|^2 |L|`), `V = R x across` (eq. 3, unnormalized;
+/// `R x N` where `R` is parallel to the scratches), `U = V x R` (eq. 4, `|V||R|` long):
+/// `rho = 2r (E.R) |E| |R| |V|^2 / ((r/p)^2 (E.U)^2 + (r/q)^2 (E.V)^2 |R|^2 + (E.R)^2 |V|^2)`.
+#[inline(always)]
+fn ohira<S: Lanes>(model: &Ohira, p: &Point<S>) -> S {
+    let mirror = p.normal.scale(S::splat(2.0) * p.normal.dot(p.light)) - p.light.scale(p.normal_squared);
+    let mirror_squared = mirror.dot(mirror);
+    let across_scratches = mirror.cross(p.across);
+    let not_parallel = across_scratches
+        .dot(across_scratches)
+        .gt(S::splat(PARALLEL_MIRROR_SINE_SQUARED) * mirror_squared * p.across_squared);
+    let v = V3::select(not_parallel, across_scratches, mirror.cross(p.normal));
+    let v_squared = v.dot(v);
+    let u = v.cross(mirror);
+    let (e_u, e_v, e_w) = (p.view.dot(u), p.view.dot(v), p.view.dot(mirror));
+    let denominator = S::splat(model.along_squared) * (e_u * e_u)
+        + S::splat(model.across_squared) * (e_v * e_v) * mirror_squared
+        + (e_w * e_w) * v_squared;
+    let numerator = S::splat(model.two_r) * e_w * (p.view_squared * mirror_squared).sqrt() * v_squared;
+    let ok = p.directions_ok & p.frame_ok & usable(mirror_squared) & usable(v_squared) & e_w.gt(zero());
+    guarded_quotient(ok, numerator, denominator)
 }
 
 #[inline(always)]
-fn to_local<S: Lanes>(d: V3<S>, u: V3<S>, v: V3<S>, w: V3<S>) -> V3<S> {
-    V3 { x: d.dot(u), y: d.dot(v), z: d.dot(w) }
-}
-
-/// `Microfacet::eval_in_frame`, eq. 9 with `H = L + E`.
-#[inline(always)]
-fn microfacet<S: Lanes>(model: &Microfacet, g: &Geometry<S>) -> S {
-    let h = g.light + g.view;
-    let length_squared = h.dot(h);
-    let ok = g.directions_ok
-        & g.frame_ok
-        & length_squared.gt(S::splat(MIN_HALF_VECTOR_LENGTH_SQUARED))
-        & usable(length_squared);
-    let v = g.w.cross(g.u);
-    let length = length_squared.sqrt();
-    let phi = ellipsoid_chord(to_local(h, g.u, v, g.w), model.along_squared, model.across_squared, S::splat(model.two_c) * length);
-    S::select(ok, phi, S::splat(0.0))
-}
-
-/// `Ohira::eval_in_frame`, eq. 1-5.
-#[inline(always)]
-fn ohira<S: Lanes>(model: &Ohira, g: &Geometry<S>) -> S {
-    let mirror = g.w.scale(S::splat(2.0) * g.w.dot(g.light)) - g.light;
-    let (w, mirror_ok) = direction(mirror);
-    let across_scratches = w.cross(g.u);
-    let not_parallel = across_scratches.dot(across_scratches).gt(S::splat(PARALLEL_MIRROR_SINE_SQUARED));
-    let across = V3::select(not_parallel, across_scratches, w.cross(g.w));
-    let across_length_squared = across.dot(across);
-    let v = across.scale(S::splat(1.0) / across_length_squared.sqrt());
-    let u = v.cross(w);
-    let ok = g.directions_ok & g.frame_ok & mirror_ok & usable(across_length_squared);
-    let rho = ellipsoid_chord(to_local(g.view, u, v, w), model.along_squared, model.across_squared, S::splat(model.two_r));
-    S::select(ok, rho, S::splat(0.0))
+fn specular<S: Lanes>(model: &Specular, p: &Point<S>) -> S {
+    match model {
+        Specular::Microfacet(model) => microfacet(model, p),
+        Specular::Ohira(model) => ohira(model, p),
+    }
 }
 
 impl Kernel<1> for Microfacet {
     #[inline(always)]
-    fn point(&self, normal: Vec3, tangent: Vec3, light: Vec3, view: Vec3) -> [f32; 1] {
-        [self.eval(normal, tangent, light, view)]
-    }
-    #[inline(always)]
     fn lanes<S: Lanes>(&self, normal: V3<S>, tangent: V3<S>, light: V3<S>, view: V3<S>) -> [S; 1] {
-        [microfacet(self, &geometry(normal, tangent, light, view))]
+        [microfacet(self, &point(normal, tangent, light, view))]
     }
 }
 
 impl Kernel<1> for Ohira {
     #[inline(always)]
-    fn point(&self, normal: Vec3, tangent: Vec3, light: Vec3, view: Vec3) -> [f32; 1] {
-        [self.eval(normal, tangent, light, view)]
-    }
-    #[inline(always)]
     fn lanes<S: Lanes>(&self, normal: V3<S>, tangent: V3<S>, light: V3<S>, view: V3<S>) -> [S; 1] {
-        [ohira(self, &geometry(normal, tangent, light, view))]
+        [ohira(self, &point(normal, tangent, light, view))]
     }
 }
 
-/// `Material::shade`: eq. 7 with its hemisphere masking.
+impl Kernel<1> for Specular {
+    #[inline(always)]
+    fn lanes<S: Lanes>(&self, normal: V3<S>, tangent: V3<S>, light: V3<S>, view: V3<S>) -> [S; 1] {
+        [specular(self, &point(normal, tangent, light, view))]
+    }
+}
+
+/// Eq. 7 with its hemisphere masking (see [`Material`]).
 impl Kernel<3> for Material {
     #[inline(always)]
-    fn point(&self, normal: Vec3, tangent: Vec3, light: Vec3, view: Vec3) -> [f32; 3] {
-        self.shade(normal, tangent, light, view).to_array()
-    }
-    #[inline(always)]
     fn lanes<S: Lanes>(&self, normal: V3<S>, tangent: V3<S>, light: V3<S>, view: V3<S>) -> [S; 3] {
-        let g = geometry(normal, tangent, light, view);
-        let zero = S::splat(0.0);
-        let cos_light = g.w.dot(g.light);
-        let cos_view = g.w.dot(g.view);
-        let specular = match self.model() {
-            Specular::Microfacet(model) => microfacet(model, &g),
-            Specular::Ohira(model) => ohira(model, &g),
-        };
-        let specular = S::select(g.directions_ok & cos_light.gt(zero) & cos_view.gt(zero), specular, zero);
-        let cos_light = S::select(g.directions_ok, cos_light.max(zero), zero);
+        let p = point(normal, tangent, light, view);
+        let cos_light = p.normal.dot(p.light);
+        let above = p.directions_ok & cos_light.gt(zero()) & p.normal.dot(p.view).gt(zero());
+        let specular = S::select(above, specular(self.model(), &p), zero());
+        // cos(theta) = N.L / (|N||L|), clamped at 0.
+        let lit_ok = p.directions_ok & cos_light.gt(zero());
+        let cos_light = guarded_quotient(lit_ok, cos_light, (p.normal_squared * p.light_squared).sqrt());
         let lit = S::splat(self.ambient()) + S::splat(self.diffuse()) * cos_light;
         let specular = S::splat(self.specular()) * specular;
         let (colour, specular_colour) = (self.colour(), self.specular_colour());

@@ -187,14 +187,13 @@ pub(crate) fn run<const K: usize, F: Kernel<K>>(
     Ok(())
 }
 
-/// The scalar level: the reference functions, point by point.
+/// The scalar level: the kernel at one `f32` lane, point by point.
 fn run_scalar<const K: usize, F: Kernel<K>>(kernel: &F, input: &ShadingBatch<'_>, out: [&mut [f32]; K]) {
-    let mut out = out;
-    for i in 0..out[0].len() {
-        let [normal, tangent, light, view]: [Vec3; 4] = input.point(i);
-        let values = kernel.point(normal, tangent, light, view);
-        for (slot, value) in out.iter_mut().zip(values) {
-            slot[i] = value;
-        }
-    }
+    kernel::drive::<f32, K, F>(kernel, input, out)
+}
+
+/// [`lanes::V3::prescaled`] of one vector.
+pub(crate) fn prescaled_scalar(v: Vec3) -> [f32; 3] {
+    let v = lanes::V3 { x: v.x, y: v.y, z: v.z }.prescaled();
+    [v.x, v.y, v.z]
 }

@@ -83,6 +83,18 @@ impl Lanes for Neon {
         Self(vsqrtq_f32(self.0))
     }
     #[inline(always)]
+    fn min(self, other: Self) -> Self {
+        Self(vminq_f32(self.0, other.0))
+    }
+    #[inline(always)]
+    fn and_bits(self, bits: u32) -> Self {
+        Self(vreinterpretq_f32_u32(vandq_u32(vreinterpretq_u32_f32(self.0), vdupq_n_u32(bits))))
+    }
+    #[inline(always)]
+    fn bits_subtracted_from(self, bits: u32) -> Self {
+        Self(vreinterpretq_f32_u32(vsubq_u32(vdupq_n_u32(bits), vreinterpretq_u32_f32(self.0))))
+    }
+    #[inline(always)]
     fn gt(self, other: Self) -> Self::Mask {
         NeonMask(vcgtq_f32(self.0, other.0))
     }

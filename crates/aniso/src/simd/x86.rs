@@ -94,6 +94,21 @@ impl Lanes for Sse2 {
         Self(unsafe { _mm_sqrt_ps(self.0) })
     }
     #[inline(always)]
+    fn min(self, other: Self) -> Self {
+        // SAFETY: SSE2 is part of x86-64.
+        Self(unsafe { _mm_min_ps(self.0, other.0) })
+    }
+    #[inline(always)]
+    fn and_bits(self, bits: u32) -> Self {
+        // SAFETY: SSE2 is part of x86-64.
+        Self(unsafe { _mm_and_ps(self.0, _mm_castsi128_ps(_mm_set1_epi32(bits as i32))) })
+    }
+    #[inline(always)]
+    fn bits_subtracted_from(self, bits: u32) -> Self {
+        // SAFETY: SSE2 is part of x86-64.
+        Self(unsafe { _mm_castsi128_ps(_mm_sub_epi32(_mm_set1_epi32(bits as i32), _mm_castps_si128(self.0))) })
+    }
+    #[inline(always)]
     fn gt(self, other: Self) -> Self::Mask {
         // SAFETY: SSE2 is part of x86-64.
         VectorMask(unsafe { _mm_cmpgt_ps(self.0, other.0) })
@@ -158,6 +173,21 @@ impl Lanes for Avx2 {
     fn sqrt(self) -> Self {
         // SAFETY: AVX detected (see `Lanes`).
         Self(unsafe { _mm256_sqrt_ps(self.0) })
+    }
+    #[inline(always)]
+    fn min(self, other: Self) -> Self {
+        // SAFETY: AVX2 detected (see `Lanes`).
+        Self(unsafe { _mm256_min_ps(self.0, other.0) })
+    }
+    #[inline(always)]
+    fn and_bits(self, bits: u32) -> Self {
+        // SAFETY: AVX2 detected (see `Lanes`).
+        Self(unsafe { _mm256_and_ps(self.0, _mm256_castsi256_ps(_mm256_set1_epi32(bits as i32))) })
+    }
+    #[inline(always)]
+    fn bits_subtracted_from(self, bits: u32) -> Self {
+        // SAFETY: AVX2 detected (see `Lanes`).
+        Self(unsafe { _mm256_castsi256_ps(_mm256_sub_epi32(_mm256_set1_epi32(bits as i32), _mm256_castps_si256(self.0))) })
     }
     #[inline(always)]
     fn gt(self, other: Self) -> Self::Mask {
@@ -227,6 +257,21 @@ impl Lanes for Avx512 {
     fn sqrt(self) -> Self {
         // SAFETY: AVX-512F detected (see `Lanes`).
         Self(unsafe { _mm512_sqrt_ps(self.0) })
+    }
+    #[inline(always)]
+    fn min(self, other: Self) -> Self {
+        // SAFETY: AVX-512F detected (see `Lanes`).
+        Self(unsafe { _mm512_min_ps(self.0, other.0) })
+    }
+    #[inline(always)]
+    fn and_bits(self, bits: u32) -> Self {
+        // SAFETY: AVX-512F detected (see `Lanes`).
+        Self(unsafe { _mm512_castsi512_ps(_mm512_and_si512(_mm512_castps_si512(self.0), _mm512_set1_epi32(bits as i32))) })
+    }
+    #[inline(always)]
+    fn bits_subtracted_from(self, bits: u32) -> Self {
+        // SAFETY: AVX-512F detected (see `Lanes`).
+        Self(unsafe { _mm512_castsi512_ps(_mm512_sub_epi32(_mm512_set1_epi32(bits as i32), _mm512_castps_si512(self.0))) })
     }
     #[inline(always)]
     fn gt(self, other: Self) -> Self::Mask {

@@ -1,0 +1,75 @@
+//! Throughput of the models' batch kernels: scalar reference, dispatched SIMD, and each level.
+
+use aniso::glam::Vec3;
+use aniso::{Level, Material, Microfacet, Ohira, ShadingBatch, Soa3Mut, Specular};
+use aniso_benches::{LENGTHS, Points};
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+
+type EvalFn = fn(&Specular, Level, &ShadingBatch<'_>, &mut [f32]);
+
+fn eval(model: &Specular, level: Level, batch: &ShadingBatch<'_>, out: &mut [f32]) {
+    let result = match model {
+        Specular::Microfacet(m) => m.eval_batch_at(level, batch, out),
+        Specular::Ohira(m) => m.eval_batch_at(level, batch, out),
+    };
+    result.expect("benchmark batches are well formed");
+}
+
+/// `scalar`, `simd` (the dispatched level) and one function per SIMD level this CPU has.
+fn functions() -> Vec<(String, Level)> {
+    let mut out = vec![("scalar".to_owned(), Level::Scalar), ("simd".to_owned(), aniso::simd::active_level().expect("valid ANISO_SIMD"))];
+    out.extend(Level::supported().filter(|l| *l != Level::Scalar).map(|l| (l.name().to_owned(), l)));
+    out
+}
+
+fn model_group(c: &mut Criterion, group_name: &str, model: Specular, run: EvalFn) {
+    let mut group = c.benchmark_group(group_name);
+    for length in LENGTHS {
+        let points = Points::realistic(length, 0x5eed);
+        let batch = points.batch();
+        let mut out = vec![0.0f32; length];
+        group.throughput(Throughput::Elements(length as u64));
+        for (name, level) in functions() {
+            group.bench_with_input(BenchmarkId::new(name, length), &length, |b, _| {
+                b.iter(|| run(&model, level, std::hint::black_box(&batch), &mut out))
+            });
+        }
+    }
+    group.finish();
+}
+
+fn microfacet(c: &mut Criterion) {
+    model_group(c, "microfacet", Specular::Microfacet(Microfacet::default()), eval);
+}
+
+fn ohira(c: &mut Criterion) {
+    model_group(c, "ohira", Specular::Ohira(Ohira::default()), eval);
+}
+
+fn shade(c: &mut Criterion) {
+    let microfacet = Microfacet::default();
+    let plastic = Material::plastic(Vec3::new(0.8, 0.25, 0.1), Specular::Microfacet(microfacet)).expect("valid material");
+    let materials = [("microfacet", plastic), ("ohira", plastic.with_model_matched_peak(Specular::Ohira(Ohira::matched_to(&microfacet))))];
+    let mut group = c.benchmark_group("shade");
+    for length in [1024, 262144] {
+        let points = Points::realistic(length, 0x5eed);
+        let batch = points.batch();
+        let (mut r, mut g, mut b) = (vec![0.0f32; length], vec![0.0f32; length], vec![0.0f32; length]);
+        group.throughput(Throughput::Elements(length as u64));
+        for (model, material) in &materials {
+            for (kind, level) in [("scalar", Level::Scalar), ("simd", aniso::simd::active_level().expect("valid ANISO_SIMD"))] {
+                group.bench_with_input(BenchmarkId::new(format!("{model}_{kind}"), length), &length, |bench, _| {
+                    bench.iter(|| {
+                        material
+                            .shade_batch_at(level, std::hint::black_box(&batch), Soa3Mut::new(&mut r, &mut g, &mut b))
+                            .expect("well formed")
+                    })
+                });
+            }
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(kernels, microfacet, ohira, shade);
+criterion_main!(kernels);
