@@ -17,7 +17,10 @@ fn eval(model: &Specular, level: Level, batch: &ShadingBatch<'_>, out: &mut [f32
 
 /// `scalar`, `simd` (the dispatched level) and one function per SIMD level this CPU has.
 fn functions() -> Vec<(String, Level)> {
-    let mut out = vec![("scalar".to_owned(), Level::Scalar), ("simd".to_owned(), aniso::simd::active_level().expect("valid ANISO_SIMD"))];
+    let mut out = vec![
+        ("scalar".to_owned(), Level::Scalar),
+        ("simd".to_owned(), aniso::simd::active_level().expect("valid ANISO_SIMD")),
+    ];
     out.extend(Level::supported().filter(|l| *l != Level::Scalar).map(|l| (l.name().to_owned(), l)));
     out
 }
@@ -48,8 +51,12 @@ fn ohira(c: &mut Criterion) {
 
 fn shade(c: &mut Criterion) {
     let microfacet = Microfacet::default();
-    let plastic = Material::plastic(Vec3::new(0.8, 0.25, 0.1), Specular::Microfacet(microfacet)).expect("valid material");
-    let materials = [("microfacet", plastic), ("ohira", plastic.with_model_matched_peak(Specular::Ohira(Ohira::matched_to(&microfacet))))];
+    let plastic =
+        Material::plastic(Vec3::new(0.8, 0.25, 0.1), Specular::Microfacet(microfacet)).expect("valid material");
+    let materials = [
+        ("microfacet", plastic),
+        ("ohira", plastic.with_model_matched_peak(Specular::Ohira(Ohira::matched_to(&microfacet)))),
+    ];
     let mut group = c.benchmark_group("shade");
     for length in [1024, 262144] {
         let points = Points::realistic(length, 0x5eed);
@@ -57,7 +64,9 @@ fn shade(c: &mut Criterion) {
         let (mut r, mut g, mut b) = (vec![0.0f32; length], vec![0.0f32; length], vec![0.0f32; length]);
         group.throughput(Throughput::Elements(length as u64));
         for (model, material) in &materials {
-            for (kind, level) in [("scalar", Level::Scalar), ("simd", aniso::simd::active_level().expect("valid ANISO_SIMD"))] {
+            for (kind, level) in
+                [("scalar", Level::Scalar), ("simd", aniso::simd::active_level().expect("valid ANISO_SIMD"))]
+            {
                 group.bench_with_input(BenchmarkId::new(format!("{model}_{kind}"), length), &length, |bench, _| {
                     bench.iter(|| {
                         material

@@ -110,7 +110,9 @@ mod tests {
             let side = frame(Face::Side, theta);
             let close = |a: Vec3, b: Vec3| (a - b).length() < 1e-5;
             assert!(close(top.u, Vec3::new(-s, 0.0, c)) && close(top.v, Vec3::new(c, 0.0, s)) && close(top.w, Vec3::Y));
-            assert!(close(side.u, Vec3::new(-s, 0.0, c)) && close(side.v, -Vec3::Y) && close(side.w, Vec3::new(c, 0.0, s)));
+            assert!(
+                close(side.u, Vec3::new(-s, 0.0, c)) && close(side.v, -Vec3::Y) && close(side.w, Vec3::new(c, 0.0, s))
+            );
         }
     }
 

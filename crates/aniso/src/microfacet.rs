@@ -40,11 +40,7 @@ pub struct Microfacet {
 
 /// Checks that a parameter is finite and strictly positive.
 pub(crate) fn positive(model: &'static str, name: &'static str, value: f32) -> Result<f32, ParamError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(ParamError::NotPositive { model, name, value })
-    }
+    if value.is_finite() && value > 0.0 { Ok(value) } else { Err(ParamError::NotPositive { model, name, value }) }
 }
 
 /// `(numerator/denominator)^2`, which must be finite.
@@ -161,21 +157,15 @@ mod tests {
 
     #[test]
     fn rejects_bad_parameters_naming_them() {
-        for (a, b, c, name) in [
-            (0.0, 1.0, 1.0, "a"),
-            (1.0, -1.0, 1.0, "b"),
-            (1.0, 1.0, f32::NAN, "c"),
-            (f32::INFINITY, 1.0, 1.0, "a"),
-        ] {
+        for (a, b, c, name) in
+            [(0.0, 1.0, 1.0, "a"), (1.0, -1.0, 1.0, "b"), (1.0, 1.0, f32::NAN, "c"), (f32::INFINITY, 1.0, 1.0, "a")]
+        {
             match Microfacet::new(a, b, c) {
                 Err(ParamError::NotPositive { name: got, .. }) => assert_eq!(got, name),
                 other => panic!("expected an error for {name}, got {other:?}"),
             }
         }
-        assert!(matches!(
-            Microfacet::new(1e-30, 1.0, 1e30),
-            Err(ParamError::RatioOverflow { ratio: "c/a", .. })
-        ));
+        assert!(matches!(Microfacet::new(1e-30, 1.0, 1e30), Err(ParamError::RatioOverflow { ratio: "c/a", .. })));
         let message = Microfacet::new(1.0, 0.0, 1.0).unwrap_err().to_string();
         assert!(message.contains("`b`") && message.contains('0'), "{message}");
     }

@@ -18,8 +18,9 @@ fn cases(count: usize, seed: u64) -> Vec<(Vec3, Microfacet)> {
     (0..count)
         .map(|_| {
             let h = Vec3::new(rng.random_range(0.05..1.0), rng.random_range(0.05..1.0), rng.random_range(0.05..1.0));
-            let model = Microfacet::new(rng.random_range(0.1..1.0), rng.random_range(2.0..10.0), rng.random_range(40.0..120.0))
-                .unwrap();
+            let model =
+                Microfacet::new(rng.random_range(0.1..1.0), rng.random_range(2.0..10.0), rng.random_range(40.0..120.0))
+                    .unwrap();
             (h, model)
         })
         .collect()
@@ -146,7 +147,8 @@ fn straight_scratches_reflect_onto_a_cone() {
     // vector of L has X^2 + Y^2 = l_x^2 + l_y^2 and Z = -l_z.
     let mut rng = Pcg64::seed_from_u64(4);
     for _ in 0..200 {
-        let light = Vec3::new(rng.random_range(-1.0..1.0), rng.random_range(0.1..1.0), rng.random_range(-1.0..1.0)).normalize();
+        let light =
+            Vec3::new(rng.random_range(-1.0..1.0), rng.random_range(0.1..1.0), rng.random_range(-1.0..1.0)).normalize();
         for _ in 0..20 {
             let tilt: f32 = rng.random_range(-1.2..1.2);
             let facet = Vec3::new(tilt.sin(), tilt.cos(), 0.0);
@@ -188,9 +190,11 @@ fn chord_formula_equals_a_numeric_ray_ellipsoid_intersection() {
     // Eq. 6 and eq. 9: the far intersection of the ray t*d with the ellipsoid, by bisection.
     let mut rng = Pcg64::seed_from_u64(5);
     for _ in 0..500 {
-        let (a, b, c) = (rng.random_range(0.1..2.0f64), rng.random_range(0.5..10.0f64), rng.random_range(5.0..120.0f64));
+        let (a, b, c) =
+            (rng.random_range(0.1..2.0f64), rng.random_range(0.5..10.0f64), rng.random_range(5.0..120.0f64));
         let model = Microfacet::new(a as f32, b as f32, c as f32).unwrap();
-        let d = Vec3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(0.05..1.0)).normalize();
+        let d = Vec3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(0.05..1.0))
+            .normalize();
         let (dx, dy, dz) = (d.x as f64, d.y as f64, d.z as f64);
         let inside = |t: f64| (t * dx / a).powi(2) + (t * dy / b).powi(2) + ((t * dz - c) / c).powi(2) - 1.0;
         let (mut lo, mut hi) = (1e-9 * c, 4.0 * c);

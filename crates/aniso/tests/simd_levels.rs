@@ -3,7 +3,8 @@
 use aniso::glam::Vec3;
 use aniso::simd::TOLERANCE;
 use aniso::{
-    BatchError, Level, Material, Microfacet, Ohira, ShadingBatch, SimdError, Soa3, Soa3Mut, Specular, Spun, TangentField,
+    BatchError, Level, Material, Microfacet, Ohira, ShadingBatch, SimdError, Soa3, Soa3Mut, Specular, Spun,
+    TangentField,
 };
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
@@ -20,9 +21,6 @@ impl Columns {
             self.0[3 * i + 2].push(v.z);
         }
     }
-    fn len(&self) -> usize {
-        self.0[0].len()
-    }
     /// The batch of elements `offset..` (an unaligned start for offset > 0).
     fn batch(&self, offset: usize) -> ShadingBatch<'_> {
         let soa = |i: usize| Soa3::new(&self.0[i][offset..], &self.0[i + 1][offset..], &self.0[i + 2][offset..]);
@@ -35,7 +33,7 @@ fn realistic(count: usize, seed: u64) -> Columns {
     let mut rng = Pcg64::seed_from_u64(seed);
     let field = Spun::new(Vec3::ZERO, Vec3::Y).unwrap();
     let mut columns = Columns::default();
-    let mut unit = |rng: &mut Pcg64| loop {
+    let unit = |rng: &mut Pcg64| loop {
         let v = Vec3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
         if v.length_squared() > 1e-2 && v.length_squared() <= 1.0 {
             break v.normalize();
@@ -62,7 +60,8 @@ fn wild(count: usize, seed: u64) -> Columns {
     let mut rng = Pcg64::seed_from_u64(seed);
     let mut columns = Columns::default();
     for _ in 0..count {
-        let mut v = || Vec3::new(rng.random_range(-10.0..10.0), rng.random_range(-10.0..10.0), rng.random_range(-10.0..10.0));
+        let mut v =
+            || Vec3::new(rng.random_range(-10.0..10.0), rng.random_range(-10.0..10.0), rng.random_range(-10.0..10.0));
         columns.push([v(), v(), v(), v()]);
     }
     columns
@@ -70,7 +69,8 @@ fn wild(count: usize, seed: u64) -> Columns {
 
 /// Degenerate and awkward points: zero, NaN, infinite, huge, tiny, subnormal, parallel.
 fn awkward() -> Columns {
-    let specials = [0.0, -0.0, f32::NAN, f32::INFINITY, f32::NEG_INFINITY, f32::MAX, 1e30, 1e-40, f32::MIN_POSITIVE, 1.0, -0.5];
+    let specials =
+        [0.0, -0.0, f32::NAN, f32::INFINITY, f32::NEG_INFINITY, f32::MAX, 1e30, 1e-40, f32::MIN_POSITIVE, 1.0, -0.5];
     let mut columns = Columns::default();
     let good = [Vec3::Y, Vec3::X, Vec3::new(0.3, 1.0, 0.2), Vec3::new(-0.2, 1.0, 0.4)];
     for (slot, which) in (0..4).flat_map(|slot| (0..3).map(move |c| (slot, c))) {
@@ -126,7 +126,10 @@ fn check_specular(level: Level, columns: &Columns, offset: usize) {
         eval_batch(&model, level, &batch, &mut got).unwrap();
         eval_batch(&model, Level::Scalar, &batch, &mut want).unwrap();
         for i in 0..n {
-            assert_eq!(want[i], model.eval(batch.normal.get(i), batch.tangent.get(i), batch.light.get(i), batch.view.get(i)));
+            assert_eq!(
+                want[i],
+                model.eval(batch.normal.get(i), batch.tangent.get(i), batch.light.get(i), batch.view.get(i))
+            );
             assert_close(level, &format!("{model:?}"), i, got[i], want[i], model.peak());
         }
     }
@@ -136,14 +139,19 @@ fn check_shade(level: Level, columns: &Columns) {
     let batch = columns.batch(0);
     let n = batch.checked_len().unwrap();
     for model in models() {
-        for material in [Material::plastic(Vec3::new(0.8, 0.3, 0.1), model).unwrap(), Material::metal(Vec3::new(0.9, 0.8, 0.6), model).unwrap()] {
+        for material in [
+            Material::plastic(Vec3::new(0.8, 0.3, 0.1), model).unwrap(),
+            Material::metal(Vec3::new(0.9, 0.8, 0.6), model).unwrap(),
+        ] {
             let brightest = (material.ambient() + material.diffuse())
-                * (material.colour().max_element() + material.specular() * model.peak() * material.specular_colour().max_element());
+                * (material.colour().max_element()
+                    + material.specular() * model.peak() * material.specular_colour().max_element());
             let mut got = [vec![f32::NAN; n], vec![f32::NAN; n], vec![f32::NAN; n]];
             let [r, g, b] = &mut got;
             material.shade_batch_at(level, &batch, Soa3Mut::new(r, g, b)).unwrap();
             for i in 0..n {
-                let want = material.shade(batch.normal.get(i), batch.tangent.get(i), batch.light.get(i), batch.view.get(i));
+                let want =
+                    material.shade(batch.normal.get(i), batch.tangent.get(i), batch.light.get(i), batch.view.get(i));
                 for (channel, values) in got.iter().enumerate() {
                     assert_close(level, "shade", i, values[i], want[channel], brightest);
                 }

@@ -72,7 +72,8 @@ pub(super) fn drive<S: Lanes, const K: usize, F: Kernel<K>>(
         return;
     }
     let mut padded = [[0.0f32; MAX_WIDTH]; 12];
-    let sources = [input.normal, input.tangent, input.light, input.view].into_iter().flat_map(|soa| [soa.x, soa.y, soa.z]);
+    let sources =
+        [input.normal, input.tangent, input.light, input.view].into_iter().flat_map(|soa| [soa.x, soa.y, soa.z]);
     for (buffer, source) in padded.iter_mut().zip(sources) {
         buffer[..tail].copy_from_slice(&source[full..]);
     }

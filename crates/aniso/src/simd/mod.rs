@@ -1,9 +1,10 @@
 //! SIMD batch evaluation with runtime CPU dispatch.
 //!
-//! One scalar reference (the single-point functions, on `glam`) and, side by side, backends
-//! for SSE2, AVX2 and AVX-512F on x86-64 and NEON on aarch64. Every backend runs the same
-//! generic lane kernel ([`kernel`]) over its own vector type, so the model mathematics is
-//! written once for all of them.
+//! The models' production form is written once, generically over a lane type. At one `f32`
+//! lane it is the scalar reference ([`Level::Scalar`], and the single-point functions such as
+//! [`crate::Microfacet::eval`]); side by side, backends run it on SSE2, AVX2 and AVX-512F
+//! vectors on x86-64 and on NEON vectors on aarch64. The textbook forms
+//! ([`crate::Microfacet::phi`]) are kept separately and tested against it.
 //!
 //! Mechanism: `std::arch` intrinsics inside `#[target_feature]` entry functions, chosen at
 //! run time with `is_x86_feature_detected!`. It needs no extra dependency, reaches AVX-512 on
@@ -93,9 +94,7 @@ impl Level {
             #[cfg(target_arch = "x86_64")]
             Self::Avx2 => is_x86_feature_detected!("avx2"),
             #[cfg(target_arch = "x86_64")]
-            Self::Avx512 => {
-                is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("avx2")
-            }
+            Self::Avx512 => is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("avx2"),
             #[cfg(target_arch = "aarch64")]
             Self::Neon => true,
             #[allow(unreachable_patterns)]
@@ -187,9 +186,23 @@ pub(crate) fn run<const K: usize, F: Kernel<K>>(
     Ok(())
 }
 
-/// The scalar level: the kernel at one `f32` lane, point by point.
+/// The scalar level: the kernel at one `f32` lane, one point per call. The call is kept out
+/// of line so that the compiler does not vectorize the loop: this level is the reference a
+/// plain scalar loop gives (its auto-vectorized equivalent is the SSE2 level).
 fn run_scalar<const K: usize, F: Kernel<K>>(kernel: &F, input: &ShadingBatch<'_>, out: [&mut [f32]; K]) {
-    kernel::drive::<f32, K, F>(kernel, input, out)
+    #[inline(never)]
+    fn one_point<const K: usize, F: Kernel<K>>(kernel: &F, vectors: [Vec3; 4]) -> [f32; K] {
+        let [normal, tangent, light, view] = vectors;
+        kernel.point(normal, tangent, light, view)
+    }
+    let mut out = out;
+    let at = |soa: &crate::batch::Soa3<'_>, i: usize| soa.get(i);
+    for i in 0..out[0].len() {
+        let vectors = [at(&input.normal, i), at(&input.tangent, i), at(&input.light, i), at(&input.view, i)];
+        for (slot, value) in out.iter_mut().zip(one_point(kernel, vectors)) {
+            slot[i] = value;
+        }
+    }
 }
 
 /// [`lanes::V3::prescaled`] of one vector.

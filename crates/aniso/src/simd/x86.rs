@@ -187,7 +187,9 @@ impl Lanes for Avx2 {
     #[inline(always)]
     fn bits_subtracted_from(self, bits: u32) -> Self {
         // SAFETY: AVX2 detected (see `Lanes`).
-        Self(unsafe { _mm256_castsi256_ps(_mm256_sub_epi32(_mm256_set1_epi32(bits as i32), _mm256_castps_si256(self.0))) })
+        Self(unsafe {
+            _mm256_castsi256_ps(_mm256_sub_epi32(_mm256_set1_epi32(bits as i32), _mm256_castps_si256(self.0)))
+        })
     }
     #[inline(always)]
     fn gt(self, other: Self) -> Self::Mask {
@@ -266,12 +268,16 @@ impl Lanes for Avx512 {
     #[inline(always)]
     fn and_bits(self, bits: u32) -> Self {
         // SAFETY: AVX-512F detected (see `Lanes`).
-        Self(unsafe { _mm512_castsi512_ps(_mm512_and_si512(_mm512_castps_si512(self.0), _mm512_set1_epi32(bits as i32))) })
+        Self(unsafe {
+            _mm512_castsi512_ps(_mm512_and_si512(_mm512_castps_si512(self.0), _mm512_set1_epi32(bits as i32)))
+        })
     }
     #[inline(always)]
     fn bits_subtracted_from(self, bits: u32) -> Self {
         // SAFETY: AVX-512F detected (see `Lanes`).
-        Self(unsafe { _mm512_castsi512_ps(_mm512_sub_epi32(_mm512_set1_epi32(bits as i32), _mm512_castps_si512(self.0))) })
+        Self(unsafe {
+            _mm512_castsi512_ps(_mm512_sub_epi32(_mm512_set1_epi32(bits as i32), _mm512_castps_si512(self.0)))
+        })
     }
     #[inline(always)]
     fn gt(self, other: Self) -> Self::Mask {
@@ -303,7 +309,11 @@ pub(super) fn run_sse2<const K: usize, F: Kernel<K>>(kernel: &F, input: &Shading
 /// # Safety
 /// The CPU must support AVX2.
 #[target_feature(enable = "avx2")]
-pub(super) unsafe fn run_avx2<const K: usize, F: Kernel<K>>(kernel: &F, input: &ShadingBatch<'_>, out: [&mut [f32]; K]) {
+pub(super) unsafe fn run_avx2<const K: usize, F: Kernel<K>>(
+    kernel: &F,
+    input: &ShadingBatch<'_>,
+    out: [&mut [f32]; K],
+) {
     drive::<Avx2, K, F>(kernel, input, out)
 }
 

@@ -1,0 +1,40 @@
+# aniso: `make demo` and `make test` work on a fresh machine; each sets up what is missing.
+SHELL := /bin/bash
+CARGO ?= cargo
+PREFIX ?= $(CURDIR)/build/prefix
+BASE ?= main
+
+.PHONY: all setup demo test test-rust lint doc bench bench-compare clean
+
+all: test
+
+setup:
+	@scripts/setup.sh
+
+demo: setup
+	$(CARGO) run --release -q -p aniso --example highlights
+
+test: setup lint test-rust doc
+	@echo "make test: all checks passed"
+
+lint:
+	$(CARGO) fmt --all -- --check
+	$(CARGO) clippy --workspace --all-targets -- -D warnings
+
+test-rust:
+	$(CARGO) test --workspace
+
+doc:
+	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --workspace --no-deps
+
+# criterion benchmarks; the run is saved as baseline $(BASE) (default `main`).
+bench:
+	$(CARGO) bench -p aniso-benches -- --save-baseline $(BASE)
+
+# Compares a fresh run against a saved baseline: make bench-compare BASE=name
+bench-compare:
+	$(CARGO) bench -p aniso-benches -- --baseline $(BASE)
+
+clean:
+	$(CARGO) clean
+	rm -rf build out
