@@ -4,7 +4,7 @@ CARGO ?= cargo
 PREFIX ?= $(CURDIR)/build/prefix
 BASE ?= main
 
-.PHONY: all setup demo test test-rust lint doc bench bench-compare clean
+.PHONY: all setup demo test test-rust test-ffi lint doc header install bench bench-compare clean
 
 all: test
 
@@ -14,7 +14,7 @@ setup:
 demo: setup
 	$(CARGO) run --release -q -p aniso --example highlights
 
-test: setup lint test-rust doc
+test: setup lint test-rust doc test-ffi
 	@echo "make test: all checks passed"
 
 lint:
@@ -23,6 +23,19 @@ lint:
 
 test-rust:
 	$(CARGO) test --workspace
+
+# The C ABI: smoke test (shared, static, ASan+UBSan), header as C11/C++17, symbols, soname,
+# pkg-config and CMake packages.
+test-ffi:
+	ffi_tests/run.sh
+
+# Regenerates include/aniso.h with the pinned cbindgen; `make test` fails while it is stale.
+header:
+	ANISO_BLESS=1 $(CARGO) test -q -p aniso-capi --test header
+
+# Installs libaniso, aniso.h, aniso.pc and the CMake package: make install PREFIX=/usr/local
+install:
+	scripts/install.sh $(PREFIX)
 
 doc:
 	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --workspace --no-deps

@@ -1,0 +1,24 @@
+//! The C ABI of aniso: `libaniso.so` / `libaniso.a` and the header `include/aniso.h`.
+//!
+//! A thin layer over the core crate: it validates what C hands over, converts it, and calls
+//! the core's batch functions (which dispatch to SIMD). No model mathematics lives here.
+//!
+//! - [`status`]: the result codes, never renumbered;
+//! - [`version`]: version macros and string;
+//! - [`soa`]: the structure-of-arrays layouts;
+//! - [`models`]: eq. 9 and eq. 5 over batches and single points;
+//! - [`material`]: eq. 7 behind an opaque handle;
+//! - [`tangent`]: the brush tangent fields;
+//! - [`plugin`]: one table of every entry point, for hosts that `dlopen` the library.
+//!
+//! Private: `guard` (the panic boundary) and `pointers` (every pointer check).
+
+mod guard;
+pub mod material;
+pub mod models;
+pub mod plugin;
+mod pointers;
+pub mod soa;
+pub mod status;
+pub mod tangent;
+pub mod version;

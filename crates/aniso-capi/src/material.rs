@@ -1,0 +1,203 @@
+//! The colour equation, eq. 7, behind an opaque, immutable handle.
+
+use aniso_core::{Material, Specular};
+
+use crate::guard;
+use crate::models::{AnisoMicrofacetParams, AnisoOhiraParams, write_one};
+use crate::pointers::{self, read, writable};
+use crate::soa::{AnisoShadingSoa, AnisoSoa3Mut, AnisoVec3};
+use crate::status::{ANISO_STATUS_INVALID_ARGUMENT, ANISO_STATUS_INVALID_PARAMETERS, ANISO_STATUS_OK, AnisoStatus};
+
+/// Which specular model a material uses.
+pub type AnisoModel = u32;
+/// The paper's microfacet model, eq. 9.
+pub const ANISO_MODEL_MICROFACET: AnisoModel = 1;
+/// Ohira's model, eq. 5.
+pub const ANISO_MODEL_OHIRA: AnisoModel = 2;
+
+/// A specular model and its parameters: `microfacet` is read when `model` is
+/// `ANISO_MODEL_MICROFACET`, `ohira` when it is `ANISO_MODEL_OHIRA`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct AnisoSpecular {
+    /// `ANISO_MODEL_MICROFACET` or `ANISO_MODEL_OHIRA`; anything else is `INVALID_ARGUMENT`.
+    pub model: AnisoModel,
+    /// Parameters of the microfacet model.
+    pub microfacet: AnisoMicrofacetParams,
+    /// Parameters of Ohira's model.
+    pub ohira: AnisoOhiraParams,
+}
+
+/// Eq. 7, `C = (d + k_d cos(theta)) (C_d + k phi(H) C_s)`: every coefficient and colour
+/// component finite and `>= 0`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct AnisoMaterialDesc {
+    /// Ambient share `d`.
+    pub ambient: f32,
+    /// Diffuse coefficient `k_d`.
+    pub diffuse: f32,
+    /// Specular constant `k`.
+    pub specular: f32,
+    /// Object colour `C_d` (linear RGB).
+    pub colour: AnisoVec3,
+    /// Specular colour `C_s` (linear RGB).
+    pub specular_colour: AnisoVec3,
+    /// The specular model.
+    pub model: AnisoSpecular,
+}
+
+/// An immutable material. Create with `aniso_material_new*`, release with
+/// `aniso_material_free`; it may be used from many threads at once.
+pub struct AnisoMaterial {
+    material: Material,
+}
+
+impl AnisoSpecular {
+    fn model(&self) -> Result<Specular, AnisoStatus> {
+        match self.model {
+            ANISO_MODEL_MICROFACET => Ok(Specular::Microfacet(self.microfacet.model()?)),
+            ANISO_MODEL_OHIRA => Ok(Specular::Ohira(self.ohira.model()?)),
+            _ => Err(ANISO_STATUS_INVALID_ARGUMENT),
+        }
+    }
+}
+
+/// Hands a new material to C through `out`, written only here, on success.
+fn publish(out: *mut *mut AnisoMaterial, material: Material) -> Result<(), AnisoStatus> {
+    writable(out)?;
+    write_one(out, Box::into_raw(Box::new(AnisoMaterial { material })))
+}
+
+/// Creates a material from eq. 7's coefficients. On success `*out` receives the handle;
+/// on any error `*out` is untouched. Thread-safe.
+///
+/// # Safety
+/// `desc` and `out` must be NULL or valid.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn aniso_material_new(
+    desc: *const AnisoMaterialDesc,
+    out: *mut *mut AnisoMaterial,
+) -> AnisoStatus {
+    guard::status(|| {
+        // SAFETY: the caller's contract.
+        let desc = unsafe { read(desc)? };
+        let model = desc.model.model()?;
+        let material = Material::new(
+            desc.ambient,
+            desc.diffuse,
+            desc.specular,
+            desc.colour.into(),
+            desc.specular_colour.into(),
+            model,
+        )
+        .map_err(|_| ANISO_STATUS_INVALID_PARAMETERS)?;
+        publish(out, material)
+    })
+}
+
+/// The paper's plastic: `C_d = colour`, `C_s` white, `k` scaled so that the brightest
+/// specular value is 0.9. As [`aniso_material_new`].
+///
+/// # Safety
+/// `specular` and `out` must be NULL or valid.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn aniso_material_new_plastic(
+    specular: *const AnisoSpecular,
+    colour: AnisoVec3,
+    out: *mut *mut AnisoMaterial,
+) -> AnisoStatus {
+    guard::status(|| {
+        // SAFETY: the caller's contract.
+        let model = unsafe { read(specular)? }.model()?;
+        publish(out, Material::plastic(colour.into(), model).map_err(|_| ANISO_STATUS_INVALID_PARAMETERS)?)
+    })
+}
+
+/// The paper's metal: no diffuse colour, `C_s = colour`. As [`aniso_material_new`].
+///
+/// # Safety
+/// `specular` and `out` must be NULL or valid.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn aniso_material_new_metal(
+    specular: *const AnisoSpecular,
+    colour: AnisoVec3,
+    out: *mut *mut AnisoMaterial,
+) -> AnisoStatus {
+    guard::status(|| {
+        // SAFETY: the caller's contract.
+        let model = unsafe { read(specular)? }.model()?;
+        publish(out, Material::metal(colour.into(), model).map_err(|_| ANISO_STATUS_INVALID_PARAMETERS)?)
+    })
+}
+
+/// Releases a material. NULL is accepted and ignored. Not concurrently with its use.
+///
+/// # Safety
+/// `material` must be NULL or a handle from `aniso_material_new*` not yet freed.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn aniso_material_free(material: *mut AnisoMaterial) {
+    if !material.is_null() {
+        // SAFETY: made by `Box::into_raw` in `publish`, freed once by the caller's contract.
+        drop(unsafe { Box::from_raw(material) });
+    }
+}
+
+/// Eq. 7 for `n` points into linear RGB (`out->x` red, `->y` green, `->z` blue). The
+/// specular term counts only where the light and the eye are above the surface; a light
+/// below leaves the ambient colour `d C_d`. Errors as `aniso_microfacet_eval` (a NULL
+/// `material` or `out` is `NULL_POINTER`). Thread-safe.
+///
+/// # Safety
+/// `material` must be NULL or live; the arrays must hold `n` floats.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn aniso_material_shade(
+    material: *const AnisoMaterial,
+    input: *const AnisoShadingSoa,
+    n: usize,
+    out: *const AnisoSoa3Mut,
+) -> AnisoStatus {
+    if n == 0 {
+        return ANISO_STATUS_OK;
+    }
+    guard::status(|| {
+        // SAFETY: the caller's contract.
+        let material = unsafe { material_ref(material)? };
+        // SAFETY: the caller's contract.
+        let out = unsafe { read(out)? };
+        // SAFETY: the caller's contract.
+        let (batch, [r, g, b]) = unsafe { pointers::shading_batch(input, pointers::components_mut(&out), n)? };
+        material.shade_batch(&batch, aniso_core::Soa3Mut::new(r, g, b)).map_err(|_| ANISO_STATUS_INVALID_ARGUMENT)
+    })
+}
+
+/// Eq. 7 at one point into `*out` (linear RGB), written only on success.
+///
+/// # Safety
+/// `material` must be NULL or live; `out` NULL or valid.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn aniso_material_shade_one(
+    material: *const AnisoMaterial,
+    normal: AnisoVec3,
+    tangent: AnisoVec3,
+    light: AnisoVec3,
+    view: AnisoVec3,
+    out: *mut AnisoVec3,
+) -> AnisoStatus {
+    guard::status(|| {
+        // SAFETY: the caller's contract.
+        let material = unsafe { material_ref(material)? };
+        writable(out)?;
+        write_one(out, material.shade(normal.into(), tangent.into(), light.into(), view.into()).into())
+    })
+}
+
+/// # Safety
+/// `material` must be NULL or live.
+unsafe fn material_ref<'a>(material: *const AnisoMaterial) -> Result<&'a Material, AnisoStatus> {
+    if material.is_null() {
+        return Err(crate::status::ANISO_STATUS_NULL_POINTER);
+    }
+    // SAFETY: live by the caller's contract; materials are never mutated.
+    Ok(unsafe { &(*material).material })
+}

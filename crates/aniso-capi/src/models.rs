@@ -1,0 +1,153 @@
+//! The microfacet model (eq. 6-9) and Ohira's model (eq. 1-5) over batches and single points.
+//!
+//! `out[i]` is `phi(H)` of eq. 9 for point `i` with `H = L/|L| + E/|E|` normalized,
+//! `w = normalize(N)`, `u` the tangent projected into the tangent plane and normalized,
+//! `v = w x u`; for Ohira, the chord of eq. 5 along `E` with the scratch direction `M = u`.
+//! No hemisphere masking (that is the material's job). A point with a zero or non-finite
+//! vector, or a tangent parallel to the normal, gets 0. Values are finite and `>= 0`.
+
+use aniso_core::{Microfacet, Ohira};
+
+use crate::guard;
+use crate::pointers::{self, read, writable};
+use crate::soa::{AnisoShadingSoa, AnisoVec3};
+use crate::status::{ANISO_STATUS_INVALID_PARAMETERS, ANISO_STATUS_OK, AnisoStatus};
+
+/// The ellipsoid of facet normals, eq. 6: semi-axes `a` along the scratches, `b` across them,
+/// `c` along the normal. Each finite and > 0; the paper's regime is `a <= b <= c`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AnisoMicrofacetParams {
+    /// Semi-axis along the scratches.
+    pub a: f32,
+    /// Semi-axis across the scratches.
+    pub b: f32,
+    /// Semi-axis along the normal.
+    pub c: f32,
+}
+
+/// Ohira's intensity ellipsoid around the mirror direction, eq. 5. Each finite and > 0.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AnisoOhiraParams {
+    /// Semi-axis along U.
+    pub p: f32,
+    /// Semi-axis along V (across the scratches).
+    pub q: f32,
+    /// Semi-axis along R.
+    pub r: f32,
+}
+
+impl AnisoMicrofacetParams {
+    pub(crate) fn model(&self) -> Result<Microfacet, AnisoStatus> {
+        Microfacet::new(self.a, self.b, self.c).map_err(|_| ANISO_STATUS_INVALID_PARAMETERS)
+    }
+}
+
+impl AnisoOhiraParams {
+    pub(crate) fn model(&self) -> Result<Ohira, AnisoStatus> {
+        Ohira::new(self.p, self.q, self.r).map_err(|_| ANISO_STATUS_INVALID_PARAMETERS)
+    }
+}
+
+/// Writes `one` into `out` after checking it.
+pub(crate) fn write_one<T>(out: *mut T, value: T) -> Result<(), AnisoStatus> {
+    let out = writable(out)?;
+    // SAFETY: non-null and aligned; writable by the caller's contract.
+    unsafe { out.write(value) };
+    Ok(())
+}
+
+/// Eq. 9 for `n` points: `out[i] = phi(H)`. `n = 0` returns OK and touches nothing.
+///
+/// Errors (nothing written): NULL `params`, `in`, `out` or component pointer (with `n > 0`):
+/// `ANISO_STATUS_NULL_POINTER`; bad parameters: `ANISO_STATUS_INVALID_PARAMETERS`;
+/// misaligned, overlapping or overflowing arrays: `ANISO_STATUS_INVALID_ARGUMENT`.
+/// Thread-safe. Runs at the best SIMD level the CPU has (or `ANISO_SIMD`).
+///
+/// # Safety
+/// Each non-NULL array must hold `n` floats; `params` and `in` must be NULL or valid.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn aniso_microfacet_eval(
+    params: *const AnisoMicrofacetParams,
+    input: *const AnisoShadingSoa,
+    n: usize,
+    out: *mut f32,
+) -> AnisoStatus {
+    if n == 0 {
+        return ANISO_STATUS_OK;
+    }
+    guard::status(|| {
+        // SAFETY: the caller's contract.
+        let model = unsafe { read(params)? }.model()?;
+        // SAFETY: the caller's contract.
+        let (batch, [out]) = unsafe { pointers::shading_batch(input, [out], n)? };
+        model.eval_batch(&batch, out).map_err(|_| crate::status::ANISO_STATUS_INVALID_ARGUMENT)
+    })
+}
+
+/// Ohira's chord (eq. 5) for `n` points. Errors and thread safety as [`aniso_microfacet_eval`].
+///
+/// # Safety
+/// As for [`aniso_microfacet_eval`].
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn aniso_ohira_eval(
+    params: *const AnisoOhiraParams,
+    input: *const AnisoShadingSoa,
+    n: usize,
+    out: *mut f32,
+) -> AnisoStatus {
+    if n == 0 {
+        return ANISO_STATUS_OK;
+    }
+    guard::status(|| {
+        // SAFETY: the caller's contract.
+        let model = unsafe { read(params)? }.model()?;
+        // SAFETY: the caller's contract.
+        let (batch, [out]) = unsafe { pointers::shading_batch(input, [out], n)? };
+        model.eval_batch(&batch, out).map_err(|_| crate::status::ANISO_STATUS_INVALID_ARGUMENT)
+    })
+}
+
+/// Eq. 9 at one point into `*out`. Errors as [`aniso_microfacet_eval`]; `*out` is written
+/// only on success.
+///
+/// # Safety
+/// `params` and `out` must be NULL or valid.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn aniso_microfacet_eval_one(
+    params: *const AnisoMicrofacetParams,
+    normal: AnisoVec3,
+    tangent: AnisoVec3,
+    light: AnisoVec3,
+    view: AnisoVec3,
+    out: *mut f32,
+) -> AnisoStatus {
+    guard::status(|| {
+        // SAFETY: the caller's contract.
+        let model = unsafe { read(params)? }.model()?;
+        writable(out)?;
+        write_one(out, model.eval(normal.into(), tangent.into(), light.into(), view.into()))
+    })
+}
+
+/// Ohira's chord at one point into `*out`; as [`aniso_microfacet_eval_one`].
+///
+/// # Safety
+/// `params` and `out` must be NULL or valid.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn aniso_ohira_eval_one(
+    params: *const AnisoOhiraParams,
+    normal: AnisoVec3,
+    tangent: AnisoVec3,
+    light: AnisoVec3,
+    view: AnisoVec3,
+    out: *mut f32,
+) -> AnisoStatus {
+    guard::status(|| {
+        // SAFETY: the caller's contract.
+        let model = unsafe { read(params)? }.model()?;
+        writable(out)?;
+        write_one(out, model.eval(normal.into(), tangent.into(), light.into(), view.into()))
+    })
+}

@@ -1,0 +1,147 @@
+//! Brush tangent fields over SoA positions and normals.
+//!
+//! Each helper writes, for every point, the unit tangent along the scratches in the point's
+//! tangent plane (the field's direction projected along the normal and normalized), ready
+//! for the `tangent` arrays of a shading batch. Where the field has no direction (on a spin
+//! axis) or the normal is degenerate, the tangent is (0, 0, 0), which the models read as
+//! "no specular term".
+
+use aniso_core::glam::Vec3;
+use aniso_core::{Brush, Frame, Linear, Spiral, Spun, TangentField};
+
+use crate::guard;
+use crate::pointers::{self, components, components_mut, read};
+use crate::soa::{AnisoSoa3, AnisoSoa3Mut, AnisoVec3};
+use crate::status::{ANISO_STATUS_INVALID_ARGUMENT, ANISO_STATUS_OK, AnisoStatus};
+
+/// Scratches in circles about the line through `centre` along `axis` (concentric on a face
+/// across the axis, around the side of a body of revolution).
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct AnisoSpunField {
+    /// A point on the spin axis.
+    pub centre: AnisoVec3,
+    /// The axis direction (any non-zero length).
+    pub axis: AnisoVec3,
+}
+
+/// Record grooves: an Archimedean spiral about an axis gaining `pitch` radius per turn.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct AnisoSpiralField {
+    /// A point on the axis.
+    pub centre: AnisoVec3,
+    /// The axis direction (any non-zero length).
+    pub axis: AnisoVec3,
+    /// Radius gained per turn (finite; 0 gives the spun field).
+    pub pitch: f32,
+}
+
+/// Straight scratches along `direction`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct AnisoLinearField {
+    /// The scratch direction (any non-zero length).
+    pub direction: AnisoVec3,
+}
+
+fn unit_tangents(
+    field: Brush,
+    positions: *const AnisoSoa3,
+    normals: *const AnisoSoa3,
+    n: usize,
+    out: *const AnisoSoa3Mut,
+) -> Result<(), AnisoStatus> {
+    // SAFETY: the callers' contract (each entry point's # Safety).
+    let (positions, normals, out) = unsafe { (read(positions)?, read(normals)?, read(out)?) };
+    let [p, q] = [components(&positions), components(&normals)];
+    let inputs = [p[0], p[1], p[2], q[0], q[1], q[2]];
+    // SAFETY: the callers' contract.
+    let (inputs, [x, y, z]) = unsafe { pointers::arrays(inputs, components_mut(&out), n)? };
+    for i in 0..n {
+        let position = Vec3::new(inputs[0][i], inputs[1][i], inputs[2][i]);
+        let normal = Vec3::new(inputs[3][i], inputs[4][i], inputs[5][i]);
+        let tangent = Frame::new(normal, field.tangent(position, normal)).map_or(Vec3::ZERO, |frame| frame.u);
+        (x[i], y[i], z[i]) = (tangent.x, tangent.y, tangent.z);
+    }
+    Ok(())
+}
+
+/// The shared body of the entry points: `n = 0` is OK; the field is read and built, then the
+/// tangents are written.
+///
+/// # Safety
+/// As for each entry point.
+unsafe fn field_entry<T: Copy + std::panic::RefUnwindSafe>(
+    field: *const T,
+    make: impl FnOnce(T) -> Result<Brush, aniso_core::ParamError> + std::panic::UnwindSafe,
+    positions: *const AnisoSoa3,
+    normals: *const AnisoSoa3,
+    n: usize,
+    out: *const AnisoSoa3Mut,
+) -> AnisoStatus {
+    if n == 0 {
+        return ANISO_STATUS_OK;
+    }
+    guard::status(|| {
+        // SAFETY: the caller's contract.
+        let brush = make(unsafe { read(field)? }).map_err(|_| ANISO_STATUS_INVALID_ARGUMENT)?;
+        unit_tangents(brush, positions, normals, n, out)
+    })
+}
+
+/// Unit tangents of a spun field at `n` points.
+///
+/// `n = 0` returns OK and touches nothing. Errors (nothing written): NULL pointers
+/// `NULL_POINTER`; a degenerate axis or direction, a non-finite centre or pitch, misaligned or
+/// overlapping arrays `INVALID_ARGUMENT`. Thread-safe.
+///
+/// # Safety
+/// `field`, `positions`, `normals` and `out` must be NULL or valid; their arrays hold `n`
+/// floats.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn aniso_tangents_spun(
+    field: *const AnisoSpunField,
+    positions: *const AnisoSoa3,
+    normals: *const AnisoSoa3,
+    n: usize,
+    out: *const AnisoSoa3Mut,
+) -> AnisoStatus {
+    let make = |f: AnisoSpunField| Spun::new(f.centre.into(), f.axis.into()).map(Brush::Spun);
+    // SAFETY: the caller's contract.
+    unsafe { field_entry(field, make, positions, normals, n, out) }
+}
+
+/// Unit tangents of a spiral (record groove) field at `n` points; as [`aniso_tangents_spun`].
+///
+/// # Safety
+/// As for [`aniso_tangents_spun`].
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn aniso_tangents_spiral(
+    field: *const AnisoSpiralField,
+    positions: *const AnisoSoa3,
+    normals: *const AnisoSoa3,
+    n: usize,
+    out: *const AnisoSoa3Mut,
+) -> AnisoStatus {
+    let make = |f: AnisoSpiralField| Spiral::new(f.centre.into(), f.axis.into(), f.pitch).map(Brush::Spiral);
+    // SAFETY: the caller's contract.
+    unsafe { field_entry(field, make, positions, normals, n, out) }
+}
+
+/// Unit tangents of a linear field at `n` points; as [`aniso_tangents_spun`].
+///
+/// # Safety
+/// As for [`aniso_tangents_spun`].
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn aniso_tangents_linear(
+    field: *const AnisoLinearField,
+    positions: *const AnisoSoa3,
+    normals: *const AnisoSoa3,
+    n: usize,
+    out: *const AnisoSoa3Mut,
+) -> AnisoStatus {
+    let make = |f: AnisoLinearField| Linear::new(f.direction.into()).map(Brush::Linear);
+    // SAFETY: the caller's contract.
+    unsafe { field_entry(field, make, positions, normals, n, out) }
+}

@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# Builds and runs the C tests of libaniso: the smoke test against the shared and the static
+# library and under ASan+UBSan, the header as C11 and C++17, the exported symbols against the
+# header, the soname, and the installed pkg-config and CMake packages.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+cd "$root"
+build="$root/build/ffi"
+lib="$root/target/release"
+mkdir -p "$build"
+
+# Install into a build-local prefix first: the tests link the installed layout (soname links).
+prefix="$build/prefix"
+rm -rf "$prefix" "$build/cmake_consumer"
+scripts/install.sh "$prefix" >/dev/null
+cargo run --release -q -p aniso-capi --example ffi_vectors -- "$build/vectors.txt"
+
+cflags=(-std=c99 -Wall -Wextra -Wpedantic -Werror -I include)
+cc "${cflags[@]}" ffi_tests/c/smoke.c -o "$build/smoke_shared" -L"$prefix/lib" -laniso -Wl,-rpath,"$prefix/lib" -lm
+cc "${cflags[@]}" ffi_tests/c/smoke.c -o "$build/smoke_static" "$prefix/lib/libaniso.a" -lm -lpthread -ldl
+cc "${cflags[@]}" -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer \
+  ffi_tests/c/smoke.c -o "$build/smoke_asan" -L"$prefix/lib" -laniso -Wl,-rpath,"$prefix/lib" -lm
+for variant in shared static asan; do
+  printf 'smoke (%s): ' "$variant"
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    "$build/smoke_$variant" "$build/vectors.txt"
+done
+
+# The header alone compiles as C11 and as C++17.
+cc -std=c11 -Wall -Wextra -Wpedantic -Werror -fsyntax-only -x c include/aniso.h
+c++ -std=c++17 -Wall -Wextra -Wpedantic -Werror -fsyntax-only -x c++ include/aniso.h
+echo "header: compiles as C11 and C++17"
+
+# Every exported function is declared, and every declared function is exported.
+exported=$(nm -D --defined-only "$lib/libaniso.so" | awk '$2 == "T" && $3 ~ /^aniso_/ {print $3}' | sort -u)
+declared=$(grep -oE '\baniso_[a-z0-9_]+\(' include/aniso.h | tr -d '(' | sort -u)
+if [ "$exported" != "$declared" ]; then
+  echo "exported symbols and header declarations differ:" >&2
+  diff <(echo "$exported") <(echo "$declared") >&2 || true
+  exit 1
+fi
+echo "symbols: $(echo "$exported" | wc -l) exported, all declared"
+abi=$(sed -n 's/^#define ANISO_ABI_VERSION \([0-9]*\)$/\1/p' include/aniso.h)
+readelf -d "$lib/libaniso.so" | grep -q "Library soname: \[libaniso.so.$abi\]"
+echo "soname: libaniso.so.$abi"
+
+# Packaging: consume the installed prefix with pkg-config and CMake.
+PKG_CONFIG_PATH="$prefix/lib/pkgconfig" cc -std=c99 -Wall -Werror ffi_tests/cmake_consumer/main.c -o "$build/pkgconfig_consumer" \
+  $(PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --cflags --libs aniso) -Wl,-rpath,"$prefix/lib"
+"$build/pkgconfig_consumer"
+cmake -S ffi_tests/cmake_consumer -B "$build/cmake_consumer" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$build/cmake_consumer" >/dev/null
+"$build/cmake_consumer/consumer_shared"
+"$build/cmake_consumer/consumer_static"
+echo "ffi tests: all passed"
