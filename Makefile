@@ -37,8 +37,10 @@ header:
 install:
 	scripts/install.sh $(PREFIX)
 
+# The C ABI crate's library is also named `aniso`, so its docs go to their own folder.
 doc:
-	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --workspace --no-deps
+	RUSTDOCFLAGS="-D warnings" $(CARGO) doc --workspace --exclude aniso-capi --no-deps
+	RUSTDOCFLAGS="-D warnings" $(CARGO) doc -p aniso-capi --no-deps --target-dir target/capi-doc
 
 # criterion benchmarks; the run is saved as baseline $(BASE) (default `main`).
 bench:
