@@ -3,7 +3,7 @@
 use aniso_core::{Material, Specular};
 
 use crate::guard;
-use crate::models::{AnisoMicrofacetParams, AnisoOhiraParams, write_one};
+use crate::models::{AnisoMicrofacetParams, AnisoOhiraParams, ModelParams, write_one};
 use crate::pointers::{self, read, writable};
 use crate::soa::{AnisoShadingSoa, AnisoSoa3Mut, AnisoVec3};
 use crate::status::{ANISO_STATUS_INVALID_ARGUMENT, ANISO_STATUS_INVALID_PARAMETERS, ANISO_STATUS_OK, AnisoStatus};
@@ -56,11 +56,28 @@ pub struct AnisoMaterial {
 impl AnisoSpecular {
     fn model(&self) -> Result<Specular, AnisoStatus> {
         match self.model {
-            ANISO_MODEL_MICROFACET => Ok(Specular::Microfacet(self.microfacet.model()?)),
-            ANISO_MODEL_OHIRA => Ok(Specular::Ohira(self.ohira.model()?)),
+            ANISO_MODEL_MICROFACET => self.microfacet.model(),
+            ANISO_MODEL_OHIRA => self.ohira.model(),
             _ => Err(ANISO_STATUS_INVALID_ARGUMENT),
         }
     }
+}
+
+/// The body of the preset constructors.
+///
+/// # Safety
+/// As for [`aniso_material_new_plastic`].
+unsafe fn preset(
+    specular: *const AnisoSpecular,
+    colour: AnisoVec3,
+    out: *mut *mut AnisoMaterial,
+    make: fn(aniso_core::glam::Vec3, Specular) -> Result<Material, aniso_core::ParamError>,
+) -> AnisoStatus {
+    guard::status(|| {
+        // SAFETY: the caller's contract.
+        let model = unsafe { read(specular)? }.model()?;
+        publish(out, make(colour.into(), model).map_err(|_| ANISO_STATUS_INVALID_PARAMETERS)?)
+    })
 }
 
 /// Hands a new material to C through `out`, written only here, on success.
@@ -107,11 +124,8 @@ pub unsafe extern "C" fn aniso_material_new_plastic(
     colour: AnisoVec3,
     out: *mut *mut AnisoMaterial,
 ) -> AnisoStatus {
-    guard::status(|| {
-        // SAFETY: the caller's contract.
-        let model = unsafe { read(specular)? }.model()?;
-        publish(out, Material::plastic(colour.into(), model).map_err(|_| ANISO_STATUS_INVALID_PARAMETERS)?)
-    })
+    // SAFETY: the caller's contract.
+    unsafe { preset(specular, colour, out, Material::plastic) }
 }
 
 /// The paper's metal: no diffuse colour, `C_s = colour`. As [`aniso_material_new`].
@@ -124,11 +138,8 @@ pub unsafe extern "C" fn aniso_material_new_metal(
     colour: AnisoVec3,
     out: *mut *mut AnisoMaterial,
 ) -> AnisoStatus {
-    guard::status(|| {
-        // SAFETY: the caller's contract.
-        let model = unsafe { read(specular)? }.model()?;
-        publish(out, Material::metal(colour.into(), model).map_err(|_| ANISO_STATUS_INVALID_PARAMETERS)?)
-    })
+    // SAFETY: the caller's contract.
+    unsafe { preset(specular, colour, out, Material::metal) }
 }
 
 /// Releases a material. NULL is accepted and ignored. Not concurrently with its use.

@@ -6,7 +6,7 @@
 //! No hemisphere masking (that is the material's job). A point with a zero or non-finite
 //! vector, or a tangent parallel to the normal, gets 0. Values are finite and `>= 0`.
 
-use aniso_core::{Microfacet, Ohira};
+use aniso_core::{Microfacet, Ohira, Specular};
 
 use crate::guard;
 use crate::pointers::{self, read, writable};
@@ -38,16 +38,57 @@ pub struct AnisoOhiraParams {
     pub r: f32,
 }
 
-impl AnisoMicrofacetParams {
-    pub(crate) fn model(&self) -> Result<Microfacet, AnisoStatus> {
-        Microfacet::new(self.a, self.b, self.c).map_err(|_| ANISO_STATUS_INVALID_PARAMETERS)
+/// Parameters from C that build a specular model.
+pub(crate) trait ModelParams: Copy + std::panic::RefUnwindSafe {
+    fn model(&self) -> Result<Specular, AnisoStatus>;
+}
+
+impl ModelParams for AnisoMicrofacetParams {
+    fn model(&self) -> Result<Specular, AnisoStatus> {
+        Microfacet::new(self.a, self.b, self.c).map(Specular::Microfacet).map_err(|_| ANISO_STATUS_INVALID_PARAMETERS)
     }
 }
 
-impl AnisoOhiraParams {
-    pub(crate) fn model(&self) -> Result<Ohira, AnisoStatus> {
-        Ohira::new(self.p, self.q, self.r).map_err(|_| ANISO_STATUS_INVALID_PARAMETERS)
+impl ModelParams for AnisoOhiraParams {
+    fn model(&self) -> Result<Specular, AnisoStatus> {
+        Ohira::new(self.p, self.q, self.r).map(Specular::Ohira).map_err(|_| ANISO_STATUS_INVALID_PARAMETERS)
     }
+}
+
+/// The body of both batch entry points.
+///
+/// # Safety
+/// As for [`aniso_microfacet_eval`].
+unsafe fn eval_batch<P: ModelParams>(
+    params: *const P,
+    input: *const AnisoShadingSoa,
+    n: usize,
+    out: *mut f32,
+) -> AnisoStatus {
+    if n == 0 {
+        return ANISO_STATUS_OK;
+    }
+    guard::status(|| {
+        // SAFETY: the caller's contract.
+        let model = unsafe { read(params)? }.model()?;
+        // SAFETY: the caller's contract.
+        let (batch, [out]) = unsafe { pointers::shading_batch(input, [out], n)? };
+        model.eval_batch(&batch, out).map_err(|_| crate::status::ANISO_STATUS_INVALID_ARGUMENT)
+    })
+}
+
+/// The body of both single-point entry points.
+///
+/// # Safety
+/// As for [`aniso_microfacet_eval_one`].
+unsafe fn eval_one<P: ModelParams>(params: *const P, vectors: [AnisoVec3; 4], out: *mut f32) -> AnisoStatus {
+    guard::status(|| {
+        // SAFETY: the caller's contract.
+        let model = unsafe { read(params)? }.model()?;
+        writable(out)?;
+        let [normal, tangent, light, view] = vectors;
+        write_one(out, model.eval(normal.into(), tangent.into(), light.into(), view.into()))
+    })
 }
 
 /// Writes `one` into `out` after checking it.
@@ -74,16 +115,8 @@ pub unsafe extern "C" fn aniso_microfacet_eval(
     n: usize,
     out: *mut f32,
 ) -> AnisoStatus {
-    if n == 0 {
-        return ANISO_STATUS_OK;
-    }
-    guard::status(|| {
-        // SAFETY: the caller's contract.
-        let model = unsafe { read(params)? }.model()?;
-        // SAFETY: the caller's contract.
-        let (batch, [out]) = unsafe { pointers::shading_batch(input, [out], n)? };
-        model.eval_batch(&batch, out).map_err(|_| crate::status::ANISO_STATUS_INVALID_ARGUMENT)
-    })
+    // SAFETY: the caller's contract.
+    unsafe { eval_batch(params, input, n, out) }
 }
 
 /// Ohira's chord (eq. 5) for `n` points. Errors and thread safety as [`aniso_microfacet_eval`].
@@ -97,16 +130,8 @@ pub unsafe extern "C" fn aniso_ohira_eval(
     n: usize,
     out: *mut f32,
 ) -> AnisoStatus {
-    if n == 0 {
-        return ANISO_STATUS_OK;
-    }
-    guard::status(|| {
-        // SAFETY: the caller's contract.
-        let model = unsafe { read(params)? }.model()?;
-        // SAFETY: the caller's contract.
-        let (batch, [out]) = unsafe { pointers::shading_batch(input, [out], n)? };
-        model.eval_batch(&batch, out).map_err(|_| crate::status::ANISO_STATUS_INVALID_ARGUMENT)
-    })
+    // SAFETY: the caller's contract.
+    unsafe { eval_batch(params, input, n, out) }
 }
 
 /// Eq. 9 at one point into `*out`. Errors as [`aniso_microfacet_eval`]; `*out` is written
@@ -123,12 +148,8 @@ pub unsafe extern "C" fn aniso_microfacet_eval_one(
     view: AnisoVec3,
     out: *mut f32,
 ) -> AnisoStatus {
-    guard::status(|| {
-        // SAFETY: the caller's contract.
-        let model = unsafe { read(params)? }.model()?;
-        writable(out)?;
-        write_one(out, model.eval(normal.into(), tangent.into(), light.into(), view.into()))
-    })
+    // SAFETY: the caller's contract.
+    unsafe { eval_one(params, [normal, tangent, light, view], out) }
 }
 
 /// Ohira's chord at one point into `*out`; as [`aniso_microfacet_eval_one`].
@@ -144,10 +165,6 @@ pub unsafe extern "C" fn aniso_ohira_eval_one(
     view: AnisoVec3,
     out: *mut f32,
 ) -> AnisoStatus {
-    guard::status(|| {
-        // SAFETY: the caller's contract.
-        let model = unsafe { read(params)? }.model()?;
-        writable(out)?;
-        write_one(out, model.eval(normal.into(), tangent.into(), light.into(), view.into()))
-    })
+    // SAFETY: the caller's contract.
+    unsafe { eval_one(params, [normal, tangent, light, view], out) }
 }

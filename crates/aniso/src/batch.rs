@@ -133,6 +133,20 @@ impl Ohira {
     }
 }
 
+impl crate::Specular {
+    /// `out[i] = self.eval(...)` of point `i`, at the dispatched SIMD level.
+    pub fn eval_batch(&self, input: &ShadingBatch<'_>, out: &mut [f32]) -> Result<(), BatchError> {
+        self.eval_batch_at(simd::active_level()?, input, out)
+    }
+
+    /// [`Self::eval_batch`] at a chosen level; an unsupported level is an error.
+    pub fn eval_batch_at(&self, level: Level, input: &ShadingBatch<'_>, out: &mut [f32]) -> Result<(), BatchError> {
+        let n = input.checked_len()?;
+        check_length("out", out.len(), n)?;
+        simd::run(level, self, input, [out])
+    }
+}
+
 impl Material {
     /// Eq. 7 of every point into linear RGB (`out.x` red, `out.y` green, `out.z` blue), at
     /// the dispatched SIMD level.

@@ -82,9 +82,14 @@ proptest! {
         let local = frame.to_local(h);
         let rebuild = |x: f32, y: f32| frame.u * x + frame.v * y + frame.w * local.z;
         let base = model.phi(rebuild(local.x, local.y), &frame);
-        let tolerance = 1e-4 * model.c();
-        prop_assert!((model.phi(rebuild(-local.x, local.y), &frame) - base).abs() <= tolerance);
-        prop_assert!((model.phi(rebuild(local.x, -local.y), &frame) - base).abs() <= tolerance);
+        // Rebuilding H in a frame that is orthonormal only to rounding moves its components by
+        // a few 1e-7, which moves phi by up to c/a times that, relative to its peak 2c. A
+        // sign-dependent bug would move it by a large share of phi.
+        let tolerance = 2.0 * model.c() * 2e-6 * (model.c() / model.a()) + 1e-5 * base;
+        let flipped = model.phi(rebuild(-local.x, local.y), &frame);
+        prop_assert!((flipped - base).abs() <= tolerance, "{flipped} vs {base}, local {local}, tolerance {tolerance}");
+        let flipped = model.phi(rebuild(local.x, -local.y), &frame);
+        prop_assert!((flipped - base).abs() <= tolerance, "{flipped} vs {base}, local {local}, tolerance {tolerance}");
     }
 
     #[test]
