@@ -104,6 +104,18 @@ impl ShadingBatch<'_> {
     }
 }
 
+/// Checks the lengths, then runs a one-output kernel at `level`.
+fn eval_checked<F: simd::Kernel<1>>(
+    kernel: &F,
+    level: Level,
+    input: &ShadingBatch<'_>,
+    out: &mut [f32],
+) -> Result<(), BatchError> {
+    let n = input.checked_len()?;
+    check_length("out", out.len(), n)?;
+    simd::run(level, kernel, input, [out])
+}
+
 impl Microfacet {
     /// `out[i] = self.eval(...)` of point `i`, at the dispatched SIMD level
     /// ([`simd::active_level`]).
@@ -113,9 +125,7 @@ impl Microfacet {
 
     /// [`Self::eval_batch`] at a chosen level; an unsupported level is an error.
     pub fn eval_batch_at(&self, level: Level, input: &ShadingBatch<'_>, out: &mut [f32]) -> Result<(), BatchError> {
-        let n = input.checked_len()?;
-        check_length("out", out.len(), n)?;
-        simd::run(level, self, input, [out])
+        eval_checked(self, level, input, out)
     }
 }
 
@@ -127,9 +137,7 @@ impl Ohira {
 
     /// [`Self::eval_batch`] at a chosen level; an unsupported level is an error.
     pub fn eval_batch_at(&self, level: Level, input: &ShadingBatch<'_>, out: &mut [f32]) -> Result<(), BatchError> {
-        let n = input.checked_len()?;
-        check_length("out", out.len(), n)?;
-        simd::run(level, self, input, [out])
+        eval_checked(self, level, input, out)
     }
 }
 
@@ -141,9 +149,7 @@ impl crate::Specular {
 
     /// [`Self::eval_batch`] at a chosen level; an unsupported level is an error.
     pub fn eval_batch_at(&self, level: Level, input: &ShadingBatch<'_>, out: &mut [f32]) -> Result<(), BatchError> {
-        let n = input.checked_len()?;
-        check_length("out", out.len(), n)?;
-        simd::run(level, self, input, [out])
+        eval_checked(self, level, input, out)
     }
 }
 
