@@ -10,9 +10,12 @@ all: test
 
 setup:
 	@scripts/setup.sh
+	@scripts/provision-embree.sh >/dev/null
 
+# Renders the paper's brushed cylinder with both models into out/.
 demo: setup
-	$(CARGO) run --release -q -p aniso --example highlights
+	$(CARGO) run --release -q -p aniso-cli -- render --out out
+	@echo "images: $(CURDIR)/out/cylinder_microfacet.png, cylinder_ohira.png, cylinder_compare.png"
 
 test: setup lint test-rust doc test-ffi
 	@echo "make test: all checks passed"

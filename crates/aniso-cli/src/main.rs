@@ -1,0 +1,256 @@
+//! `aniso`: renders the paper's brushed cylinder (and other brushed scenes) with the microfacet
+//! model and Ohira's model. Errors are messages with exit code 2.
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use aniso::cylinder::{alpha, fold_half_turn};
+use aniso::glam::Vec3;
+use aniso::{Microfacet, Ohira};
+use aniso_render::output::{write_exr, write_png, write_side_by_side};
+use aniso_render::{Light, ModelKind, Renderer, SceneDescription, SceneKind, description};
+use clap::{Parser, Subcommand, ValueEnum};
+
+/// Prints a line to standard output; a closed pipe (`aniso render | head`) is not an error.
+macro_rules! say {
+    ($($arg:tt)*) => {
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    };
+}
+
+#[derive(Parser)]
+#[command(name = "aniso", version, about = "Anisotropic reflection of brushed surfaces (Takagi et al.)")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Render a brushed scene with one or both models (default: the paper's cylinder, both).
+    #[command(after_help = "Examples:
+  aniso render                                  # out/cylinder_{microfacet,ohira,compare}.png
+  aniso render --scene knob --model microfacet --width 1024 --height 1024
+  aniso render --a 0.5 --b 8 --c 60 --light 1,0.3,0.2 --eye 0.3,0.4,1 --exr
+  aniso render --scene record --point-light 2,3,1 --fov 35 --distance 4 --out renders")]
+    Render(RenderArgs),
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum ModelChoice {
+    Microfacet,
+    Ohira,
+    Both,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum SceneChoice {
+    Cylinder,
+    Record,
+    Knob,
+    Plate,
+}
+
+fn vector(text: &str) -> Result<Vec3, String> {
+    let parts: Result<Vec<f32>, _> = text.split(',').map(|p| p.trim().parse::<f32>()).collect();
+    match parts {
+        Ok(v) if v.len() == 3 && v.iter().all(|x| x.is_finite()) && v.iter().any(|&x| x != 0.0) => {
+            Ok(Vec3::new(v[0], v[1], v[2]))
+        }
+        _ => Err(format!("expected three finite numbers x,y,z not all zero, got `{text}`")),
+    }
+}
+
+#[derive(clap::Args)]
+struct RenderArgs {
+    /// Which model shades the image.
+    #[arg(long, value_enum, default_value = "both")]
+    model: ModelChoice,
+    /// Which scene.
+    #[arg(long, value_enum, default_value = "cylinder")]
+    scene: SceneChoice,
+    /// Image width in pixels [default: from scenes/default.scene].
+    #[arg(long)]
+    width: Option<usize>,
+    /// Image height in pixels [default: from scenes/default.scene].
+    #[arg(long)]
+    height: Option<usize>,
+    /// Microfacet semi-axis along the scratches (eq. 6).
+    #[arg(long)]
+    a: Option<f32>,
+    /// Microfacet semi-axis across the scratches.
+    #[arg(long)]
+    b: Option<f32>,
+    /// Microfacet semi-axis along the normal.
+    #[arg(long)]
+    c: Option<f32>,
+    /// Ohira's semi-axis along U (eq. 5) [default: a].
+    #[arg(long)]
+    p: Option<f32>,
+    /// Ohira's semi-axis along V [default: b].
+    #[arg(long)]
+    q: Option<f32>,
+    /// Ohira's semi-axis along R [default: c/2].
+    #[arg(long)]
+    r: Option<f32>,
+    /// Direction towards a distant light, x,y,z.
+    #[arg(long, value_parser = vector, allow_hyphen_values = true)]
+    light: Option<Vec3>,
+    /// A point light at x,y,z instead of the distant light.
+    #[arg(long, value_parser = vector, allow_hyphen_values = true, conflicts_with = "light")]
+    point_light: Option<Vec3>,
+    /// Direction from the scene's centre towards the eye, x,y,z.
+    #[arg(long, value_parser = vector, allow_hyphen_values = true)]
+    eye: Option<Vec3>,
+    /// Eye distance in scene radii (large: the paper's distant eye).
+    #[arg(long)]
+    distance: Option<f32>,
+    /// Vertical field of view in degrees [default: fit the scene].
+    #[arg(long)]
+    fov: Option<f32>,
+    /// Scale of the shaded colour [default: the scene file's, or the scene's own].
+    #[arg(long)]
+    exposure: Option<f32>,
+    /// Output folder.
+    #[arg(long, default_value = "out")]
+    out: PathBuf,
+    /// Also write linear float EXR next to each PNG.
+    #[arg(long)]
+    exr: bool,
+    /// Worker threads [default: all cores].
+    #[arg(long)]
+    threads: Option<usize>,
+}
+
+fn render(args: RenderArgs) -> Result<(), String> {
+    let defaults = description::default_scene();
+    let mut settings = defaults.settings;
+    let kind = match args.scene {
+        SceneChoice::Cylinder => SceneKind::Cylinder,
+        SceneChoice::Record => SceneKind::Record,
+        SceneChoice::Knob => SceneKind::Knob,
+        SceneChoice::Plate => SceneKind::Plate,
+    };
+    settings.width = args.width.unwrap_or(settings.width);
+    settings.height = args.height.unwrap_or(settings.height);
+    let microfacet = Microfacet::new(
+        args.a.unwrap_or(settings.microfacet.a()),
+        args.b.unwrap_or(settings.microfacet.b()),
+        args.c.unwrap_or(settings.microfacet.c()),
+    )
+    .map_err(|e| e.to_string())?;
+    let matched = if args.a.is_some() || args.b.is_some() || args.c.is_some() {
+        Ohira::matched_to(&microfacet)
+    } else {
+        settings.ohira
+    };
+    settings.ohira =
+        Ohira::new(args.p.unwrap_or(matched.p()), args.q.unwrap_or(matched.q()), args.r.unwrap_or(matched.r()))
+            .map_err(|e| e.to_string())?;
+    settings.microfacet = microfacet;
+    if let Some(light) = args.light {
+        settings.light = Light::Directional(light);
+    }
+    if let Some(position) = args.point_light {
+        settings.light = Light::Point(position);
+    }
+    settings.camera.direction = args.eye.unwrap_or(settings.camera.direction);
+    if let Some(distance) = args.distance {
+        if !(distance.is_finite() && distance > 1.0) {
+            return Err(format!("--distance must be a finite number of scene radii > 1, got {distance}"));
+        }
+        settings.camera.distance = distance;
+    }
+    if let Some(fov) = args.fov {
+        if !(fov.is_finite() && fov > 0.0 && fov < 170.0) {
+            return Err(format!("--fov must be between 0 and 170 degrees, got {fov}"));
+        }
+        settings.camera.fov_degrees = Some(fov);
+    }
+    if kind != defaults.scene {
+        settings.exposure = SceneDescription::new(kind).exposure;
+    }
+    if let Some(exposure) = args.exposure {
+        if !(exposure.is_finite() && exposure > 0.0) {
+            return Err(format!("--exposure must be finite and > 0, got {exposure}"));
+        }
+        settings.exposure = exposure;
+    }
+    if args.threads == Some(0) {
+        return Err("--threads must be at least 1".to_owned());
+    }
+    settings.threads = args.threads;
+    std::fs::create_dir_all(&args.out)
+        .map_err(|e| format!("cannot create output folder {}: {e}", args.out.display()))?;
+
+    let renderer = Renderer::new(SceneDescription::new(kind)).map_err(|e| e.to_string())?;
+    let models = match args.model {
+        ModelChoice::Microfacet => vec![ModelKind::Microfacet],
+        ModelChoice::Ohira => vec![ModelKind::Ohira],
+        ModelChoice::Both => vec![ModelKind::Microfacet, ModelKind::Ohira],
+    };
+    let mut images = Vec::new();
+    for model in models {
+        let output = renderer.render(model, &settings, true).map_err(|e| e.to_string())?;
+        let seconds = output.elapsed.as_secs_f64();
+        say!(
+            "rendered {}x{} in {:.1} ms ({:.2} Mrays/s)",
+            settings.width,
+            settings.height,
+            seconds * 1e3,
+            output.rays as f64 / seconds / 1e6
+        );
+        let stem = format!("{}_{}", kind.name(), model.name());
+        let png = args.out.join(format!("{stem}.png"));
+        write_png(&output.image, &png).map_err(|e| e.to_string())?;
+        say!("wrote {}", png.display());
+        if args.exr {
+            let exr = args.out.join(format!("{stem}.exr"));
+            write_exr(&output.image, &exr).map_err(|e| e.to_string())?;
+            say!("wrote {}", exr.display());
+        }
+        images.push((model, output));
+    }
+    if kind == SceneKind::Cylinder {
+        if let Light::Directional(light) = settings.light {
+            let half = (light.normalize() + settings.camera.direction.normalize()).normalize();
+            let alpha = alpha(half);
+            let degrees = |theta: Option<f32>| theta.map_or("none".to_owned(), |t| format!("{:.1}", t.to_degrees()));
+            for (model, output) in &images {
+                let side = output.highlight.side;
+                let top = output.highlight.top.map(|top| fold_half_turn(top, side.unwrap_or(alpha)));
+                let side = side.map(|s| fold_half_turn(s, s)); // into [0, 2 pi)
+                say!(
+                    "highlight {}: top={} side={} alpha={:.1}",
+                    model.name(),
+                    degrees(top),
+                    degrees(side),
+                    alpha.to_degrees()
+                );
+            }
+        }
+    }
+    if images.len() == 2 {
+        let compare = args.out.join(format!("{}_compare.png", kind.name()));
+        let labelled: Vec<(&str, &aniso_render::Image)> =
+            images.iter().map(|(model, output)| (model.name(), &output.image)).collect();
+        write_side_by_side(&labelled, &compare).map_err(|e| e.to_string())?;
+        say!("wrote {}", compare.display());
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Render(args) => render(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("aniso: error: {message}");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,369 @@
+//! The renderer: primary and shadow rays through Embree, eq. 7 through the core's SIMD batch
+//! kernels in SoA batches per tile, tiles in parallel with rayon. The image does not depend on
+//! the thread count: each tile is computed alone and reductions run in tile order.
+
+use std::time::{Duration, Instant};
+
+use aniso::glam::Vec3;
+use aniso::{Material, Microfacet, Ohira, ShadingBatch, Soa3, Soa3Mut, Specular};
+use rayon::prelude::*;
+
+use crate::embree::{Device, EmbreeError, Scene};
+use crate::scene::{Face, Finish, SceneDescription};
+
+/// Tile edge in pixels: 256 shading points per batch.
+pub const TILE: usize = 16;
+/// Steps around the axis of every body of revolution.
+pub const SEGMENTS: usize = 2048;
+/// Linear background colour.
+pub const BACKGROUND: f32 = 0.02;
+
+/// Which specular model shades the image.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ModelKind {
+    /// The paper's microfacet model, eq. 9.
+    Microfacet,
+    /// Ohira's model, eq. 5.
+    Ohira,
+}
+
+impl ModelKind {
+    /// The model's name in file names and the highlight line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Microfacet => "microfacet",
+            Self::Ohira => "ohira",
+        }
+    }
+}
+
+/// The light.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Light {
+    /// A distant light: the direction towards it (any length).
+    Directional(Vec3),
+    /// A point light at a position.
+    Point(Vec3),
+}
+
+impl Light {
+    /// The unit direction from `p` towards the light and the distance to it.
+    #[inline]
+    fn towards(&self, p: Vec3) -> (Vec3, f32) {
+        match *self {
+            Self::Directional(direction) => (direction.normalize(), f32::INFINITY),
+            Self::Point(position) => {
+                let d = position - p;
+                let length = d.length();
+                (d / length, length)
+            }
+        }
+    }
+}
+
+/// The camera: it looks at the scene's centre from `direction`, `distance` away.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Camera {
+    /// From the scene's centre towards the eye (any length).
+    pub direction: Vec3,
+    /// Distance in units of the scene's radius. Large values give the paper's distant eye.
+    pub distance: f32,
+    /// Vertical field of view in degrees; `None` fits the scene.
+    pub fov_degrees: Option<f32>,
+}
+
+/// Everything a render needs besides the scene.
+#[derive(Debug, Clone, Copy)]
+pub struct Settings {
+    /// Image width in pixels.
+    pub width: usize,
+    /// Image height in pixels.
+    pub height: usize,
+    /// The camera.
+    pub camera: Camera,
+    /// The light.
+    pub light: Light,
+    /// The microfacet parameters (eq. 6).
+    pub microfacet: Microfacet,
+    /// Ohira's parameters (eq. 5).
+    pub ohira: Ohira,
+    /// Threads; `None` uses rayon's default.
+    pub threads: Option<usize>,
+    /// Scale of the shaded colour (a camera exposure; eq. 7's `k` is fixed by the preset).
+    pub exposure: f32,
+}
+
+/// A linear RGB image, row-major, top row first.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Image {
+    /// Width in pixels.
+    pub width: usize,
+    /// Height in pixels.
+    pub height: usize,
+    /// `3 * width * height` linear values.
+    pub rgb: Vec<f32>,
+}
+
+/// The highlight centres of section 4.2: `theta` (radians, paper's coordinates) of the
+/// largest specular factor among the hits on the top and on the side where the light and
+/// the eye are both above the surface.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Highlight {
+    /// On the top face.
+    pub top: Option<f32>,
+    /// On the side.
+    pub side: Option<f32>,
+}
+
+/// A finished render.
+#[derive(Debug, Clone)]
+pub struct Output {
+    /// The image.
+    pub image: Image,
+    /// The highlight centres (for scenes with a top and a side).
+    pub highlight: Highlight,
+    /// Rays traced: primary and shadow.
+    pub rays: u64,
+    /// Time of the render alone.
+    pub elapsed: Duration,
+}
+
+/// Errors of the renderer.
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    /// Embree failed.
+    #[error(transparent)]
+    Embree(#[from] EmbreeError),
+    /// The thread pool could not start.
+    #[error("thread pool: {0}")]
+    Threads(String),
+    /// A setting is out of range.
+    #[error("invalid setting: {0}")]
+    Setting(String),
+}
+
+/// A scene built into Embree, ready to render many times.
+pub struct Renderer {
+    description: SceneDescription,
+    scene: Scene,
+    _device: Device,
+}
+
+struct Ray {
+    origin: Vec3,
+    forward: Vec3,
+    right: Vec3,
+    up: Vec3,
+    tan_half: f32,
+}
+
+impl Ray {
+    fn new(description: &SceneDescription, settings: &Settings) -> Result<Self, RenderError> {
+        let direction =
+            settings.camera.direction.try_normalize().ok_or_else(|| RenderError::Setting("eye direction".into()))?;
+        let distance = settings.camera.distance * description.radius;
+        let origin = description.centre + direction * distance;
+        let forward = -direction;
+        let world_up = if forward.y.abs() > 0.999 { Vec3::Z } else { Vec3::Y };
+        let right = forward.cross(world_up).normalize();
+        let up = right.cross(forward);
+        let tan_half = match settings.camera.fov_degrees {
+            Some(fov) => (fov.to_radians() * 0.5).tan(),
+            None => {
+                1.08 * description.radius
+                    / (distance * distance - description.radius * description.radius).max(1e-6).sqrt()
+            }
+        };
+        Ok(Self { origin, forward, right, up, tan_half })
+    }
+
+    #[inline]
+    fn direction(&self, x: usize, y: usize, width: usize, height: usize) -> Vec3 {
+        let aspect = width as f32 / height as f32;
+        let sx = (2.0 * (x as f32 + 0.5) / width as f32 - 1.0) * aspect * self.tan_half;
+        let sy = (1.0 - 2.0 * (y as f32 + 0.5) / height as f32) * self.tan_half;
+        (self.forward + self.right * sx + self.up * sy).normalize()
+    }
+}
+
+/// One tile's result.
+struct TileOutput {
+    x0: usize,
+    y0: usize,
+    width: usize,
+    rgb: Vec<f32>,
+    /// Largest specular factor and its `theta`, on the top and on the side.
+    top: Option<(f32, f32)>,
+    side: Option<(f32, f32)>,
+    rays: u64,
+}
+
+fn better(current: Option<(f32, f32)>, value: f32, theta: f32) -> Option<(f32, f32)> {
+    match current {
+        Some((best, _)) if best >= value => current,
+        _ if value > 0.0 => Some((value, theta)),
+        _ => current,
+    }
+}
+
+impl Renderer {
+    /// Builds the scene in a new Embree device.
+    pub fn new(description: SceneDescription) -> Result<Self, RenderError> {
+        let device = Device::new()?;
+        let scene = Scene::new(&device, &description.meshes(SEGMENTS))?;
+        Ok(Self { description, scene, _device: device })
+    }
+
+    /// The scene.
+    pub fn description(&self) -> &SceneDescription {
+        &self.description
+    }
+
+    /// The material of the scene under `model`. The Ohira material's `k` is scaled so that its
+    /// peak `2r` gives the same brightest highlight as the microfacet peak `2c`.
+    pub fn material(&self, model: ModelKind, settings: &Settings) -> Material {
+        let microfacet = Specular::Microfacet(settings.microfacet);
+        let base = match self.description.finish {
+            Finish::Metal(colour) => Material::metal(colour, microfacet),
+            Finish::Plastic(colour) => Material::plastic(colour, microfacet),
+        }
+        .expect("the scenes' colours are valid");
+        match model {
+            ModelKind::Microfacet => base,
+            ModelKind::Ohira => base.with_model_matched_peak(Specular::Ohira(settings.ohira)),
+        }
+    }
+
+    /// Renders with `model`; `shade = false` traces the same rays and shades nothing (the
+    /// benchmark's `trace_only`).
+    pub fn render(&self, model: ModelKind, settings: &Settings, shade: bool) -> Result<Output, RenderError> {
+        if settings.width == 0 || settings.height == 0 || settings.width > 1 << 15 || settings.height > 1 << 15 {
+            return Err(RenderError::Setting(format!("image size {}x{}", settings.width, settings.height)));
+        }
+        if !(settings.exposure.is_finite() && settings.exposure > 0.0) {
+            return Err(RenderError::Setting(format!("exposure {}", settings.exposure)));
+        }
+        let camera = Ray::new(&self.description, settings)?;
+        let material = self.material(model, settings);
+        let tiles: Vec<(usize, usize)> = (0..settings.height.div_ceil(TILE))
+            .flat_map(|ty| (0..settings.width.div_ceil(TILE)).map(move |tx| (tx * TILE, ty * TILE)))
+            .collect();
+        let run = || -> Vec<TileOutput> {
+            tiles.par_iter().map(|&(x0, y0)| self.tile(x0, y0, &camera, &material, settings, shade)).collect()
+        };
+        let start = Instant::now();
+        let outputs = match settings.threads {
+            Some(threads) => rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .map_err(|e| RenderError::Threads(e.to_string()))?
+                .install(run),
+            None => run(),
+        };
+        let elapsed = start.elapsed();
+        let mut image = Image {
+            width: settings.width,
+            height: settings.height,
+            rgb: vec![0.0; 3 * settings.width * settings.height],
+        };
+        let (mut top, mut side, mut rays) = (None, None, 0);
+        for tile in &outputs {
+            for (row, chunk) in tile.rgb.chunks(3 * tile.width).enumerate() {
+                let start = 3 * ((tile.y0 + row) * settings.width + tile.x0);
+                image.rgb[start..start + chunk.len()].copy_from_slice(chunk);
+            }
+            if let Some((value, theta)) = tile.top {
+                top = better(top, value, theta);
+            }
+            if let Some((value, theta)) = tile.side {
+                side = better(side, value, theta);
+            }
+            rays += tile.rays;
+        }
+        let highlight = Highlight { top: top.map(|(_, theta)| theta), side: side.map(|(_, theta)| theta) };
+        Ok(Output { image, highlight, rays, elapsed })
+    }
+
+    fn tile(
+        &self,
+        x0: usize,
+        y0: usize,
+        camera: &Ray,
+        material: &Material,
+        settings: &Settings,
+        shade: bool,
+    ) -> TileOutput {
+        let width = TILE.min(settings.width - x0);
+        let height = TILE.min(settings.height - y0);
+        let mut rgb = vec![BACKGROUND; 3 * width * height];
+        let mut columns: [Vec<f32>; 12] = Default::default();
+        let mut hits = Vec::with_capacity(width * height);
+        let mut rays = 0u64;
+        for y in 0..height {
+            for x in 0..width {
+                let direction = camera.direction(x0 + x, y0 + y, settings.width, settings.height);
+                rays += 1;
+                let Some((t, geometry)) =
+                    self.scene.intersect(camera.origin.to_array(), direction.to_array(), f32::INFINITY)
+                else {
+                    continue;
+                };
+                let (surface, face) = self.description.surfaces[geometry as usize];
+                let p = camera.origin + direction * t;
+                let normal = surface.normal(p);
+                let (towards_light, light_distance) = settings.light.towards(p);
+                let mut light = towards_light;
+                if normal.dot(light) > 0.0 {
+                    rays += 1;
+                    let origin = p + normal * 1e-4;
+                    if self.scene.occluded(origin.to_array(), light.to_array(), light_distance) {
+                        // A zero light direction is degenerate: eq. 7 leaves the ambient term.
+                        light = Vec3::ZERO;
+                    }
+                }
+                let values = [normal, self.description.tangent(p, normal), light, -direction];
+                for (k, v) in values.iter().enumerate() {
+                    columns[3 * k].push(v.x);
+                    columns[3 * k + 1].push(v.y);
+                    columns[3 * k + 2].push(v.z);
+                }
+                hits.push((y * width + x, face, p.z.atan2(p.x), towards_light));
+            }
+        }
+        let (mut top, mut side) = (None, None);
+        if shade && !hits.is_empty() {
+            let n = hits.len();
+            let soa = |i: usize| Soa3::new(&columns[i], &columns[i + 1], &columns[i + 2]);
+            let batch = ShadingBatch { normal: soa(0), tangent: soa(3), light: soa(6), view: soa(9) };
+            let (mut r, mut g, mut b) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+            material.shade_batch(&batch, Soa3Mut::new(&mut r, &mut g, &mut b)).expect("columns have equal lengths");
+            let e = settings.exposure;
+            for (i, &(pixel, ..)) in hits.iter().enumerate() {
+                rgb[3 * pixel..3 * pixel + 3].copy_from_slice(&[e * r[i], e * g[i], e * b[i]]);
+            }
+            // The specular factor alone, unshadowed, for the highlight centres.
+            if hits.iter().any(|&(_, face, ..)| face != Face::Other) {
+                let mut unshadowed = columns.clone();
+                for (i, &(.., light)) in hits.iter().enumerate() {
+                    (unshadowed[6][i], unshadowed[7][i], unshadowed[8][i]) = (light.x, light.y, light.z);
+                }
+                let soa = |i: usize| Soa3::new(&unshadowed[i], &unshadowed[i + 1], &unshadowed[i + 2]);
+                let batch = ShadingBatch { normal: soa(0), tangent: soa(3), light: soa(6), view: soa(9) };
+                let mut factor = vec![0.0; n];
+                material.model().eval_batch(&batch, &mut factor).expect("columns have equal lengths");
+                for (i, &(_, face, theta, light)) in hits.iter().enumerate() {
+                    let normal = batch.normal.get(i);
+                    if normal.dot(light) <= 0.0 || normal.dot(batch.view.get(i)) <= 0.0 {
+                        continue;
+                    }
+                    match face {
+                        Face::Top => top = better(top, factor[i], theta),
+                        Face::Side => side = better(side, factor[i], theta),
+                        Face::Other => {}
+                    }
+                }
+            }
+        }
+        TileOutput { x0, y0, width, rgb, top, side, rays }
+    }
+}
