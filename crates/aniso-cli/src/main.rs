@@ -63,6 +63,7 @@ fn vector(text: &str) -> Result<Vec3, String> {
 }
 
 #[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
 struct RenderArgs {
     /// Which model shades the image.
     #[arg(long, value_enum, default_value = "both")]
@@ -212,23 +213,23 @@ fn render(args: RenderArgs) -> Result<(), String> {
         }
         images.push((model, output));
     }
-    if kind == SceneKind::Cylinder {
-        if let Light::Directional(light) = settings.light {
-            let half = (light.normalize() + settings.camera.direction.normalize()).normalize();
-            let alpha = alpha(half);
-            let degrees = |theta: Option<f32>| theta.map_or("none".to_owned(), |t| format!("{:.1}", t.to_degrees()));
-            for (model, output) in &images {
-                let side = output.highlight.side;
-                let top = output.highlight.top.map(|top| fold_half_turn(top, side.unwrap_or(alpha)));
-                let side = side.map(|s| fold_half_turn(s, s)); // into [0, 2 pi)
-                say!(
-                    "highlight {}: top={} side={} alpha={:.1}",
-                    model.name(),
-                    degrees(top),
-                    degrees(side),
-                    alpha.to_degrees()
-                );
-            }
+    if kind == SceneKind::Cylinder
+        && let Light::Directional(light) = settings.light
+    {
+        let half = (light.normalize() + settings.camera.direction.normalize()).normalize();
+        let alpha = alpha(half);
+        let degrees = |theta: Option<f32>| theta.map_or("none".to_owned(), |t| format!("{:.1}", t.to_degrees()));
+        for (model, output) in &images {
+            let side = output.highlight.side;
+            let top = output.highlight.top.map(|top| fold_half_turn(top, side.unwrap_or(alpha)));
+            let side = side.map(|s| fold_half_turn(s, s)); // into [0, 2 pi)
+            say!(
+                "highlight {}: top={} side={} alpha={:.1}",
+                model.name(),
+                degrees(top),
+                degrees(side),
+                alpha.to_degrees()
+            );
         }
     }
     if images.len() == 2 {

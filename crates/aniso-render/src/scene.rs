@@ -94,17 +94,26 @@ impl Surface {
     fn mesh(&self, segments: usize) -> TriangleMesh {
         match *self {
             Self::Revolved { start, end } => {
-                let mut positions = Vec::with_capacity(2 * segments);
-                for i in 0..segments {
-                    let (sin, cos) = (TAU * i as f32 / segments as f32).sin_cos();
-                    positions.push([start[0] * cos, start[1], start[0] * sin]);
-                    positions.push([end[0] * cos, end[1], end[0] * sin]);
+                // Rings along the profile too, so that no triangle is a long sliver (a fan of
+                // slivers from a disk's centre makes a poor BVH).
+                let length = ((end[0] - start[0]).powi(2) + (end[1] - start[1]).powi(2)).sqrt();
+                let rings = ((length * RINGS_PER_UNIT).ceil() as usize).clamp(1, 256);
+                let mut positions = Vec::with_capacity((rings + 1) * segments);
+                for k in 0..=rings {
+                    let f = k as f32 / rings as f32;
+                    let (r, y) = (start[0] + f * (end[0] - start[0]), start[1] + f * (end[1] - start[1]));
+                    for i in 0..segments {
+                        let (sin, cos) = (TAU * i as f32 / segments as f32).sin_cos();
+                        positions.push([r * cos, y, r * sin]);
+                    }
                 }
-                let mut triangles = Vec::with_capacity(2 * segments);
-                for i in 0..segments as u32 {
-                    let j = (i + 1) % segments as u32;
-                    triangles.push([2 * i, 2 * i + 1, 2 * j + 1]);
-                    triangles.push([2 * i, 2 * j + 1, 2 * j]);
+                let mut triangles = Vec::with_capacity(2 * rings * segments);
+                let index = |k: usize, i: usize| (k * segments + i % segments) as u32;
+                for k in 0..rings {
+                    for i in 0..segments {
+                        triangles.push([index(k, i), index(k + 1, i), index(k + 1, i + 1)]);
+                        triangles.push([index(k, i), index(k + 1, i + 1), index(k, i + 1)]);
+                    }
                 }
                 TriangleMesh { positions, triangles }
             }
@@ -143,6 +152,9 @@ pub struct SceneDescription {
     /// The exposure that suits the finish: metal shows only its (dim, sharp) specular lobe.
     pub exposure: f32,
 }
+
+/// Rings per unit of profile length in the tessellation.
+const RINGS_PER_UNIT: f32 = 16.0;
 
 /// Brushed aluminium.
 pub const ALUMINIUM: Vec3 = Vec3::new(0.91, 0.92, 0.92);

@@ -1,0 +1,108 @@
+//! `aniso render` as a user runs it: the highlight line, the files, and clear errors.
+
+use std::process::Command;
+
+fn aniso(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_aniso")).args(args).output().expect("the binary runs")
+}
+
+fn temp_dir(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("aniso-cli-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+/// Parses `highlight <model>: top=<deg> side=<deg> alpha=<deg>`.
+fn highlight(stdout: &str, model: &str) -> (f32, f32, f32) {
+    let line = stdout.lines().find(|l| l.starts_with(&format!("highlight {model}: "))).expect("highlight line");
+    let value = |key: &str| -> f32 {
+        let rest = &line[line.find(&format!("{key}=")).expect("key") + key.len() + 1..];
+        rest.split_whitespace().next().unwrap().parse().expect("degrees")
+    };
+    let degrees = line.split_whitespace().filter(|w| w.contains('=')).all(|w| {
+        let v = w.split('=').nth(1).unwrap();
+        v.split('.').nth(1).is_some_and(|d| d.len() == 1)
+    });
+    assert!(degrees, "degrees have one decimal: {line}");
+    (value("top"), value("side"), value("alpha"))
+}
+
+#[test]
+fn default_render_reproduces_section_4_2() {
+    let out = temp_dir("default");
+    let result = aniso(&["render", "--width", "256", "--height", "256", "--out", out.to_str().unwrap()]);
+    assert!(result.status.success(), "{}", String::from_utf8_lossy(&result.stderr));
+    let stdout = String::from_utf8(result.stdout).unwrap();
+    let (top, side, alpha) = highlight(&stdout, "microfacet");
+    assert!((top - side).abs() <= 2.0 && (top - alpha).abs() <= 2.0 && (side - alpha).abs() <= 2.0, "{stdout}");
+    let (top, side, _) = highlight(&stdout, "ohira");
+    assert!((top - side).abs() > 5.0, "Ohira's centres should part: {stdout}");
+    assert_eq!(stdout.lines().filter(|l| l.starts_with("rendered 256x256 in ") && l.ends_with(" Mrays/s)")).count(), 2);
+    for name in ["cylinder_microfacet.png", "cylinder_ohira.png", "cylinder_compare.png"] {
+        let image = image::open(out.join(name)).expect("a PNG");
+        let expected_width = if name.ends_with("compare.png") { 512 } else { 256 };
+        assert_eq!((image.width(), image.height()), (expected_width, 256), "{name}");
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn exr_and_other_scenes() {
+    let out = temp_dir("exr");
+    for scene in ["record", "knob", "plate"] {
+        let result = aniso(&[
+            "render",
+            "--scene",
+            scene,
+            "--model",
+            "microfacet",
+            "--width",
+            "48",
+            "--height",
+            "32",
+            "--exr",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(result.status.success(), "{}", String::from_utf8_lossy(&result.stderr));
+        let exr = image::open(out.join(format!("{scene}_microfacet.exr")));
+        assert!(exr.is_err() || exr.unwrap().width() == 48);
+        assert!(out.join(format!("{scene}_microfacet.exr")).metadata().unwrap().len() > 0);
+        assert_eq!(image::open(out.join(format!("{scene}_microfacet.png"))).unwrap().width(), 48);
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn bad_input_is_a_clear_error_with_exit_code_2() {
+    let blocker = temp_dir("blocker");
+    std::fs::write(&blocker, b"a file, not a folder").unwrap();
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["render", "--scene", "teapot"], "invalid value"),
+        (vec!["render", "--a", "0"], "must be finite and > 0"),
+        (vec!["render", "--c", "nan"], "must be finite and > 0"),
+        (vec!["render", "--r", "-1"], "must be finite and > 0"),
+        (vec!["render", "--width", "0"], "image size"),
+        (vec!["render", "--light", "0,0,0"], "not all zero"),
+        (vec!["render", "--eye", "1,2"], "three finite numbers"),
+        (vec!["render", "--fov", "200"], "--fov"),
+        (vec!["render", "--threads", "0"], "--threads"),
+        (vec!["render", "--out", blocker.to_str().unwrap()], "cannot create output folder"),
+        (vec!["frobnicate"], "unrecognized subcommand"),
+    ];
+    for (args, message) in cases {
+        let result = aniso(&args);
+        let stderr = String::from_utf8_lossy(&result.stderr);
+        assert_eq!(result.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains(message), "{args:?}: expected `{message}` in: {stderr}");
+        assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+    }
+    let _ = std::fs::remove_file(&blocker);
+}
+
+#[test]
+fn help_shows_examples() {
+    let result = aniso(&["render", "--help"]);
+    let stdout = String::from_utf8_lossy(&result.stdout);
+    assert!(result.status.success() && stdout.contains("Examples:") && stdout.contains("--scene"));
+}
