@@ -169,7 +169,7 @@ fn render(args: RenderArgs) -> Result<(), String> {
         }
         settings.camera.fov_degrees = Some(fov);
     }
-    if kind != defaults.scene {
+    if kind != defaults.scene.kind {
         settings.exposure = SceneDescription::new(kind).exposure;
     }
     if let Some(exposure) = args.exposure {

@@ -65,9 +65,9 @@ fn exr_and_other_scenes() {
             out.to_str().unwrap(),
         ]);
         assert!(result.status.success(), "{}", String::from_utf8_lossy(&result.stderr));
-        let exr = image::open(out.join(format!("{scene}_microfacet.exr")));
-        assert!(exr.is_err() || exr.unwrap().width() == 48);
-        assert!(out.join(format!("{scene}_microfacet.exr")).metadata().unwrap().len() > 0);
+        let exr = image::open(out.join(format!("{scene}_microfacet.exr"))).expect("an EXR").to_rgb32f();
+        assert_eq!(exr.dimensions(), (48, 32));
+        assert!(exr.pixels().all(|p| p.0.iter().all(|v| v.is_finite() && *v >= 0.0)));
         assert_eq!(image::open(out.join(format!("{scene}_microfacet.png"))).unwrap().width(), 48);
     }
     let _ = std::fs::remove_dir_all(&out);

@@ -13,10 +13,6 @@ use crate::scene::{Face, Finish, SceneDescription};
 
 /// Tile edge in pixels: 256 shading points per batch.
 pub const TILE: usize = 16;
-/// Steps around the axis of every body of revolution.
-pub const SEGMENTS: usize = 2048;
-/// Linear background colour.
-pub const BACKGROUND: f32 = 0.02;
 
 /// Which specular model shades the image.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -170,7 +166,7 @@ impl Ray {
         let tan_half = match settings.camera.fov_degrees {
             Some(fov) => (fov.to_radians() * 0.5).tan(),
             None => {
-                1.08 * description.radius
+                description.constants.fit * description.radius
                     / (distance * distance - description.radius * description.radius).max(1e-6).sqrt()
             }
         };
@@ -210,7 +206,7 @@ impl Renderer {
     /// Builds the scene in a new Embree device.
     pub fn new(description: SceneDescription) -> Result<Self, RenderError> {
         let device = Device::new()?;
-        let scene = Scene::new(&device, &description.meshes(SEGMENTS))?;
+        let scene = Scene::new(&device, &description.meshes())?;
         Ok(Self { description, scene, _device: device })
     }
 
@@ -295,7 +291,8 @@ impl Renderer {
     ) -> TileOutput {
         let width = TILE.min(settings.width - x0);
         let height = TILE.min(settings.height - y0);
-        let mut rgb = vec![BACKGROUND; 3 * width * height];
+        let constants = &self.description.constants;
+        let mut rgb = vec![constants.background; 3 * width * height];
         let mut columns: [Vec<f32>; 12] = Default::default();
         let mut hits = Vec::with_capacity(width * height);
         let mut rays = 0u64;
@@ -315,7 +312,7 @@ impl Renderer {
                 let mut light = towards_light;
                 if normal.dot(light) > 0.0 {
                     rays += 1;
-                    let origin = p + normal * 1e-4;
+                    let origin = p + normal * constants.shadow_offset;
                     if self.scene.occluded(origin.to_array(), light.to_array(), light_distance) {
                         // A zero light direction is degenerate: eq. 7 leaves the ambient term.
                         light = Vec3::ZERO;

@@ -91,13 +91,14 @@ impl Surface {
         }
     }
 
-    fn mesh(&self, segments: usize) -> TriangleMesh {
+    fn mesh(&self, constants: &Constants) -> TriangleMesh {
+        let segments = constants.segments;
         match *self {
             Self::Revolved { start, end } => {
                 // Rings along the profile too, so that no triangle is a long sliver (a fan of
                 // slivers from a disk's centre makes a poor BVH).
                 let length = ((end[0] - start[0]).powi(2) + (end[1] - start[1]).powi(2)).sqrt();
-                let rings = ((length * RINGS_PER_UNIT).ceil() as usize).clamp(1, 256);
+                let rings = ((length * constants.rings_per_unit).ceil() as usize).clamp(1, 256);
                 let mut positions = Vec::with_capacity((rings + 1) * segments);
                 for k in 0..=rings {
                     let f = k as f32 / rings as f32;
@@ -134,6 +135,22 @@ pub enum Finish {
     Plastic(Vec3),
 }
 
+/// How a scene is turned into triangles and rays: shared by every scene, read from the
+/// default scene file.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Constants {
+    /// Steps around the axis of a body of revolution.
+    pub segments: usize,
+    /// Rings per unit of profile length.
+    pub rings_per_unit: f32,
+    /// Linear background colour.
+    pub background: f32,
+    /// Shadow rays start this far along the normal.
+    pub shadow_offset: f32,
+    /// The fitted field of view shows this many times the scene's radius.
+    pub fit: f32,
+}
+
 /// A scene: analytic surfaces (geometry ID = index), their faces, the brush and the finish.
 #[derive(Debug, Clone)]
 pub struct SceneDescription {
@@ -151,15 +168,15 @@ pub struct SceneDescription {
     pub radius: f32,
     /// The exposure that suits the finish: metal shows only its (dim, sharp) specular lobe.
     pub exposure: f32,
+    /// Tessellation and ray constants.
+    pub constants: Constants,
 }
-
-/// Rings per unit of profile length in the tessellation.
-const RINGS_PER_UNIT: f32 = 16.0;
 
 /// Brushed aluminium.
 pub const ALUMINIUM: Vec3 = Vec3::new(0.91, 0.92, 0.92);
 
-fn revolved(profile: &[[f32; 2]], faces: &[Face]) -> Vec<(Surface, Face)> {
+/// The surfaces of a profile revolved about `y`, one per segment.
+pub fn revolved(profile: &[[f32; 2]], faces: &[Face]) -> Vec<(Surface, Face)> {
     profile
         .windows(2)
         .zip(faces)
@@ -168,22 +185,14 @@ fn revolved(profile: &[[f32; 2]], faces: &[Face]) -> Vec<(Surface, Face)> {
 }
 
 impl SceneDescription {
-    /// The scene of `kind`.
+    /// The scene of `kind`. The cylinder is the one of `scenes/default.scene`; the others are
+    /// built in and share its constants.
     pub fn new(kind: SceneKind) -> Self {
+        let default = crate::description::default_scene();
+        let constants = default.scene.constants;
         let spun = Brush::Spun(Spun::new(Vec3::ZERO, Vec3::Y).expect("valid axis"));
         match kind {
-            SceneKind::Cylinder => Self {
-                kind,
-                surfaces: revolved(
-                    &[[0.0, 0.0], [1.0, 0.0], [1.0, -1.0], [0.0, -1.0]],
-                    &[Face::Top, Face::Side, Face::Other],
-                ),
-                brush: spun,
-                finish: Finish::Metal(ALUMINIUM),
-                centre: Vec3::new(0.0, -0.5, 0.0),
-                radius: 1.12,
-                exposure: 24.0,
-            },
+            SceneKind::Cylinder => default.scene,
             SceneKind::Knob => Self {
                 kind,
                 surfaces: revolved(
@@ -195,6 +204,7 @@ impl SceneDescription {
                 centre: Vec3::new(0.0, -0.3, 0.0),
                 radius: 1.05,
                 exposure: 24.0,
+                constants,
             },
             SceneKind::Record => Self {
                 kind,
@@ -207,6 +217,7 @@ impl SceneDescription {
                 centre: Vec3::ZERO,
                 radius: 1.51,
                 exposure: 6.0,
+                constants,
             },
             SceneKind::Plate => Self {
                 kind,
@@ -216,14 +227,14 @@ impl SceneDescription {
                 centre: Vec3::ZERO,
                 radius: 1.42,
                 exposure: 24.0,
+                constants,
             },
         }
     }
 
-    /// Triangle meshes, one per surface, with `segments` steps around the axis. At 2048 the
-    /// silhouette is within 1.2e-6 of the true circle: below a pixel at 1024 px.
-    pub fn meshes(&self, segments: usize) -> Vec<TriangleMesh> {
-        self.surfaces.iter().map(|(surface, _)| surface.mesh(segments)).collect()
+    /// Triangle meshes, one per surface (see [`Constants`]).
+    pub fn meshes(&self) -> Vec<TriangleMesh> {
+        self.surfaces.iter().map(|(surface, _)| surface.mesh(&self.constants)).collect()
     }
 
     /// The brush tangent at a surface point.
