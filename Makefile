@@ -4,7 +4,7 @@ CARGO ?= cargo
 PREFIX ?= $(CURDIR)/build/prefix
 BASE ?= main
 
-.PHONY: all setup demo test test-rust test-ffi lint doc header install bench bench-compare clean
+.PHONY: all setup demo test test-rust test-ffi test-cpp-host cpp-host lint doc header install bench bench-compare clean
 
 all: test
 
@@ -17,7 +17,7 @@ demo: setup
 	$(CARGO) run --release -q -p aniso-cli -- render --out out
 	@echo "images: $(CURDIR)/out/cylinder_microfacet.png, cylinder_ohira.png, cylinder_compare.png"
 
-test: setup lint test-rust doc test-ffi
+test: setup lint test-rust doc test-ffi test-cpp-host
 	@echo "make test: all checks passed"
 
 lint:
@@ -31,6 +31,22 @@ test-rust:
 # pkg-config and CMake packages.
 test-ffi:
 	ffi_tests/run.sh
+
+# The C++ Embree host: renders the default cylinder through the C ABI into
+# out/cpp_host_{microfacet,ohira}.png.
+cpp-host: setup
+	ffi_tests/cpp_host/run.sh
+
+# The host once more under ASan+UBSan, then its images against `aniso render`'s. Tolerance:
+# mean <= 0.5/255 and <= 1% of pixels off by more than 2/255. Both trace the same file's
+# tessellation and camera with the same float operations; only the tangent's length (unit
+# from the C ABI, raw in Rust) and libm's last bits differ, so pixels move by rounding only.
+test-cpp-host: setup
+	ANISO_SANITIZE=1 ffi_tests/cpp_host/run.sh
+	$(CARGO) run --release -q -p aniso-cli -- render --out out >/dev/null
+	for model in microfacet ohira; do \
+	  $(CARGO) run --release -q -p aniso-cli -- compare out/cylinder_$$model.png out/cpp_host_$$model.png || exit 1; \
+	done
 
 # Regenerates include/aniso.h with the pinned cbindgen; `make test` fails while it is stale.
 header:

@@ -35,6 +35,44 @@ enum Command {
   aniso render --a 0.5 --b 8 --c 60 --light 1,0.3,0.2 --eye 0.3,0.4,1 --exr
   aniso render --scene record --point-light 2,3,1 --fov 35 --distance 4 --out renders")]
     Render(RenderArgs),
+    /// Compare two images of the same size; exit 1 when they differ beyond the tolerance.
+    #[command(after_help = "Example:
+  aniso compare out/cylinder_microfacet.png out/cpp_host_microfacet.png")]
+    Compare(CompareArgs),
+}
+
+#[derive(clap::Args)]
+struct CompareArgs {
+    /// The reference image.
+    reference: PathBuf,
+    /// The image to check.
+    candidate: PathBuf,
+    /// Largest mean absolute difference per channel, in 1/255.
+    #[arg(long, default_value_t = 0.5)]
+    max_mean: f64,
+    /// A channel is "off" when it differs by more than this many 1/255.
+    #[arg(long, default_value_t = 2)]
+    threshold: u8,
+    /// Largest share of pixels with a channel off.
+    #[arg(long, default_value_t = 0.01)]
+    max_share: f64,
+}
+
+/// Whether the images agree; the statistics line is printed either way.
+fn compare(args: CompareArgs) -> Result<bool, String> {
+    let open = |path: &PathBuf| {
+        aniso_render::output::open_rgb8(path).map_err(|e| format!("cannot read {}: {e}", path.display()))
+    };
+    let (reference, candidate) = (open(&args.reference)?, open(&args.candidate)?);
+    let stats = aniso_render::output::difference(&reference, &candidate, args.threshold).map_err(|e| e.to_string())?;
+    say!(
+        "compare: mean {:.3}/255, max {}/255, {:.3}% of pixels off by more than {}/255",
+        stats.mean,
+        stats.max,
+        100.0 * stats.share_off,
+        args.threshold
+    );
+    Ok(stats.mean <= args.max_mean && stats.share_off <= args.max_share)
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -245,10 +283,12 @@ fn render(args: RenderArgs) -> Result<(), String> {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Render(args) => render(args),
+        Command::Render(args) => render(args).map(|()| true),
+        Command::Compare(args) => compare(args),
     };
     match result {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(true) => ExitCode::SUCCESS,
+        Ok(false) => ExitCode::from(1),
         Err(message) => {
             eprintln!("aniso: error: {message}");
             ExitCode::from(2)

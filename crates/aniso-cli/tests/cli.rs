@@ -106,3 +106,23 @@ fn help_shows_examples() {
     let stdout = String::from_utf8_lossy(&result.stdout);
     assert!(result.status.success() && stdout.contains("Examples:") && stdout.contains("--scene"));
 }
+
+#[test]
+fn compare_passes_equal_images_and_fails_different_ones() {
+    let dir = temp_dir("compare");
+    std::fs::create_dir_all(&dir).unwrap();
+    let (a, b, c) = (dir.join("a.png"), dir.join("b.png"), dir.join("c.png"));
+    image::RgbImage::from_pixel(8, 8, image::Rgb([10, 20, 30])).save(&a).unwrap();
+    image::RgbImage::from_fn(8, 8, |x, _| if x == 0 { image::Rgb([200, 20, 30]) } else { image::Rgb([10, 20, 30]) })
+        .save(&b)
+        .unwrap();
+    image::RgbImage::new(4, 4).save(&c).unwrap();
+    assert_eq!(aniso(&["compare", a.to_str().unwrap(), a.to_str().unwrap()]).status.code(), Some(0));
+    let differ = aniso(&["compare", a.to_str().unwrap(), b.to_str().unwrap()]);
+    assert_eq!(differ.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&differ.stdout).contains("12.500% of pixels off"));
+    let sizes = aniso(&["compare", a.to_str().unwrap(), c.to_str().unwrap()]);
+    assert_eq!(sizes.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&sizes.stderr).contains("sizes differ"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

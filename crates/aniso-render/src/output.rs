@@ -91,6 +91,38 @@ pub fn write_side_by_side(images: &[(&str, &Image)], path: &Path) -> Result<(), 
     side_by_side(images).save_with_format(path, image::ImageFormat::Png).map_err(write_error(path))
 }
 
+/// Reads an image as 8-bit RGB.
+pub fn open_rgb8(path: &Path) -> Result<RgbImage, image::ImageError> {
+    Ok(image::open(path)?.to_rgb8())
+}
+
+/// How two 8-bit images differ.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Difference {
+    /// Mean absolute difference per channel, in 1/255.
+    pub mean: f64,
+    /// Largest difference of any channel, in 1/255.
+    pub max: u8,
+    /// Share of pixels with a channel off by more than the threshold.
+    pub share_off: f64,
+}
+
+/// Compares two images of the same size.
+pub fn difference(a: &RgbImage, b: &RgbImage, threshold: u8) -> Result<Difference, String> {
+    if a.dimensions() != b.dimensions() {
+        return Err(format!("sizes differ: {:?} and {:?}", a.dimensions(), b.dimensions()));
+    }
+    let (mut sum, mut max, mut off) = (0u64, 0u8, 0usize);
+    for (pa, pb) in a.pixels().zip(b.pixels()) {
+        let d = pa.0.iter().zip(pb.0).map(|(&x, y)| x.abs_diff(y)).max().unwrap_or(0);
+        sum += pa.0.iter().zip(pb.0).map(|(&x, y)| x.abs_diff(y) as u64).sum::<u64>();
+        max = max.max(d);
+        off += usize::from(d > threshold);
+    }
+    let pixels = (a.width() as usize * a.height() as usize).max(1);
+    Ok(Difference { mean: sum as f64 / (3 * pixels) as f64, max, share_off: off as f64 / pixels as f64 })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
