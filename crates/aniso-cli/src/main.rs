@@ -5,7 +5,6 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use aniso::cylinder::{alpha, fold_half_turn};
 use aniso::glam::Vec3;
 use aniso::{Microfacet, Ohira};
 use aniso_render::output::{write_exr, write_png, write_side_by_side};
@@ -35,10 +34,53 @@ enum Command {
   aniso render --a 0.5 --b 8 --c 60 --light 1,0.3,0.2 --eye 0.3,0.4,1 --exr
   aniso render --scene record --point-light 2,3,1 --fov 35 --distance 4 --out renders")]
     Render(RenderArgs),
+    /// Regenerate every figure of the paper into a folder with an index.html.
+    #[command(after_help = "Examples:
+  aniso figures                       # figures/index.html and its images
+  aniso figures --out /tmp/figs --size 160 --exr")]
+    Figures(FiguresArgs),
     /// Compare two images of the same size; exit 1 when they differ beyond the tolerance.
     #[command(after_help = "Example:
   aniso compare out/cylinder_microfacet.png out/cpp_host_microfacet.png")]
     Compare(CompareArgs),
+}
+
+#[derive(clap::Args)]
+struct FiguresArgs {
+    /// Output folder.
+    #[arg(long, default_value = "figures")]
+    out: PathBuf,
+    /// Edge of each render in pixels.
+    #[arg(long, default_value_t = 320)]
+    size: usize,
+    /// Also write linear EXR next to each rendered PNG.
+    #[arg(long)]
+    exr: bool,
+}
+
+fn figures(args: FiguresArgs) -> Result<(), String> {
+    if !(16..=4096).contains(&args.size) {
+        return Err(format!("--size must be from 16 to 4096 pixels, got {}", args.size));
+    }
+    let options = aniso_figures::Options { size: args.size, exr: args.exr, ..Default::default() };
+    // Drawn on standard error, and hidden when that is not a terminal.
+    let bar = indicatif::ProgressBar::new(aniso_figures::STEPS);
+    bar.set_style(indicatif::ProgressStyle::with_template("{bar:32} {pos}/{len} {msg}").map_err(|e| e.to_string())?);
+    let start = std::time::Instant::now();
+    let made = aniso_figures::generate(&args.out, &options, &mut |step| {
+        bar.set_message(step.to_owned());
+        bar.inc(1);
+    })
+    .map_err(|e| e.to_string())?;
+    bar.finish_and_clear();
+    let files: usize = made.iter().map(|f| f.files.len()).sum();
+    say!(
+        "wrote {} figures ({files} files) and {} in {:.1} s",
+        made.len(),
+        args.out.join("index.html").display(),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(())
 }
 
 #[derive(clap::Args)]
@@ -252,15 +294,11 @@ fn render(args: RenderArgs) -> Result<(), String> {
         images.push((model, output));
     }
     if kind == SceneKind::Cylinder
-        && let Light::Directional(light) = settings.light
+        && let Some(alpha) = settings.alpha()
     {
-        let half = (light.normalize() + settings.camera.direction.normalize()).normalize();
-        let alpha = alpha(half);
-        let degrees = |theta: Option<f32>| theta.map_or("none".to_owned(), |t| format!("{:.1}", t.to_degrees()));
+        let degrees = |theta: Option<f32>| theta.map_or("none".to_owned(), |t| format!("{t:.1}"));
         for (model, output) in &images {
-            let side = output.highlight.side;
-            let top = output.highlight.top.map(|top| fold_half_turn(top, side.unwrap_or(alpha)));
-            let side = side.map(|s| fold_half_turn(s, s)); // into [0, 2 pi)
+            let (top, side) = output.highlight.degrees(alpha);
             say!(
                 "highlight {}: top={} side={} alpha={:.1}",
                 model.name(),
@@ -284,6 +322,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Render(args) => render(args).map(|()| true),
+        Command::Figures(args) => figures(args).map(|()| true),
         Command::Compare(args) => compare(args),
     };
     match result {

@@ -109,6 +109,32 @@ pub struct Highlight {
     pub top: Option<f32>,
     /// On the side.
     pub side: Option<f32>,
+    /// The largest specular factor counted, on either face (0 if none).
+    pub peak: f32,
+}
+
+impl Highlight {
+    /// The centres in degrees in `[0, 360)`, the top folded into the half-turn nearest the
+    /// side (or `alpha` when the side has none): the top is symmetric under `theta + 180`.
+    pub fn degrees(&self, alpha: f32) -> (Option<f32>, Option<f32>) {
+        use aniso::cylinder::fold_half_turn;
+        let top = self.top.map(|top| fold_half_turn(top, self.side.unwrap_or(alpha)).to_degrees());
+        let side = self.side.map(|side| fold_half_turn(side, side).to_degrees());
+        (top, side)
+    }
+}
+
+impl Settings {
+    /// `alpha` of eq. 18 and eq. 22 for the distant light and eye: `tan(alpha) = h_z / h_x`
+    /// with `H = normalize(L + E)`; `None` for a point light.
+    pub fn alpha(&self) -> Option<f32> {
+        match self.light {
+            Light::Directional(light) => {
+                Some(aniso::cylinder::alpha((light.normalize() + self.camera.direction.normalize()).normalize()))
+            }
+            Light::Point(_) => None,
+        }
+    }
 }
 
 /// A finished render.
@@ -276,7 +302,8 @@ impl Renderer {
             }
             rays += tile.rays;
         }
-        let highlight = Highlight { top: top.map(|(_, theta)| theta), side: side.map(|(_, theta)| theta) };
+        let peak = top.map_or(0.0, |(v, _)| v).max(side.map_or(0.0, |(v, _)| v));
+        let highlight = Highlight { top: top.map(|(_, theta)| theta), side: side.map(|(_, theta)| theta), peak };
         Ok(Output { image, highlight, rays, elapsed })
     }
 

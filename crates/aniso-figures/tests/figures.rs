@@ -1,0 +1,90 @@
+//! `aniso figures`' output: the index names real images of the stated sizes, every figure is
+//! there, the grazing pair differs, and the plots' maxima sit at alpha.
+
+use std::path::PathBuf;
+
+use aniso::cylinder::{self, Face};
+use aniso_figures::plots::{self, PlotModel};
+use aniso_figures::{Options, generate};
+
+fn out_dir() -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("aniso-figures-test-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+#[test]
+fn index_names_every_figure_and_every_file_decodes_at_its_size() {
+    let out = out_dir();
+    let options = Options { size: 64, exr: true, samples: 720 };
+    let mut steps = 0;
+    let figures = generate(&out, &options, &mut |_| steps += 1).expect("figures are written");
+    assert_eq!(steps as u64, aniso_figures::STEPS);
+    let html = std::fs::read_to_string(out.join("index.html")).unwrap();
+    for number in ["10", "15", "16", "17a", "17b", "17c", "17d", "18", "19", "20", "22, 24, 25", "26"] {
+        assert!(html.contains(&format!("<h2>Figure {number}: ")), "figure {number} is missing from the index");
+    }
+    assert!(!html.contains("http://") && !html.contains("https://"), "no external resources");
+    // Every <img> of the page: the file exists and has the stated size.
+    let mut images = 0;
+    for tag in html.split("<img ").skip(1) {
+        let attribute = |name: &str| -> String {
+            let start = tag.find(&format!("{name}=\"")).expect("attribute") + name.len() + 2;
+            tag[start..start + tag[start..].find('"').unwrap()].to_owned()
+        };
+        let (src, width, height) = (attribute("src"), attribute("width"), attribute("height"));
+        let (width, height): (u32, u32) = (width.parse().unwrap(), height.parse().unwrap());
+        let path = out.join(&src);
+        if src.ends_with(".svg") {
+            let svg = std::fs::read_to_string(&path).expect("the SVG exists");
+            assert!(
+                svg.contains(&format!("width=\"{width}\"")) && svg.contains(&format!("height=\"{height}\"")),
+                "{src}"
+            );
+            assert!(svg.contains("<text"), "{src} has labels");
+        } else {
+            let image = image::open(&path).unwrap_or_else(|e| panic!("{src} decodes: {e}"));
+            assert_eq!((image.width(), image.height()), (width, height), "{src}");
+        }
+        images += 1;
+    }
+    assert_eq!(images, figures.iter().map(|f| f.files.len()).sum::<usize>());
+    // --exr writes linear EXR next to each rendered PNG.
+    let exr = image::open(out.join("fig10a_ohira.exr")).expect("an EXR").to_rgb32f();
+    assert_eq!(exr.dimensions(), (64, 64));
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn grazing_pair_differs() {
+    let out = out_dir().with_extension("grazing");
+    let options = Options { size: 96, exr: false, samples: 360 };
+    std::fs::create_dir_all(&out).unwrap();
+    let figures = aniso_figures::renders::figures_15_16(&out, &options).unwrap();
+    assert!(figures[0].caption.contains("largest phi(H)") && figures[1].caption.contains("largest chord is 0.0000"));
+    let count_bright = |name: &str| {
+        let image = image::open(out.join(name)).unwrap().to_rgb8();
+        image.pixels().filter(|p| p.0.iter().any(|&c| c > 60)).count()
+    };
+    let microfacet = count_bright("fig15_microfacet_grazing.png");
+    let ohira = count_bright("fig16_ohira_grazing.png");
+    assert!(microfacet > 100, "the microfacet image shows a highlight ({microfacet} bright pixels)");
+    assert_eq!(ohira, 0, "the Ohira image has no specular pixel");
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn plot_maxima_sit_at_alpha() {
+    let samples = 3600;
+    let step = 360.0 / samples as f32;
+    let (light, eye) = plots::light_eye();
+    let alpha = cylinder::alpha((light + eye).normalize()).to_degrees().rem_euclid(360.0);
+    let distance = |a: f32, b: f32| ((a - b + 540.0).rem_euclid(360.0) - 180.0).abs();
+    let top = plots::argmax(&plots::curve(PlotModel::Microfacet, Face::Top, samples));
+    let side = plots::argmax(&plots::curve(PlotModel::Microfacet, Face::Side, samples));
+    assert!(distance(top, alpha).min(distance(top, alpha + 180.0)) <= step, "top max {top}, alpha {alpha}");
+    assert!(distance(side, alpha) <= step, "side max {side}, alpha {alpha}");
+    // Ohira's maxima leave alpha (figures 22-25's point).
+    let ohira_top = plots::argmax(&plots::curve(PlotModel::Ohira, Face::Top, samples));
+    assert!(distance(ohira_top, alpha).min(distance(ohira_top, alpha + 180.0)) > 10.0, "Ohira top {ohira_top}");
+}
