@@ -4,7 +4,7 @@ CARGO ?= cargo
 PREFIX ?= $(CURDIR)/build/prefix
 BASE ?= main
 
-.PHONY: all setup demo test test-rust test-ffi test-cpp-host cpp-host lint doc header install bench bench-compare clean
+.PHONY: all setup demo figures test test-rust test-ffi test-cpp-host test-figures cpp-host lint doc header install bench bench-compare clean
 
 all: test
 
@@ -17,7 +17,7 @@ demo: setup
 	$(CARGO) run --release -q -p aniso-cli -- render --out out
 	@echo "images: $(CURDIR)/out/cylinder_microfacet.png, cylinder_ohira.png, cylinder_compare.png"
 
-test: setup lint test-rust doc test-ffi test-cpp-host
+test: setup lint test-rust doc test-ffi test-cpp-host test-figures
 	@echo "make test: all checks passed"
 
 lint:
@@ -31,6 +31,14 @@ test-rust:
 # pkg-config and CMake packages.
 test-ffi:
 	ffi_tests/run.sh
+
+# Every figure of the paper into figures/ (open figures/index.html).
+figures: setup
+	$(CARGO) run --release -q -p aniso-cli -- figures --out figures
+
+# A small `aniso figures`, loaded in headless Chromium: every image must decode.
+test-figures: setup
+	scripts/check-figures-page.sh
 
 # The C++ Embree host: renders the default cylinder through the C ABI into
 # out/cpp_host_{microfacet,ohira}.png.

@@ -10,6 +10,7 @@ command -v cmake >/dev/null || need_apt+=(cmake)
 command -v pkg-config >/dev/null || need_apt+=(pkg-config)
 command -v nm >/dev/null || need_apt+=(binutils)
 [ -f /usr/include/png.h ] || need_apt+=(libpng-dev)
+[ -f /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ] || need_apt+=(fonts-dejavu-core)
 command -v python3 >/dev/null || need_apt+=(python3)
 # The sanitizer runtimes come with gcc; libasan/libubsan are separate packages on Debian.
 ls /usr/lib/gcc/x86_64-linux-gnu/*/libasan.so >/dev/null 2>&1 || [ "$(uname -m)" != x86_64 ] || need_apt+=(libasan8 libubsan1)
