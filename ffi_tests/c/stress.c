@@ -1,0 +1,149 @@
+/* Concurrency stress test of libaniso: many threads call every evaluation entry point at once,
+ * on shared and on distinct inputs, for a bounded time, and compare every result bit for bit
+ * with a single-threaded run; other threads create and free materials meanwhile.
+ * Usage: stress [THREADS] [MILLISECONDS] */
+#define _POSIX_C_SOURCE 200809L
+#include "aniso.h"
+
+#include <math.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#define N 1000
+#define MAX_THREADS 64
+
+typedef struct {
+    float columns[12][N];
+    float positions[3][N];
+} Inputs;
+
+typedef struct {
+    float microfacet[N], ohira[N], rgb[3][N], tangent[3][N];
+} Results;
+
+static Inputs shared;
+static Results reference;
+static AnisoMaterial *shared_material;
+static double deadline;
+static int failures;
+static pthread_mutex_t failures_lock = PTHREAD_MUTEX_INITIALIZER;
+
+static const AnisoMicrofacetParams micro = {1.0f, 4.0f, 40.0f};
+static const AnisoOhiraParams ohira = {1.0f, 4.0f, 20.0f};
+static const AnisoSpunField spun = {{0.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}};
+
+static double now(void) {
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static void fill(Inputs *in, unsigned seed) {
+    int i, c;
+    for (i = 0; i < N; i++) {
+        for (c = 0; c < 12; c++) {
+            seed = seed * 1664525u + 1013904223u;
+            in->columns[c][i] = (float)(seed >> 8) / 16777216.0f * 2.0f - 1.0f;
+        }
+        for (c = 0; c < 3; c++) in->positions[c][i] = in->columns[3 + c][i];
+    }
+}
+
+static AnisoShadingSoa batch(const Inputs *in, const float *tangent[3]) {
+    AnisoShadingSoa s;
+    s.normal.x = in->columns[0]; s.normal.y = in->columns[1]; s.normal.z = in->columns[2];
+    s.tangent.x = tangent[0]; s.tangent.y = tangent[1]; s.tangent.z = tangent[2];
+    s.light.x = in->columns[6]; s.light.y = in->columns[7]; s.light.z = in->columns[8];
+    s.view.x = in->columns[9]; s.view.y = in->columns[10]; s.view.z = in->columns[11];
+    return s;
+}
+
+/* Every entry point once over `in`, into `out`, with `material`. Returns 0 on success. */
+static int evaluate(const Inputs *in, const AnisoMaterial *material, Results *out) {
+    AnisoSoa3 positions, normals;
+    AnisoSoa3Mut tangents, rgb;
+    const float *tangent[3];
+    AnisoShadingSoa s;
+    positions.x = in->positions[0]; positions.y = in->positions[1]; positions.z = in->positions[2];
+    normals.x = in->columns[0]; normals.y = in->columns[1]; normals.z = in->columns[2];
+    tangents.x = out->tangent[0]; tangents.y = out->tangent[1]; tangents.z = out->tangent[2];
+    rgb.x = out->rgb[0]; rgb.y = out->rgb[1]; rgb.z = out->rgb[2];
+    if (aniso_tangents_spun(&spun, &positions, &normals, N, &tangents) != ANISO_STATUS_OK) return 1;
+    tangent[0] = out->tangent[0]; tangent[1] = out->tangent[1]; tangent[2] = out->tangent[2];
+    s = batch(in, tangent);
+    if (aniso_microfacet_eval(&micro, &s, N, out->microfacet) != ANISO_STATUS_OK) return 1;
+    if (aniso_ohira_eval(&ohira, &s, N, out->ohira) != ANISO_STATUS_OK) return 1;
+    if (aniso_material_shade(material, &s, N, &rgb) != ANISO_STATUS_OK) return 1;
+    return 0;
+}
+
+static void fail(const char *what) {
+    pthread_mutex_lock(&failures_lock);
+    failures++;
+    fprintf(stderr, "stress: %s\n", what);
+    pthread_mutex_unlock(&failures_lock);
+}
+
+static void *evaluator(void *arg) {
+    int distinct = (int)(size_t)arg % 2;
+    Inputs *own = distinct ? malloc(sizeof *own) : NULL;
+    Results *mine = malloc(sizeof *mine), *expected = distinct ? malloc(sizeof *expected) : &reference;
+    if (distinct) {
+        fill(own, 7u + (unsigned)(size_t)arg);
+        if (evaluate(own, shared_material, expected)) fail("single-threaded run on distinct inputs failed");
+    }
+    while (now() < deadline) {
+        if (evaluate(distinct ? own : &shared, shared_material, mine)) fail("an entry point failed");
+        if (memcmp(mine, expected, sizeof *mine) != 0) fail("results differ from the single-threaded run");
+    }
+    free(mine);
+    if (distinct) {
+        free(own);
+        free(expected);
+    }
+    return NULL;
+}
+
+static void *material_churn(void *arg) {
+    AnisoSpecular specular;
+    AnisoVec3 colour = {0.8f, 0.3f, 0.1f};
+    Results *mine = malloc(sizeof *mine);
+    unsigned count = 0;
+    (void)arg;
+    memset(&specular, 0, sizeof specular);
+    specular.model = ANISO_MODEL_MICROFACET;
+    specular.microfacet = micro;
+    while (now() < deadline) {
+        AnisoMaterial *m = NULL;
+        if (aniso_material_new_metal(&specular, colour, &m) != ANISO_STATUS_OK || !m) fail("material_new failed");
+        if ((count++ & 15u) == 0 && evaluate(&shared, m, mine)) fail("evaluation with a fresh material failed");
+        aniso_material_free(m);
+    }
+    free(mine);
+    return NULL;
+}
+
+int main(int argc, char **argv) {
+    int threads = argc > 1 ? atoi(argv[1]) : 8, i;
+    double milliseconds = argc > 2 ? atof(argv[2]) : 1000.0;
+    pthread_t pool[MAX_THREADS];
+    AnisoSpecular specular;
+    AnisoVec3 colour = {0.9f, 0.8f, 0.6f};
+    if (threads < 2 || threads > MAX_THREADS) threads = 8;
+    memset(&specular, 0, sizeof specular);
+    specular.model = ANISO_MODEL_MICROFACET;
+    specular.microfacet = micro;
+    if (aniso_material_new_metal(&specular, colour, &shared_material) != ANISO_STATUS_OK) return 2;
+    fill(&shared, 1u);
+    if (evaluate(&shared, shared_material, &reference)) return 2;
+    deadline = now() + milliseconds / 1000.0;
+    for (i = 0; i < threads; i++)
+        pthread_create(&pool[i], NULL, i < threads - 2 ? evaluator : material_churn, (void *)(size_t)i);
+    for (i = 0; i < threads; i++) pthread_join(pool[i], NULL);
+    aniso_material_free(shared_material);
+    printf("stress: %d threads for %.0f ms: %d passed, %d failed\n", threads, milliseconds, failures == 0, failures);
+    return failures == 0 ? 0 : 1;
+}
