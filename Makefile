@@ -4,7 +4,7 @@ CARGO ?= cargo
 PREFIX ?= $(CURDIR)/build/prefix
 BASE ?= main
 
-.PHONY: all setup demo figures test test-rust test-ffi test-cpp-host test-figures cpp-host lint doc header install bench bench-compare clean
+.PHONY: all setup demo figures fuzz test test-rust test-ffi test-cpp-host test-figures test-valgrind cpp-host lint doc header install bench bench-compare clean
 
 all: test
 
@@ -17,7 +17,7 @@ demo: setup
 	$(CARGO) run --release -q -p aniso-cli -- render --out out
 	@echo "images: $(CURDIR)/out/cylinder_microfacet.png, cylinder_ohira.png, cylinder_compare.png"
 
-test: setup lint test-rust doc test-ffi test-cpp-host test-figures
+test: setup lint test-rust doc test-ffi test-cpp-host test-figures test-valgrind
 	@echo "make test: all checks passed"
 
 lint:
@@ -31,6 +31,17 @@ test-rust:
 # pkg-config and CMake packages.
 test-ffi:
 	ffi_tests/run.sh
+
+# Miri cannot be installed here (no nightly component can be fetched), so the unsafe code's
+# unit tests and the SIMD suite run under valgrind memcheck instead.
+VALGRIND_RUNNER := valgrind -q --error-exitcode=3 --leak-check=full --show-possibly-lost=no --errors-for-leak-kinds=definite
+test-valgrind: setup
+	CARGO_TARGET_X86_64_UNKNOWN_LINUX_GNU_RUNNER="$(VALGRIND_RUNNER)" $(CARGO) test -q -p aniso-capi --lib
+	CARGO_TARGET_X86_64_UNKNOWN_LINUX_GNU_RUNNER="$(VALGRIND_RUNNER)" $(CARGO) test -q -p aniso --test simd_levels
+
+# libFuzzer through cargo-fuzz, FUZZ_SECONDS (default 60) per target; grows fuzz/corpus.
+fuzz: setup
+	scripts/fuzz.sh
 
 # Every figure of the paper into figures/ (open figures/index.html).
 figures: setup

@@ -26,6 +26,23 @@ for variant in shared static asan; do
     "$build/smoke_$variant" "$build/vectors.txt"
 done
 
+# Valgrind memcheck once: zero errors, zero definite or indirect leaks.
+memcheck=(valgrind -q --error-exitcode=3 --leak-check=full --show-possibly-lost=no --errors-for-leak-kinds=definite,indirect)
+printf 'smoke (valgrind): '
+"${memcheck[@]}" "$build/smoke_shared" "$build/vectors.txt"
+
+# Concurrency: every evaluation entry point from many threads at once against a
+# single-threaded run, with materials created and freed meanwhile; plain, under ASan+UBSan
+# (leaks included), ThreadSanitizer and valgrind.
+link=(-L"$prefix/lib" -laniso -Wl,-rpath,"$prefix/lib" -lm -lpthread)
+cc "${cflags[@]}" ffi_tests/c/stress.c -o "$build/stress" "${link[@]}"
+cc "${cflags[@]}" -g -fsanitize=address,undefined -fno-sanitize-recover=all ffi_tests/c/stress.c -o "$build/stress_asan" "${link[@]}"
+cc "${cflags[@]}" -g -fsanitize=thread ffi_tests/c/stress.c -o "$build/stress_tsan" "${link[@]}"
+"$build/stress" 8 1500
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 "$build/stress_asan" 8 1000
+TSAN_OPTIONS=halt_on_error=1 "$build/stress_tsan" 8 1000
+"${memcheck[@]}" "$build/stress" 4 300
+
 # The header alone compiles as C11 and as C++17.
 cc -std=c11 -Wall -Wextra -Wpedantic -Werror -fsyntax-only -x c include/aniso.h
 c++ -std=c++17 -Wall -Wextra -Wpedantic -Werror -fsyntax-only -x c++ include/aniso.h

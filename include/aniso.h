@@ -323,9 +323,9 @@ AnisoStatus aniso_material_shade_one(const struct AnisoMaterial *material,
 
 // Eq. 9 for `n` points: `out[i] = phi(H)`. `n = 0` returns OK and touches nothing.
 //
-// Errors (nothing written): NULL `params`, `in`, `out` or component pointer (with `n > 0`):
-// `ANISO_STATUS_NULL_POINTER`; bad parameters: `ANISO_STATUS_INVALID_PARAMETERS`;
-// misaligned, overlapping or overflowing arrays: `ANISO_STATUS_INVALID_ARGUMENT`.
+// Errors (nothing written), checked in this order: a NULL `params`, `in`, `out` or component
+// pointer (with `n > 0`): `ANISO_STATUS_NULL_POINTER`; misaligned, overlapping or overflowing
+// arrays: `ANISO_STATUS_INVALID_ARGUMENT`; bad parameters: `ANISO_STATUS_INVALID_PARAMETERS`.
 // Thread-safe. Runs at the best SIMD level the CPU has (or `ANISO_SIMD`).
 //
 // # Safety

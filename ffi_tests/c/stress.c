@@ -29,6 +29,7 @@ static Results reference;
 static AnisoMaterial *shared_material;
 static double deadline;
 static int failures;
+static long rounds;
 static pthread_mutex_t failures_lock = PTHREAD_MUTEX_INITIALIZER;
 
 static const AnisoMicrofacetParams micro = {1.0f, 4.0f, 40.0f};
@@ -95,10 +96,15 @@ static void *evaluator(void *arg) {
         fill(own, 7u + (unsigned)(size_t)arg);
         if (evaluate(own, shared_material, expected)) fail("single-threaded run on distinct inputs failed");
     }
+    long done = 0;
     while (now() < deadline) {
         if (evaluate(distinct ? own : &shared, shared_material, mine)) fail("an entry point failed");
         if (memcmp(mine, expected, sizeof *mine) != 0) fail("results differ from the single-threaded run");
+        done++;
     }
+    pthread_mutex_lock(&failures_lock);
+    rounds += done;
+    pthread_mutex_unlock(&failures_lock);
     free(mine);
     if (distinct) {
         free(own);
@@ -144,6 +150,7 @@ int main(int argc, char **argv) {
         pthread_create(&pool[i], NULL, i < threads - 2 ? evaluator : material_churn, (void *)(size_t)i);
     for (i = 0; i < threads; i++) pthread_join(pool[i], NULL);
     aniso_material_free(shared_material);
-    printf("stress: %d threads for %.0f ms: %d passed, %d failed\n", threads, milliseconds, failures == 0, failures);
+    printf("stress: %d threads for %.0f ms, %ld rounds compared: %ld passed, %d failed\n", threads, milliseconds, rounds,
+           rounds - failures, failures);
     return failures == 0 ? 0 : 1;
 }

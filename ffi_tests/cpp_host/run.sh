@@ -28,6 +28,10 @@ cmp "$build/cpp_host_plugin_microfacet.png" out/cpp_host_microfacet.png
 echo "cpp_host: the plugin build gives the same image as the linked build"
 
 if [ "${ANISO_SANITIZE:-0}" = 1 ]; then
+  # Valgrind memcheck once on the release host (Embree runs its AVX2 code under valgrind).
+  valgrind -q --error-exitcode=3 --leak-check=full --show-possibly-lost=no --errors-for-leak-kinds=definite \
+    "$build/release/cpp_host" --scene scenes/default.scene --model microfacet --width 48 --height 48 \
+    --threads 2 --out "$build/valgrind_cpp_host.png" | sed 's/^/  valgrind: /'
   configure "$build/sanitize" -DANISO_SANITIZE=ON -DCMAKE_BUILD_TYPE=Debug
   # Leak checking covers the host; Embree's TBB keeps worker state until exit, reported as
   # reachable, so only definite leaks fail.

@@ -174,6 +174,9 @@ pub unsafe extern "C" fn aniso_material_shade(
     guard::status(|| {
         // SAFETY: the caller's contract.
         let material = unsafe { material_ref(material)? };
+        if input.is_null() {
+            return Err(crate::status::ANISO_STATUS_NULL_POINTER);
+        }
         // SAFETY: the caller's contract.
         let out = unsafe { read(out)? };
         // SAFETY: the caller's contract.

@@ -69,11 +69,15 @@ unsafe fn eval_batch<P: ModelParams>(
         return ANISO_STATUS_OK;
     }
     guard::status(|| {
+        // Null pointers first, then the arrays' layout, then the parameters.
         // SAFETY: the caller's contract.
-        let model = unsafe { read(params)? }.model()?;
+        let params = unsafe { read(params)? };
+        if input.is_null() || out.is_null() {
+            return Err(crate::status::ANISO_STATUS_NULL_POINTER);
+        }
         // SAFETY: the caller's contract.
         let (batch, [out]) = unsafe { pointers::shading_batch(input, [out], n)? };
-        model.eval_batch(&batch, out).map_err(|_| crate::status::ANISO_STATUS_INVALID_ARGUMENT)
+        params.model()?.eval_batch(&batch, out).map_err(|_| crate::status::ANISO_STATUS_INVALID_ARGUMENT)
     })
 }
 
@@ -101,9 +105,9 @@ pub(crate) fn write_one<T>(out: *mut T, value: T) -> Result<(), AnisoStatus> {
 
 /// Eq. 9 for `n` points: `out[i] = phi(H)`. `n = 0` returns OK and touches nothing.
 ///
-/// Errors (nothing written): NULL `params`, `in`, `out` or component pointer (with `n > 0`):
-/// `ANISO_STATUS_NULL_POINTER`; bad parameters: `ANISO_STATUS_INVALID_PARAMETERS`;
-/// misaligned, overlapping or overflowing arrays: `ANISO_STATUS_INVALID_ARGUMENT`.
+/// Errors (nothing written), checked in this order: a NULL `params`, `in`, `out` or component
+/// pointer (with `n > 0`): `ANISO_STATUS_NULL_POINTER`; misaligned, overlapping or overflowing
+/// arrays: `ANISO_STATUS_INVALID_ARGUMENT`; bad parameters: `ANISO_STATUS_INVALID_PARAMETERS`.
 /// Thread-safe. Runs at the best SIMD level the CPU has (or `ANISO_SIMD`).
 ///
 /// # Safety

@@ -45,8 +45,10 @@ pub struct AnisoLinearField {
     pub direction: AnisoVec3,
 }
 
+/// Checks the pointers and arrays, then builds the field (its parameters checked last), then
+/// writes the unit tangents.
 fn unit_tangents(
-    field: Brush,
+    field: impl FnOnce() -> Result<Brush, aniso_core::ParamError>,
     positions: *const AnisoSoa3,
     normals: *const AnisoSoa3,
     n: usize,
@@ -58,6 +60,7 @@ fn unit_tangents(
     let inputs = [p[0], p[1], p[2], q[0], q[1], q[2]];
     // SAFETY: the callers' contract.
     let (inputs, [x, y, z]) = unsafe { pointers::arrays(inputs, components_mut(&out), n)? };
+    let field = field().map_err(|_| ANISO_STATUS_INVALID_ARGUMENT)?;
     for i in 0..n {
         let position = Vec3::new(inputs[0][i], inputs[1][i], inputs[2][i]);
         let normal = Vec3::new(inputs[3][i], inputs[4][i], inputs[5][i]);
@@ -67,8 +70,8 @@ fn unit_tangents(
     Ok(())
 }
 
-/// The shared body of the entry points: `n = 0` is OK; the field is read and built, then the
-/// tangents are written.
+/// The shared body of the entry points: `n = 0` is OK; then, in this order, null pointers
+/// (`NULL_POINTER`), the arrays' layout and the field's parameters (`INVALID_ARGUMENT`).
 ///
 /// # Safety
 /// As for each entry point.
@@ -85,8 +88,8 @@ unsafe fn field_entry<T: Copy + std::panic::RefUnwindSafe>(
     }
     guard::status(|| {
         // SAFETY: the caller's contract.
-        let brush = make(unsafe { read(field)? }).map_err(|_| ANISO_STATUS_INVALID_ARGUMENT)?;
-        unit_tangents(brush, positions, normals, n, out)
+        let field = unsafe { read(field)? };
+        unit_tangents(|| make(field), positions, normals, n, out)
     })
 }
 

@@ -205,7 +205,7 @@ pub fn figures_15_16(out: &Path, options: &Options) -> Result<Vec<Figure>, Figur
     // Expose so that the microfacet image's brightest point is 0.9; Ohira's gets the same.
     settings.exposure = 1.0;
     let probe = renderer.render(ModelKind::Microfacet, &settings, true)?;
-    let material = renderer.material(ModelKind::Microfacet, &settings);
+    let material = renderer.material(ModelKind::Microfacet, &settings)?;
     let background = renderer.description().constants.background;
     let brightest = probe.image.rgb.iter().copied().filter(|&v| v != background).fold(0.0f32, f32::max).max(1e-12);
     settings.exposure = (0.9 / brightest).min(1e6);

@@ -243,17 +243,17 @@ impl Renderer {
 
     /// The material of the scene under `model`. The Ohira material's `k` is scaled so that its
     /// peak `2r` gives the same brightest highlight as the microfacet peak `2c`.
-    pub fn material(&self, model: ModelKind, settings: &Settings) -> Material {
+    pub fn material(&self, model: ModelKind, settings: &Settings) -> Result<Material, RenderError> {
         let microfacet = Specular::Microfacet(settings.microfacet);
         let base = match self.description.finish {
             Finish::Metal(colour) => Material::metal(colour, microfacet),
             Finish::Plastic(colour) => Material::plastic(colour, microfacet),
-        }
-        .expect("the scenes' colours are valid");
+        };
         match model {
             ModelKind::Microfacet => base,
-            ModelKind::Ohira => base.with_model_matched_peak(Specular::Ohira(settings.ohira)),
+            ModelKind::Ohira => base.and_then(|base| base.with_model_matched_peak(Specular::Ohira(settings.ohira))),
         }
+        .map_err(|e| RenderError::Setting(e.to_string()))
     }
 
     /// Renders with `model`; `shade = false` traces the same rays and shades nothing (the
@@ -266,7 +266,7 @@ impl Renderer {
             return Err(RenderError::Setting(format!("exposure {}", settings.exposure)));
         }
         let camera = Ray::new(&self.description, settings)?;
-        let material = self.material(model, settings);
+        let material = self.material(model, settings)?;
         let tiles: Vec<(usize, usize)> = (0..settings.height.div_ceil(TILE))
             .flat_map(|ty| (0..settings.width.div_ceil(TILE)).map(move |tx| (tx * TILE, ty * TILE)))
             .collect();

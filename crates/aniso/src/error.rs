@@ -31,6 +31,12 @@ pub enum ParamError {
         /// The parameter's name.
         name: &'static str,
     },
+    /// The material's brightest possible colour would overflow `f32`.
+    #[error("material coefficients let eq. 7 reach {value:e}, beyond f32")]
+    Overflow {
+        /// The bound that overflowed (as `f64`).
+        value: f64,
+    },
     /// The parameters are individually valid but a ratio the model needs overflows `f32`.
     #[error("{model} parameters give {ratio} = {value}, which is not a finite f32")]
     RatioOverflow {

@@ -50,8 +50,8 @@ pub struct Frame {
 impl Frame {
     /// Builds the frame from a normal and a brush tangent; neither needs unit length.
     ///
-    /// `w = normalize(normal)`, `u` = the tangent projected into the tangent plane and
-    /// normalized, `v = w x u`. Returns `None` when the normal or the tangent is degenerate
+    /// `w = normalize(normal)`, `u` = the tangent projected into the tangent plane (twice, so
+    /// that `u.w` stays at rounding level) and normalized, `v = w x u`. Returns `None` when the normal or the tangent is degenerate
     /// or the tangent is parallel to the normal (see [`PARALLEL_SINE_SQUARED`]).
     #[inline]
     pub fn new(normal: Vec3, tangent: Vec3) -> Option<Self> {
@@ -69,6 +69,10 @@ impl Frame {
             return None;
         }
         let u = across * across_length_squared.sqrt().recip();
+        // Project once more: for a tangent close to the normal the first projection keeps a
+        // rounding error of about 1e-7 / sin(t, n) along w; the second removes it.
+        let u = u - w * u.dot(w);
+        let u = u * u.length_squared().sqrt().recip();
         Some(Self { u, v: w.cross(u), w })
     }
 
@@ -90,6 +94,15 @@ mod tests {
         assert!((frame.u - Vec3::X).length() < 1e-6);
         assert!((frame.w - Vec3::Y).length() < 1e-6);
         assert!(frame.u.dot(frame.w).abs() < 1e-6);
+    }
+
+    #[test]
+    fn a_tangent_near_the_normal_still_gives_an_orthonormal_frame() {
+        let n = Vec3::new(-1.0, 8e-11, 0.0);
+        let t = Vec3::new(-1.0, 2e-5, 1e-10);
+        let frame = Frame::new(n, t).unwrap();
+        assert!(frame.u.dot(frame.w).abs() < 1e-6, "{}", frame.u.dot(frame.w));
+        assert!((frame.u.length() - 1.0).abs() < 1e-6);
     }
 
     #[test]

@@ -32,6 +32,15 @@ impl Specular {
         crate::simd::Kernel::point(self, normal, tangent, light, view)[0]
     }
 
+    /// An upper bound of the factor for any direction and any parameters: `2 max(a, b, c)`
+    /// (`2 max(p, q, r)`). It is the peak [`Self::peak`] in the paper's regime `a, b <= c`.
+    pub fn bound(&self) -> f64 {
+        match self {
+            Self::Microfacet(m) => 2.0 * f64::from(m.a().max(m.b()).max(m.c())),
+            Self::Ohira(m) => 2.0 * f64::from(m.p().max(m.q()).max(m.r())),
+        }
+    }
+
     /// The largest value the lobe reaches in the paper's regime: `2c` (eq. 9) or `2r` (eq. 5).
     pub fn peak(&self) -> f32 {
         match self {
@@ -86,7 +95,9 @@ impl Material {
     /// highlight's brightest specular value is `k * peak = 0.9`.
     pub const SPECULAR_PER_PEAK: f32 = 0.9;
 
-    /// A material from eq. 7's coefficients; each must be finite and `>= 0`, colours too.
+    /// A material from eq. 7's coefficients; each must be finite and `>= 0`, colours too, and
+    /// together they must keep eq. 7 finite: `(d + k_d) (max C_d + k bound max C_s)` within
+    /// `f32` (see [`Specular::bound`]).
     pub fn new(
         ambient: f32,
         diffuse: f32,
@@ -95,14 +106,24 @@ impl Material {
         specular_colour: Vec3,
         model: Specular,
     ) -> Result<Self, ParamError> {
-        Ok(Self {
+        let material = Self {
             ambient: non_negative("d", ambient)?,
             diffuse: non_negative("k_d", diffuse)?,
             specular: non_negative("k", specular)?,
             colour: colour("C_d", colour_value)?,
             specular_colour: colour("C_s", specular_colour)?,
             model,
-        })
+        };
+        // Every intermediate of the kernel's eq. 7 at its largest: the lit factor, the specular
+        // term, the sum, and the product. Half of f32::MAX leaves room for rounding.
+        let lit = f64::from(material.ambient) + f64::from(material.diffuse);
+        let specular_term = f64::from(material.specular) * model.bound();
+        let sum = f64::from(material.colour.max_element()) + specular_term * f64::from(material.specular_colour.max_element());
+        let brightest = [lit, specular_term, sum, lit * sum].into_iter().fold(0.0, f64::max);
+        if brightest > f64::from(f32::MAX) / 2.0 {
+            return Err(ParamError::Overflow { value: brightest });
+        }
+        Ok(material)
     }
 
     /// Plastic (section 3): `C_d` the object's colour, `C_s` white.
@@ -118,17 +139,16 @@ impl Material {
         Self::new(Self::PLASTIC_AMBIENT, Self::DIFFUSE, k, Vec3::ZERO, specular_colour, model)
     }
 
-    /// The same material with another specular model.
-    pub fn with_model(mut self, model: Specular) -> Self {
-        self.model = model;
-        self
+    /// The same material with another specular model (checked as [`Self::new`]).
+    pub fn with_model(self, model: Specular) -> Result<Self, ParamError> {
+        Self::new(self.ambient, self.diffuse, self.specular, self.colour, self.specular_colour, model)
     }
 
     /// The same material with `k` rescaled so that the new model's peak gives the same
-    /// brightest highlight as before (for side-by-side comparisons).
-    pub fn with_model_matched_peak(self, model: Specular) -> Self {
+    /// brightest highlight as before (for side-by-side comparisons); checked as [`Self::new`].
+    pub fn with_model_matched_peak(self, model: Specular) -> Result<Self, ParamError> {
         let specular = self.specular * self.model.peak() / model.peak();
-        Self { specular, model, ..self }
+        Self::new(self.ambient, self.diffuse, specular, self.colour, self.specular_colour, model)
     }
 
     /// Ambient share `d`.
@@ -198,6 +218,15 @@ mod tests {
     }
 
     #[test]
+    fn rejects_coefficients_that_overflow_eq_7() {
+        let model = Specular::Microfacet(Microfacet::default());
+        let err = Material::new(3e38, 3e38, 1.0, Vec3::ONE, Vec3::ONE, model).unwrap_err();
+        assert!(matches!(err, ParamError::Overflow { .. }));
+        assert!(Material::new(0.1, 0.9, 1e37, Vec3::ONE, Vec3::ONE, model).is_err());
+        assert!(Material::new(0.1, 0.9, 1e30, Vec3::ONE, Vec3::ONE, model).is_ok());
+    }
+
+    #[test]
     fn rejects_negative_coefficients() {
         let model = Specular::Microfacet(Microfacet::default());
         assert!(Material::new(-0.1, 1.0, 1.0, Vec3::ONE, Vec3::ONE, model).is_err());
@@ -210,7 +239,7 @@ mod tests {
     #[test]
     fn matched_peak_keeps_the_brightest_highlight() {
         let m = plastic();
-        let o = m.with_model_matched_peak(Specular::Ohira(Ohira::default()));
+        let o = m.with_model_matched_peak(Specular::Ohira(Ohira::default())).unwrap();
         assert!((o.specular() * o.model().peak() - m.specular() * m.model().peak()).abs() < 1e-6);
     }
 }

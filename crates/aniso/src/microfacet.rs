@@ -171,6 +171,21 @@ mod tests {
     }
 
     #[test]
+    fn accepts_parameters_outside_the_papers_regime() {
+        // a > b, b > c and Ohira's p = q are valid inputs: documented, not refused.
+        let frame = Frame::new(Vec3::Z, Vec3::X).unwrap();
+        for (a, b, c) in [(5.0, 1.0, 40.0), (1.0, 60.0, 40.0), (80.0, 90.0, 1.0)] {
+            let model = Microfacet::new(a, b, c).unwrap();
+            for h in [Vec3::Z, Vec3::new(1.0, 0.2, 0.05), Vec3::new(-0.3, 0.9, 0.01)] {
+                let phi = model.phi(h, &frame);
+                assert!(phi.is_finite() && phi >= 0.0 && f64::from(phi) <= 2.0 * f64::from(a.max(b).max(c)));
+            }
+        }
+        let isotropic = crate::Ohira::new(2.0, 2.0, 20.0).unwrap();
+        assert!(isotropic.eval(Vec3::Z, Vec3::X, Vec3::new(1.0, 0.0, 1.0), Vec3::new(-1.0, 0.1, 1.0)) > 0.0);
+    }
+
+    #[test]
     fn phi_along_normal_is_two_c() {
         let model = Microfacet::new(1.0, 4.0, 40.0).unwrap();
         let frame = Frame::new(Vec3::Z, Vec3::X).unwrap();
