@@ -238,7 +238,7 @@ pub fn render_settings(args: &RenderArgs) -> Result<(SceneKind, Settings), Strin
     )
     .map_err(|e| e.to_string())?;
     let matched = if args.a.is_some() || args.b.is_some() || args.c.is_some() {
-        Ohira::matched_to(&microfacet)
+        Ohira::matched_to(&microfacet).map_err(|e| e.to_string())?
     } else {
         settings.ohira
     };

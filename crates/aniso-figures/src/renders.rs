@@ -134,7 +134,7 @@ pub fn figure_17(out: &Path, options: &Options) -> Result<Vec<Figure>, FigureErr
         for (label, microfacet, turn) in renders {
             let mut settings = base;
             settings.microfacet = microfacet;
-            settings.ohira = Ohira::matched_to(&microfacet);
+            settings.ohira = Ohira::matched_to(&microfacet).expect("the paper's parameters match");
             // Turning the object about x by `turn` = turning the light and the eye by -`turn`.
             let rotation = Quat::from_rotation_x(-turn.to_radians());
             settings.camera.direction = rotation * settings.camera.direction;
@@ -194,7 +194,7 @@ pub fn grazing_settings(options: &Options) -> Settings {
     settings.light = Light::Point(Vec3::new(0.0, 0.2, 2.2));
     settings.camera.direction = Vec3::new(0.25, 0.36, 1.0);
     settings.microfacet = m(1.0, 10.0, 40.0);
-    settings.ohira = Ohira::matched_to(&settings.microfacet);
+    settings.ohira = Ohira::matched_to(&settings.microfacet).expect("valid");
     settings
 }
 

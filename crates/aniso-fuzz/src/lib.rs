@@ -272,14 +272,18 @@ fn core_levels_inner(u: &mut Unstructured<'_>) -> Result<()> {
     let n = u.int_in_range(0..=70usize)?;
     let columns = columns(u, n)?;
     let input = batch(&columns);
-    let models = [Specular::Microfacet(microfacet), Specular::Ohira(Ohira::matched_to(&microfacet))];
+    let mut models = vec![Specular::Microfacet(microfacet)];
+    models.extend(Ohira::matched_to(&microfacet).ok().map(Specular::Ohira));
     for model in models {
         let mut reference = vec![0.0; n];
         model.eval_batch_at(Level::Scalar, &input, &mut reference).expect("equal lengths");
-        let material = Material::plastic(Vec3::new(0.7, 0.2, 0.1), model).expect("valid");
+        // The plastic preset scales k by 1/peak, which is refused for extreme parameters.
+        let material = Material::plastic(Vec3::new(0.7, 0.2, 0.1), model).ok();
         let mut shaded = [vec![0.0; n], vec![0.0; n], vec![0.0; n]];
         let [r, g, bl] = &mut shaded;
-        material.shade_batch_at(Level::Scalar, &input, Soa3Mut::new(r, g, bl)).expect("equal lengths");
+        if let Some(material) = &material {
+            material.shade_batch_at(Level::Scalar, &input, Soa3Mut::new(r, g, bl)).expect("equal lengths");
+        }
         for level in Level::supported() {
             let mut got = vec![f32::NAN; n];
             model.eval_batch_at(level, &input, &mut got).expect("equal lengths");
@@ -288,10 +292,13 @@ fn core_levels_inner(u: &mut Unstructured<'_>) -> Result<()> {
                 let [nn, t, l, v] = point(&columns, i);
                 assert_eq!(w.to_bits(), model.eval(nn, t, l, v).to_bits());
             }
-            let mut rgb = [vec![f32::NAN; n], vec![f32::NAN; n], vec![f32::NAN; n]];
-            let [r, g, bl] = &mut rgb;
-            material.shade_batch_at(level, &input, Soa3Mut::new(r, g, bl)).expect("equal lengths");
-            assert_eq!(bits(&rgb.concat()), bits(&shaded.concat()), "{level} shade");
+            if let Some(material) = &material {
+                let mut rgb = [vec![f32::NAN; n], vec![f32::NAN; n], vec![f32::NAN; n]];
+                let [r, g, bl] = &mut rgb;
+                material.shade_batch_at(level, &input, Soa3Mut::new(r, g, bl)).expect("equal lengths");
+                assert!(rgb.iter().flatten().all(|v| v.is_finite() && *v >= 0.0), "{level} shade is finite");
+                assert_eq!(bits(&rgb.concat()), bits(&shaded.concat()), "{level} shade");
+            }
         }
     }
     Ok(())

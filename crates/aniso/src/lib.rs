@@ -25,7 +25,7 @@
 //! assert!(phi > 0.0 && phi <= 80.0); // 0 < phi(H) <= 2c
 //!
 //! // Ohira's lobe with the same angular widths: (p, q, r) = (a, b, c/2).
-//! let ohira = Ohira::matched_to(&microfacet);
+//! let ohira = Ohira::matched_to(&microfacet)?;
 //! assert!(ohira.eval(normal, tangent, light, eye) >= 0.0);
 //! # Ok::<(), aniso::ParamError>(())
 //! ```

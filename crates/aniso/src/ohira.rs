@@ -51,9 +51,10 @@ impl Ohira {
     /// so seen from the eye the lobe is `2a/c` and `2b/c` wide. Ohira's lobe around `R` is
     /// `p/r` and `q/r` wide (eq. 5 for a small angle to `R`). Equal widths give `p = a`,
     /// `q = b`, `r = c/2`. The peaks then differ: `2r = c` here against `2c` for eq. 9.
-    pub fn matched_to(microfacet: &Microfacet) -> Self {
+    ///
+    /// Fails only where `c/2` underflows to 0 (the smallest subnormal `c`) or a ratio overflows.
+    pub fn matched_to(microfacet: &Microfacet) -> Result<Self, ParamError> {
         Self::new(microfacet.a(), microfacet.b(), microfacet.c() * 0.5)
-            .expect("a valid microfacet model gives valid Ohira parameters")
     }
 
     /// The semi-axis along `U`.
@@ -132,7 +133,7 @@ impl Ohira {
 /// Matched to the default microfacet model: `(p, q, r) = (1, 4, 20)`.
 impl Default for Ohira {
     fn default() -> Self {
-        Self::matched_to(&Microfacet::default())
+        Self::matched_to(&Microfacet::default()).expect("the default parameters match")
     }
 }
 
@@ -160,8 +161,14 @@ mod tests {
     }
 
     #[test]
+    fn matching_a_tiny_c_is_an_error_not_a_panic() {
+        let tiny = Microfacet::new(1e-45, 1e-45, 1e-45).unwrap();
+        assert!(Ohira::matched_to(&tiny).is_err());
+    }
+
+    #[test]
     fn matched_parameters() {
-        let m = Ohira::matched_to(&Microfacet::new(1.0, 4.0, 40.0).unwrap());
+        let m = Ohira::matched_to(&Microfacet::new(1.0, 4.0, 40.0).unwrap()).unwrap();
         assert_eq!((m.p(), m.q(), m.r()), (1.0, 4.0, 20.0));
     }
 }

@@ -104,7 +104,7 @@ fn ohira_highlights_on_top_and_side_differ() {
     // centres part. L = (1, 1.2, 0.4), E = (0.2, 0.9, 1), (p, q, r) = (1, 4, 20): the top's
     // centre is near 70 degrees, the side's near 51.
     let (light, eye) = cylinder_light_eye();
-    let model = Specular::Ohira(Ohira::matched_to(&Microfacet::new(1.0, 4.0, 40.0).unwrap()));
+    let model = Specular::Ohira(Ohira::matched_to(&Microfacet::new(1.0, 4.0, 40.0).unwrap()).unwrap());
     let side = cylinder::highlight_centre(&model, Face::Side, light, eye, SAMPLES).unwrap();
     let top = cylinder::highlight_centre(&model, Face::Top, light, eye, SAMPLES).unwrap();
     let apart = angle_difference(cylinder::fold_half_turn(top, side), side).abs().to_degrees();
@@ -117,7 +117,7 @@ fn ohira_highlight_can_vanish_from_one_face() {
     // the eye misses every ellipsoid on the top.
     let (light, eye) = (Vec3::new(0.6, 1.0, 0.9), Vec3::new(1.0, 0.5, 0.2));
     let microfacet = Microfacet::new(1.0, 4.0, 40.0).unwrap();
-    let ohira = Specular::Ohira(Ohira::matched_to(&microfacet));
+    let ohira = Specular::Ohira(Ohira::matched_to(&microfacet).unwrap());
     assert!(cylinder::highlight_centre(&ohira, Face::Top, light, eye, SAMPLES).is_none());
     assert!(cylinder::highlight_centre(&ohira, Face::Side, light, eye, SAMPLES).is_some());
     let microfacet = Specular::Microfacet(microfacet);
@@ -128,7 +128,7 @@ fn ohira_highlight_can_vanish_from_one_face() {
 fn grazing_light_and_eye_on_the_same_side() {
     // Section 4.3, figures 15-16: a plate brushed along z, light and eye low from +x.
     let microfacet = Microfacet::new(1.0, 4.0, 40.0).unwrap();
-    let ohira = Ohira::matched_to(&microfacet);
+    let ohira = Ohira::matched_to(&microfacet).unwrap();
     let normal = Vec3::Y;
     let tangent = Linear::new(Vec3::Z).unwrap().tangent(Vec3::ZERO, normal);
     for (light_deg, eye_deg, eye_side) in [(5.0f32, 10.0f32, 0.1f32), (3.0, 3.0, 0.0), (8.0, 15.0, -0.2)] {
@@ -165,7 +165,7 @@ fn microfacet_reflection_follows_the_cone_and_ohira_does_not() {
     // stays bright far from R (0.7 rad along the cone: 15% of its peak), where Ohira's
     // ellipsoid around R has fallen to about 1%.
     let microfacet = Microfacet::new(0.2, 6.0, 40.0).unwrap();
-    let ohira = Ohira::matched_to(&microfacet);
+    let ohira = Ohira::matched_to(&microfacet).unwrap();
     let frame = Frame::new(Vec3::Y, Vec3::Z).unwrap();
     let light = Vec3::new(0.5, 0.7, 0.3).normalize();
     let mirror = Ohira::mirror(Vec3::Y, light);

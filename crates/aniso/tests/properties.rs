@@ -50,7 +50,7 @@ fn any_microfacet() -> impl Strategy<Value = Microfacet> {
 fn models() -> impl Strategy<Value = Specular> {
     prop_oneof![
         any_microfacet().prop_map(Specular::Microfacet),
-        any_microfacet().prop_map(|m| Specular::Ohira(Ohira::matched_to(&m))),
+        any_microfacet().prop_map(|m| Specular::Ohira(Ohira::matched_to(&m).unwrap())),
     ]
 }
 
@@ -107,7 +107,7 @@ proptest! {
         n in unit_vector(), t in unit_vector(), l in unit_vector(), v in unit_vector()
     ) {
         let turn = Quat::from_axis_angle(axis, angle);
-        for model in [Specular::Microfacet(microfacet), Specular::Ohira(Ohira::matched_to(&microfacet))] {
+        for model in [Specular::Microfacet(microfacet), Specular::Ohira(Ohira::matched_to(&microfacet).unwrap())] {
             let before = model.eval(n, t, l, v);
             let after = model.eval(turn * n, turn * t, turn * l, turn * v);
             // Rounding of the rotated inputs (about 1e-7) is amplified at most c/a times.
@@ -151,7 +151,7 @@ proptest! {
         scale in prop_oneof![Just(1.0f32), 1e-3f32..1e3]
     ) {
         let Some(frame) = Frame::new(n, t) else { return Ok(()) };
-        for model in [Specular::Microfacet(microfacet), Specular::Ohira(Ohira::matched_to(&microfacet))] {
+        for model in [Specular::Microfacet(microfacet), Specular::Ohira(Ohira::matched_to(&microfacet).unwrap())] {
             let production = model.eval(n * scale, t / scale, l * scale, v);
             let textbook = model.eval_in_frame(&frame, l, v);
             let exact = truth(&model, n, t, l, v);

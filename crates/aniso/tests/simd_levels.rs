@@ -93,7 +93,7 @@ fn models() -> Vec<Specular> {
     for (a, b, c) in [(1.0, 4.0, 40.0), (0.1, 5.0, 40.0), (1.0, 10.0, 120.0), (0.5, 2.0, 60.0), (1.0, 1.0, 1.0)] {
         let m = Microfacet::new(a, b, c).unwrap();
         out.push(Specular::Microfacet(m));
-        out.push(Specular::Ohira(Ohira::matched_to(&m)));
+        out.push(Specular::Ohira(Ohira::matched_to(&m).unwrap()));
     }
     out
 }
