@@ -55,7 +55,12 @@ fn shade(c: &mut Criterion) {
         Material::plastic(Vec3::new(0.8, 0.25, 0.1), Specular::Microfacet(microfacet)).expect("valid material");
     let materials = [
         ("microfacet", plastic),
-        ("ohira", plastic.with_model_matched_peak(Specular::Ohira(Ohira::matched_to(&microfacet).expect("valid"))).expect("valid material")),
+        (
+            "ohira",
+            plastic
+                .with_model_matched_peak(Specular::Ohira(Ohira::matched_to(&microfacet).expect("valid")))
+                .expect("valid material"),
+        ),
     ];
     let mut group = c.benchmark_group("shade");
     for length in [1024, 262144] {

@@ -12,11 +12,16 @@ use arbitrary::{Result, Unstructured};
 
 use aniso::glam::Vec3;
 use aniso::{Level, Linear, Material, Microfacet, Ohira, ShadingBatch, Soa3, Soa3Mut, Specular, Spiral, Spun};
-use capi::material::{AnisoMaterial, AnisoMaterialDesc, AnisoSpecular, aniso_material_free, aniso_material_new, aniso_material_shade};
+use capi::material::{
+    AnisoMaterial, AnisoMaterialDesc, AnisoSpecular, aniso_material_free, aniso_material_new, aniso_material_shade,
+};
 use capi::models::{AnisoMicrofacetParams, AnisoOhiraParams, aniso_microfacet_eval, aniso_ohira_eval};
 use capi::soa::{AnisoShadingSoa, AnisoSoa3, AnisoSoa3Mut, AnisoVec3};
 use capi::status::*;
-use capi::tangent::{AnisoLinearField, AnisoSpiralField, AnisoSpunField, aniso_tangents_linear, aniso_tangents_spiral, aniso_tangents_spun};
+use capi::tangent::{
+    AnisoLinearField, AnisoSpiralField, AnisoSpunField, aniso_tangents_linear, aniso_tangents_spiral,
+    aniso_tangents_spun,
+};
 
 /// The names of the harnesses, as the fuzz targets and the corpus folders are named.
 pub const TARGETS: [&str; 6] = ["capi_models", "capi_shade", "capi_tangents", "core_levels", "scene_file", "cli_args"];
@@ -57,7 +62,12 @@ fn soa3(columns: &[Vec<f32>], first: usize) -> AnisoSoa3 {
 }
 
 fn c_batch(columns: &[Vec<f32>]) -> AnisoShadingSoa {
-    AnisoShadingSoa { normal: soa3(columns, 0), tangent: soa3(columns, 3), light: soa3(columns, 6), view: soa3(columns, 9) }
+    AnisoShadingSoa {
+        normal: soa3(columns, 0),
+        tangent: soa3(columns, 3),
+        light: soa3(columns, 6),
+        view: soa3(columns, 9),
+    }
 }
 
 fn point(columns: &[Vec<f32>], i: usize) -> [Vec3; 4] {
@@ -121,7 +131,11 @@ fn capi_models_inner(u: &mut Unstructured<'_>) -> Result<()> {
             aniso_microfacet_eval(if faults & 1 != 0 { std::ptr::null() } else { &micro }, input, n, out_ptr)
         }
     };
-    let model = if ohira { Ohira::new(a, b, c).map(Specular::Ohira) } else { Microfacet::new(a, b, c).map(Specular::Microfacet) };
+    let model = if ohira {
+        Ohira::new(a, b, c).map(Specular::Ohira)
+    } else {
+        Microfacet::new(a, b, c).map(Specular::Microfacet)
+    };
     let expected = if n == 0 {
         ANISO_STATUS_OK
     } else if faults & (1 | 2 | 4 | 8) != 0 {
@@ -172,7 +186,11 @@ fn capi_shade_inner(u: &mut Unstructured<'_>) -> Result<()> {
         specular,
         colour: vec3(colour),
         specular_colour: vec3(specular_colour),
-        model: AnisoSpecular { model: kind, microfacet: AnisoMicrofacetParams { a, b, c }, ohira: AnisoOhiraParams { p: a, q: b, r: c } },
+        model: AnisoSpecular {
+            model: kind,
+            microfacet: AnisoMicrofacetParams { a, b, c },
+            ohira: AnisoOhiraParams { p: a, q: b, r: c },
+        },
     };
     let untouched = std::ptr::NonNull::<AnisoMaterial>::dangling().as_ptr();
     let mut handle = untouched;
@@ -199,7 +217,11 @@ fn capi_shade_inner(u: &mut Unstructured<'_>) -> Result<()> {
     let n = u.int_in_range(0..=24usize)?;
     let columns = columns(u, n)?;
     let mut rgb = [vec![UNWRITTEN; n], vec![UNWRITTEN; n], vec![UNWRITTEN; n]];
-    let out = AnisoSoa3Mut { x: rgb[0].as_mut_ptr() as *mut f32, y: rgb[1].as_mut_ptr() as *mut f32, z: rgb[2].as_mut_ptr() as *mut f32 };
+    let out = AnisoSoa3Mut {
+        x: rgb[0].as_mut_ptr() as *mut f32,
+        y: rgb[1].as_mut_ptr() as *mut f32,
+        z: rgb[2].as_mut_ptr() as *mut f32,
+    };
     let c_in = c_batch(&columns);
     // SAFETY: a live material and arrays of n floats.
     let shaded = unsafe { aniso_material_shade(handle, &c_in, n, &out) };
@@ -230,17 +252,39 @@ fn capi_tangents_inner(u: &mut Unstructured<'_>) -> Result<()> {
     let soa = |k: usize| AnisoSoa3 { x: inputs[k].as_ptr(), y: inputs[k + 1].as_ptr(), z: inputs[k + 2].as_ptr() };
     let (positions, normals) = (soa(0), soa(3));
     let mut out = [vec![UNWRITTEN; n], vec![UNWRITTEN; n], vec![UNWRITTEN; n]];
-    let out_soa = AnisoSoa3Mut { x: out[0].as_mut_ptr() as *mut f32, y: out[1].as_mut_ptr() as *mut f32, z: out[2].as_mut_ptr() as *mut f32 };
+    let out_soa = AnisoSoa3Mut {
+        x: out[0].as_mut_ptr() as *mut f32,
+        y: out[1].as_mut_ptr() as *mut f32,
+        z: out[2].as_mut_ptr() as *mut f32,
+    };
     let (c, a) = (Vec3::from(centre), Vec3::from(axis));
     // SAFETY: valid field structs and arrays of n floats.
     let (status, valid) = unsafe {
         match kind {
-            0 => (aniso_tangents_spun(&AnisoSpunField { centre: vec3(centre), axis: vec3(axis) }, &positions, &normals, n, &out_soa), Spun::new(c, a).is_ok()),
+            0 => (
+                aniso_tangents_spun(
+                    &AnisoSpunField { centre: vec3(centre), axis: vec3(axis) },
+                    &positions,
+                    &normals,
+                    n,
+                    &out_soa,
+                ),
+                Spun::new(c, a).is_ok(),
+            ),
             1 => (
-                aniso_tangents_spiral(&AnisoSpiralField { centre: vec3(centre), axis: vec3(axis), pitch }, &positions, &normals, n, &out_soa),
+                aniso_tangents_spiral(
+                    &AnisoSpiralField { centre: vec3(centre), axis: vec3(axis), pitch },
+                    &positions,
+                    &normals,
+                    n,
+                    &out_soa,
+                ),
                 Spiral::new(c, a, pitch).is_ok(),
             ),
-            _ => (aniso_tangents_linear(&AnisoLinearField { direction: vec3(axis) }, &positions, &normals, n, &out_soa), Linear::new(a).is_ok()),
+            _ => (
+                aniso_tangents_linear(&AnisoLinearField { direction: vec3(axis) }, &positions, &normals, n, &out_soa),
+                Linear::new(a).is_ok(),
+            ),
         }
     };
     let expected = if n == 0 || valid { ANISO_STATUS_OK } else { ANISO_STATUS_INVALID_ARGUMENT };
@@ -254,7 +298,8 @@ fn capi_tangents_inner(u: &mut Unstructured<'_>) -> Result<()> {
         assert!(t.is_finite(), "tangent {t} is not finite");
         if t != Vec3::ZERO {
             assert!((t.length() - 1.0).abs() <= 1e-5, "tangent {t} is not unit length");
-            let normal = aniso::frame::direction(Vec3::new(inputs[3][i], inputs[4][i], inputs[5][i])).expect("a tangent needs a normal");
+            let normal = aniso::frame::direction(Vec3::new(inputs[3][i], inputs[4][i], inputs[5][i]))
+                .expect("a tangent needs a normal");
             assert!(t.dot(normal).abs() <= 1e-5, "tangent {t} is not in the tangent plane of {normal}");
         }
     }
@@ -318,9 +363,9 @@ pub fn cli_args(data: &[u8]) {
     let mut u = Unstructured::new(data);
     let Ok(words) = u.arbitrary::<Vec<String>>() else { return };
     let words = std::iter::once("aniso".to_owned()).chain(words.into_iter().take(16));
-    if let Ok(aniso_cli::Cli { command: aniso_cli::Command::Render(args) }) = aniso_cli::Cli::try_parse_from(words) {
-        if let Ok((_, settings)) = aniso_cli::render_settings(&args) {
-            assert!(settings.exposure.is_finite() && settings.exposure > 0.0);
-        }
+    if let Ok(aniso_cli::Cli { command: aniso_cli::Command::Render(args) }) = aniso_cli::Cli::try_parse_from(words)
+        && let Ok((_, settings)) = aniso_cli::render_settings(&args)
+    {
+        assert!(settings.exposure.is_finite() && settings.exposure > 0.0);
     }
 }

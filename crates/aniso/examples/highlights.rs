@@ -13,8 +13,10 @@ fn degrees(theta: Option<f32>) -> String {
 
 fn main() {
     let microfacet = Microfacet::new(1.0, 4.0, 40.0).expect("valid parameters");
-    let models =
-        [("microfacet", Specular::Microfacet(microfacet)), ("ohira", Specular::Ohira(Ohira::matched_to(&microfacet).expect("valid")))];
+    let models = [
+        ("microfacet", Specular::Microfacet(microfacet)),
+        ("ohira", Specular::Ohira(Ohira::matched_to(&microfacet).expect("valid"))),
+    ];
     let cases = [
         (Vec3::new(1.0, 1.2, 0.4), Vec3::new(0.2, 0.9, 1.0)),
         (Vec3::new(0.6, 1.0, 0.9), Vec3::new(1.0, 0.5, 0.2)),

@@ -118,7 +118,8 @@ impl Material {
         // term, the sum, and the product. Half of f32::MAX leaves room for rounding.
         let lit = f64::from(material.ambient) + f64::from(material.diffuse);
         let specular_term = f64::from(material.specular) * model.bound();
-        let sum = f64::from(material.colour.max_element()) + specular_term * f64::from(material.specular_colour.max_element());
+        let sum = f64::from(material.colour.max_element())
+            + specular_term * f64::from(material.specular_colour.max_element());
         let brightest = [lit, specular_term, sum, lit * sum].into_iter().fold(0.0, f64::max);
         if brightest > f64::from(f32::MAX) / 2.0 {
             return Err(ParamError::Overflow { value: brightest });
