@@ -13,6 +13,11 @@ pub(crate) fn status(body: impl FnOnce() -> Result<(), AnisoStatus> + UnwindSafe
     }
 }
 
+/// [`status`] for a batch entry point: `n = 0` is OK and runs nothing.
+pub(crate) fn batch(n: usize, body: impl FnOnce() -> Result<(), AnisoStatus> + UnwindSafe) -> AnisoStatus {
+    if n == 0 { crate::status::ANISO_STATUS_OK } else { status(body) }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

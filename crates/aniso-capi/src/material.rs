@@ -6,7 +6,7 @@ use crate::guard;
 use crate::models::{AnisoMicrofacetParams, AnisoOhiraParams, ModelParams, write_one};
 use crate::pointers::{self, read, writable};
 use crate::soa::{AnisoShadingSoa, AnisoSoa3Mut, AnisoVec3};
-use crate::status::{ANISO_STATUS_INVALID_ARGUMENT, ANISO_STATUS_INVALID_PARAMETERS, ANISO_STATUS_OK, AnisoStatus};
+use crate::status::{ANISO_STATUS_INVALID_ARGUMENT, ANISO_STATUS_INVALID_PARAMETERS, AnisoStatus};
 
 /// Which specular model a material uses.
 pub type AnisoModel = u32;
@@ -168,10 +168,7 @@ pub unsafe extern "C" fn aniso_material_shade(
     n: usize,
     out: *const AnisoSoa3Mut,
 ) -> AnisoStatus {
-    if n == 0 {
-        return ANISO_STATUS_OK;
-    }
-    guard::status(|| {
+    guard::batch(n, || {
         // SAFETY: the caller's contract.
         let material = unsafe { material_ref(material)? };
         if input.is_null() {

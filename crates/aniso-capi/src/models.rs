@@ -11,7 +11,7 @@ use aniso_core::{Microfacet, Ohira, Specular};
 use crate::guard;
 use crate::pointers::{self, read, writable};
 use crate::soa::{AnisoShadingSoa, AnisoVec3};
-use crate::status::{ANISO_STATUS_INVALID_PARAMETERS, ANISO_STATUS_OK, AnisoStatus};
+use crate::status::{ANISO_STATUS_INVALID_PARAMETERS, AnisoStatus};
 
 /// The ellipsoid of facet normals, eq. 6: semi-axes `a` along the scratches, `b` across them,
 /// `c` along the normal. Each finite and > 0; the paper's regime is `a <= b <= c`.
@@ -65,10 +65,7 @@ unsafe fn eval_batch<P: ModelParams>(
     n: usize,
     out: *mut f32,
 ) -> AnisoStatus {
-    if n == 0 {
-        return ANISO_STATUS_OK;
-    }
-    guard::status(|| {
+    guard::batch(n, || {
         // Null pointers first, then the arrays' layout, then the parameters.
         // SAFETY: the caller's contract.
         let params = unsafe { read(params)? };

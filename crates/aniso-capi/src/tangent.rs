@@ -12,7 +12,7 @@ use aniso_core::{Brush, Frame, Linear, Spiral, Spun, TangentField};
 use crate::guard;
 use crate::pointers::{self, components, components_mut, read};
 use crate::soa::{AnisoSoa3, AnisoSoa3Mut, AnisoVec3};
-use crate::status::{ANISO_STATUS_INVALID_ARGUMENT, ANISO_STATUS_OK, AnisoStatus};
+use crate::status::{ANISO_STATUS_INVALID_ARGUMENT, AnisoStatus};
 
 /// Scratches in circles about the line through `centre` along `axis` (concentric on a face
 /// across the axis, around the side of a body of revolution).
@@ -83,10 +83,7 @@ unsafe fn field_entry<T: Copy + std::panic::RefUnwindSafe>(
     n: usize,
     out: *const AnisoSoa3Mut,
 ) -> AnisoStatus {
-    if n == 0 {
-        return ANISO_STATUS_OK;
-    }
-    guard::status(|| {
+    guard::batch(n, || {
         // SAFETY: the caller's contract.
         let field = unsafe { read(field)? };
         unit_tangents(|| make(field), positions, normals, n, out)
