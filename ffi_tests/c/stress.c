@@ -152,5 +152,9 @@ int main(int argc, char **argv) {
     aniso_material_free(shared_material);
     printf("stress: %d threads for %.0f ms, %ld rounds compared: %ld passed, %d failed\n", threads, milliseconds, rounds,
            rounds - failures, failures);
+    if (rounds == 0) {
+        fprintf(stderr, "stress: no round finished in %.0f ms; give it more time\n", milliseconds);
+        return 1;
+    }
     return failures == 0 ? 0 : 1;
 }
