@@ -41,7 +41,7 @@ cc "${cflags[@]}" -g -fsanitize=thread ffi_tests/c/stress.c -o "$build/stress_ts
 "$build/stress" 8 1500
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 "$build/stress_asan" 8 1000
 TSAN_OPTIONS=halt_on_error=1 "$build/stress_tsan" 8 1000
-"${memcheck[@]}" "$build/stress" 4 3000
+"${memcheck[@]}" "$build/stress" 4 500 3
 
 # The header alone compiles as C11 and as C++17.
 cc -std=c11 -Wall -Wextra -Wpedantic -Werror -fsyntax-only -x c include/aniso.h

@@ -1,7 +1,8 @@
 /* Concurrency stress test of libaniso: many threads call every evaluation entry point at once,
  * on shared and on distinct inputs, for a bounded time, and compare every result bit for bit
  * with a single-threaded run; other threads create and free materials meanwhile.
- * Usage: stress [THREADS] [MILLISECONDS] */
+ * Usage: stress [THREADS] [MILLISECONDS] [MIN_ROUNDS]: each evaluating thread runs until the
+ * time is up and it has done at least MIN_ROUNDS rounds (default 1). */
 #define _POSIX_C_SOURCE 200809L
 #include "aniso.h"
 
@@ -30,6 +31,7 @@ static AnisoMaterial *shared_material;
 static double deadline;
 static int failures;
 static long rounds;
+static long min_rounds = 1;
 static pthread_mutex_t failures_lock = PTHREAD_MUTEX_INITIALIZER;
 
 static const AnisoMicrofacetParams micro = {1.0f, 4.0f, 40.0f};
@@ -97,7 +99,7 @@ static void *evaluator(void *arg) {
         if (evaluate(own, shared_material, expected)) fail("single-threaded run on distinct inputs failed");
     }
     long done = 0;
-    while (now() < deadline) {
+    while (now() < deadline || done < min_rounds) {
         if (evaluate(distinct ? own : &shared, shared_material, mine)) fail("an entry point failed");
         if (memcmp(mine, expected, sizeof *mine) != 0) fail("results differ from the single-threaded run");
         done++;
@@ -138,7 +140,8 @@ int main(int argc, char **argv) {
     pthread_t pool[MAX_THREADS];
     AnisoSpecular specular;
     AnisoVec3 colour = {0.9f, 0.8f, 0.6f};
-    if (threads < 2 || threads > MAX_THREADS) threads = 8;
+    if (argc > 3) min_rounds = atol(argv[3]);
+    if (threads < 3 || threads > MAX_THREADS) threads = 8;
     memset(&specular, 0, sizeof specular);
     specular.model = ANISO_MODEL_MICROFACET;
     specular.microfacet = micro;
