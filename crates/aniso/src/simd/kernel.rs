@@ -121,19 +121,61 @@ struct Point<S: Lanes> {
     frame_ok: S::Mask,
 }
 
+/// Squared lengths in `[2^-8, 2^8]` keep every product of the kernels in range as they are;
+/// a vector outside it is prescaled ([`V3::prescaled`]). The rule is per vector and per lane,
+/// so the scalar reference and every backend agree bit for bit; a chunk whose vectors are all
+/// in range (the usual unit-length input) skips the prescale altogether.
+const IN_RANGE_MIN: f32 = 1.0 / 256.0;
+const IN_RANGE_MAX: f32 = 256.0;
+
+#[inline(always)]
+fn in_range<S: Lanes>(length_squared: S) -> S::Mask {
+    length_squared.ge(S::splat(IN_RANGE_MIN)) & length_squared.le(S::splat(IN_RANGE_MAX))
+}
+
+/// The vector and its squared length, prescaled in the lanes where it is out of range.
+#[inline(always)]
+fn brought_into_range<S: Lanes>(v: V3<S>, length_squared: S, fine: S::Mask) -> (V3<S>, S) {
+    let scaled = v.prescaled();
+    (V3::select(fine, v, scaled), S::select(fine, length_squared, scaled.dot(scaled)))
+}
+
 #[inline(always)]
 fn point<S: Lanes>(normal: V3<S>, tangent: V3<S>, light: V3<S>, view: V3<S>) -> Point<S> {
-    let (normal, tangent, light, view) = (normal.prescaled(), tangent.prescaled(), light.prescaled(), view.prescaled());
-    let normal_squared = normal.dot(normal);
-    let tangent_squared = tangent.dot(tangent);
-    let light_squared = light.dot(light);
-    let view_squared = view.dot(view);
+    let (n2, t2, l2, v2) = (normal.dot(normal), tangent.dot(tangent), light.dot(light), view.dot(view));
+    let fine = [in_range(n2), in_range(t2), in_range(l2), in_range(v2)];
+    if S::all(fine[0] & fine[1] & fine[2] & fine[3]) {
+        return frame_point::<S, false>([normal, tangent, light, view], [n2, t2, l2, v2], fine[0]);
+    }
+    let (normal, n2) = brought_into_range(normal, n2, fine[0]);
+    let (tangent, t2) = brought_into_range(tangent, t2, fine[1]);
+    let (light, l2) = brought_into_range(light, l2, fine[2]);
+    let (view, v2) = brought_into_range(view, v2, fine[3]);
+    frame_point::<S, true>([normal, tangent, light, view], [n2, t2, l2, v2], fine[0])
+}
+
+/// The rest of [`point`], for vectors in range. `CHECKED` tests that each vector has a
+/// direction; without it every lane of every vector is known to be in range (`all_in_range`
+/// is then an all-true mask), so each has one.
+#[inline(always)]
+fn frame_point<S: Lanes, const CHECKED: bool>(vectors: [V3<S>; 4], squared: [S; 4], all_in_range: S::Mask) -> Point<S> {
+    let [normal, tangent, light, view] = vectors;
+    let [normal_squared, tangent_squared, light_squared, view_squared] = squared;
     let across = tangent.scale(normal_squared) - normal.scale(tangent.dot(normal));
     let across_squared = across.dot(across);
     // |across|^2 = |T|^2 |N|^4 sin^2(T, N).
     let not_parallel =
         across_squared.gt(S::splat(PARALLEL_SINE_SQUARED) * tangent_squared * (normal_squared * normal_squared));
-    let normal_ok = usable(normal_squared);
+    let (directions_ok, frame_ok) = if CHECKED {
+        let normal_ok = usable(normal_squared);
+        (
+            normal_ok & usable(light_squared) & usable(view_squared),
+            normal_ok & usable(tangent_squared) & usable(across_squared) & not_parallel,
+        )
+    } else {
+        // In range, so usable; and not_parallel bounds |across|^2 below by a normal number.
+        (all_in_range, not_parallel)
+    };
     Point {
         normal,
         light,
@@ -143,8 +185,8 @@ fn point<S: Lanes>(normal: V3<S>, tangent: V3<S>, light: V3<S>, view: V3<S>) -> 
         view_squared,
         across,
         across_squared,
-        directions_ok: normal_ok & usable(light_squared) & usable(view_squared),
-        frame_ok: normal_ok & usable(tangent_squared) & usable(across_squared) & not_parallel,
+        directions_ok,
+        frame_ok,
     }
 }
 

@@ -41,6 +41,8 @@ pub(crate) trait Lanes:
     fn le(self, other: Self) -> Self::Mask;
     /// `if mask { yes } else { no }` per lane.
     fn select(mask: Self::Mask, yes: Self, no: Self) -> Self;
+    /// Whether every lane of `mask` is true.
+    fn all(mask: Self::Mask) -> bool;
 
     #[inline(always)]
     fn abs(self) -> Self {
@@ -110,6 +112,10 @@ impl Lanes for f32 {
     #[inline(always)]
     fn select(mask: bool, yes: Self, no: Self) -> Self {
         if mask { yes } else { no }
+    }
+    #[inline(always)]
+    fn all(mask: bool) -> bool {
+        mask
     }
 }
 

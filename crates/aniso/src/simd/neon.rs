@@ -110,6 +110,10 @@ impl Lanes for Neon {
     fn select(mask: Self::Mask, yes: Self, no: Self) -> Self {
         Self(vbslq_f32(mask.0, yes.0, no.0))
     }
+    #[inline(always)]
+    fn all(mask: Self::Mask) -> bool {
+        vminvq_u32(mask.0) != 0
+    }
 }
 
 pub(super) fn run_neon<const K: usize, F: Kernel<K>>(kernel: &F, input: &ShadingBatch<'_>, out: [&mut [f32]; K]) {

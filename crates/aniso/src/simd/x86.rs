@@ -128,6 +128,11 @@ impl Lanes for Sse2 {
         // SAFETY: SSE2 is part of x86-64.
         Self(unsafe { _mm_or_ps(_mm_and_ps(mask.0, yes.0), _mm_andnot_ps(mask.0, no.0)) })
     }
+    #[inline(always)]
+    fn all(mask: Self::Mask) -> bool {
+        // SAFETY: SSE2 is part of x86-64.
+        unsafe { _mm_movemask_ps(mask.0) == 0xf }
+    }
 }
 
 #[derive(Clone, Copy)]
@@ -210,6 +215,11 @@ impl Lanes for Avx2 {
     fn select(mask: Self::Mask, yes: Self, no: Self) -> Self {
         // SAFETY: AVX detected.
         Self(unsafe { _mm256_blendv_ps(no.0, yes.0, mask.0) })
+    }
+    #[inline(always)]
+    fn all(mask: Self::Mask) -> bool {
+        // SAFETY: AVX detected (see `Lanes`).
+        unsafe { _mm256_movemask_ps(mask.0) == 0xff }
     }
 }
 
@@ -298,6 +308,10 @@ impl Lanes for Avx512 {
     fn select(mask: Self::Mask, yes: Self, no: Self) -> Self {
         // SAFETY: AVX-512F detected.
         Self(unsafe { _mm512_mask_blend_ps(mask.0, no.0, yes.0) })
+    }
+    #[inline(always)]
+    fn all(mask: Self::Mask) -> bool {
+        mask.0 == 0xffff
     }
 }
 
