@@ -310,7 +310,7 @@ AnisoStatus aniso_material_shade(const struct AnisoMaterial *material,
                                  uintptr_t n,
                                  const struct AnisoSoa3Mut *out);
 
-// Eq. 7 at one point into `*out` (linear RGB), written only on success.
+// Eq. 7 at one point into `*out` (linear RGB), written only on success. Thread-safe.
 //
 // # Safety
 // `material` must be NULL or live; `out` NULL or valid.
@@ -345,7 +345,7 @@ AnisoStatus aniso_ohira_eval(const struct AnisoOhiraParams *params,
                              float *out);
 
 // Eq. 9 at one point into `*out`. Errors as [`aniso_microfacet_eval`]; `*out` is written
-// only on success.
+// only on success. Thread-safe.
 //
 // # Safety
 // `params` and `out` must be NULL or valid.
@@ -356,7 +356,7 @@ AnisoStatus aniso_microfacet_eval_one(const struct AnisoMicrofacetParams *params
                                       struct AnisoVec3 view,
                                       float *out);
 
-// Ohira's chord at one point into `*out`; as [`aniso_microfacet_eval_one`].
+// Ohira's chord at one point into `*out`; as [`aniso_microfacet_eval_one`]. Thread-safe.
 //
 // # Safety
 // `params` and `out` must be NULL or valid.

@@ -182,7 +182,7 @@ pub unsafe extern "C" fn aniso_material_shade(
     })
 }
 
-/// Eq. 7 at one point into `*out` (linear RGB), written only on success.
+/// Eq. 7 at one point into `*out` (linear RGB), written only on success. Thread-safe.
 ///
 /// # Safety
 /// `material` must be NULL or live; `out` NULL or valid.

@@ -136,7 +136,7 @@ pub unsafe extern "C" fn aniso_ohira_eval(
 }
 
 /// Eq. 9 at one point into `*out`. Errors as [`aniso_microfacet_eval`]; `*out` is written
-/// only on success.
+/// only on success. Thread-safe.
 ///
 /// # Safety
 /// `params` and `out` must be NULL or valid.
@@ -153,7 +153,7 @@ pub unsafe extern "C" fn aniso_microfacet_eval_one(
     unsafe { eval_one(params, [normal, tangent, light, view], out) }
 }
 
-/// Ohira's chord at one point into `*out`; as [`aniso_microfacet_eval_one`].
+/// Ohira's chord at one point into `*out`; as [`aniso_microfacet_eval_one`]. Thread-safe.
 ///
 /// # Safety
 /// `params` and `out` must be NULL or valid.
