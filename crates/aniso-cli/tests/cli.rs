@@ -126,3 +126,17 @@ fn compare_passes_equal_images_and_fails_different_ones() {
     assert!(String::from_utf8_lossy(&sizes.stderr).contains("sizes differ"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn figures_writes_an_index_and_stays_quiet_off_a_terminal() {
+    let out = temp_dir("figures");
+    let result = aniso(&["figures", "--out", out.to_str().unwrap(), "--size", "32"]);
+    assert!(result.status.success(), "{}", String::from_utf8_lossy(&result.stderr));
+    // The progress bar draws only on a terminal: with stderr piped, nothing is drawn.
+    assert!(result.stderr.is_empty(), "unexpected output: {}", String::from_utf8_lossy(&result.stderr));
+    let stdout = String::from_utf8_lossy(&result.stdout);
+    assert!(stdout.starts_with("wrote 13 figures") && stdout.contains("index.html"), "{stdout}");
+    assert!(out.join("index.html").exists());
+    let _ = std::fs::remove_dir_all(&out);
+    assert_eq!(aniso(&["figures", "--size", "4"]).status.code(), Some(2));
+}
