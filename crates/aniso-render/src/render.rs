@@ -43,11 +43,21 @@ pub enum Light {
 }
 
 impl Light {
-    /// The unit direction from `p` towards the light and the distance to it.
+    /// The same light with a distant light's direction made unit length (once per render,
+    /// not per pixel).
+    fn normalized(self) -> Self {
+        match self {
+            Self::Directional(direction) => Self::Directional(direction.normalize()),
+            point => point,
+        }
+    }
+
+    /// The unit direction from `p` towards the light and the distance to it (a directional
+    /// light must be [`Self::normalized`] first).
     #[inline]
     fn towards(&self, p: Vec3) -> (Vec3, f32) {
         match *self {
-            Self::Directional(direction) => (direction.normalize(), f32::INFINITY),
+            Self::Directional(direction) => (direction, f32::INFINITY),
             Self::Point(position) => {
                 let d = position - p;
                 let length = d.length();
@@ -267,6 +277,7 @@ impl Renderer {
         }
         let camera = Ray::new(&self.description, settings)?;
         let material = self.material(model, settings)?;
+        let settings = &Settings { light: settings.light.normalized(), ..*settings };
         let tiles: Vec<(usize, usize)> = (0..settings.height.div_ceil(TILE))
             .flat_map(|ty| (0..settings.width.div_ceil(TILE)).map(move |tx| (tx * TILE, ty * TILE)))
             .collect();
@@ -320,7 +331,8 @@ impl Renderer {
         let height = TILE.min(settings.height - y0);
         let constants = &self.description.constants;
         let mut rgb = vec![constants.background; 3 * width * height];
-        let mut columns: [Vec<f32>; 12] = Default::default();
+        // Normal, tangent, light (zero where shadowed), view; then the light unshadowed.
+        let mut columns: [Vec<f32>; 15] = Default::default();
         let mut hits = Vec::with_capacity(width * height);
         let mut rays = 0u64;
         for y in 0..height {
@@ -345,13 +357,13 @@ impl Renderer {
                         light = Vec3::ZERO;
                     }
                 }
-                let values = [normal, self.description.tangent(p, normal), light, -direction];
+                let values = [normal, self.description.tangent(p, normal), light, -direction, towards_light];
                 for (k, v) in values.iter().enumerate() {
                     columns[3 * k].push(v.x);
                     columns[3 * k + 1].push(v.y);
                     columns[3 * k + 2].push(v.z);
                 }
-                hits.push((y * width + x, face, p.z.atan2(p.x), towards_light));
+                hits.push((y * width + x, face, p.z.atan2(p.x)));
             }
         }
         let (mut top, mut side) = (None, None);
@@ -367,17 +379,12 @@ impl Renderer {
             }
             // The specular factor alone, unshadowed, for the highlight centres.
             if hits.iter().any(|&(_, face, ..)| face != Face::Other) {
-                let mut unshadowed = columns.clone();
-                for (i, &(.., light)) in hits.iter().enumerate() {
-                    (unshadowed[6][i], unshadowed[7][i], unshadowed[8][i]) = (light.x, light.y, light.z);
-                }
-                let soa = |i: usize| Soa3::new(&unshadowed[i], &unshadowed[i + 1], &unshadowed[i + 2]);
-                let batch = ShadingBatch { normal: soa(0), tangent: soa(3), light: soa(6), view: soa(9) };
+                let batch = ShadingBatch { light: soa(12), ..batch };
                 let mut factor = vec![0.0; n];
                 material.model().eval_batch(&batch, &mut factor).expect("columns have equal lengths");
-                for (i, &(_, face, theta, light)) in hits.iter().enumerate() {
+                for (i, &(_, face, theta)) in hits.iter().enumerate() {
                     let normal = batch.normal.get(i);
-                    if normal.dot(light) <= 0.0 || normal.dot(batch.view.get(i)) <= 0.0 {
+                    if normal.dot(batch.light.get(i)) <= 0.0 || normal.dot(batch.view.get(i)) <= 0.0 {
                         continue;
                     }
                     match face {

@@ -23,8 +23,7 @@ pub(crate) fn is_usable_length_squared(length_squared: f32) -> bool {
 /// `v` scaled by the exact power of two that brings its largest component into `[1, 2)`.
 #[inline]
 pub(crate) fn prescaled(v: Vec3) -> Vec3 {
-    let v = crate::simd::prescaled_scalar(v);
-    Vec3::new(v[0], v[1], v[2])
+    crate::simd::prescaled_scalar(v)
 }
 
 /// The unit vector along `v`, or `None` when `v` is degenerate (zero, NaN, ±inf).

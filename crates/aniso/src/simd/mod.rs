@@ -206,7 +206,7 @@ fn run_scalar<const K: usize, F: Kernel<K>>(kernel: &F, input: &ShadingBatch<'_>
 }
 
 /// [`lanes::V3::prescaled`] of one vector.
-pub(crate) fn prescaled_scalar(v: Vec3) -> [f32; 3] {
+pub(crate) fn prescaled_scalar(v: Vec3) -> Vec3 {
     let v = lanes::V3 { x: v.x, y: v.y, z: v.z }.prescaled();
-    [v.x, v.y, v.z]
+    Vec3::new(v.x, v.y, v.z)
 }
