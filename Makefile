@@ -4,7 +4,8 @@ CARGO ?= cargo
 PREFIX ?= $(CURDIR)/build/prefix
 BASE ?= main
 
-.PHONY: all setup demo figures fuzz test test-rust test-ffi test-cpp-host test-figures test-valgrind cpp-host lint doc header install bench bench-compare clean
+
+.PHONY: all setup demo fresh-check figures fuzz test test-rust test-ffi test-cpp-host test-figures test-valgrind cpp-host lint doc header install bench bench-compare clean
 
 all: test
 
@@ -16,6 +17,12 @@ setup:
 demo: setup
 	$(CARGO) run --release -q -p aniso-cli -- render --out out
 	@echo "images: $(CURDIR)/out/cylinder_microfacet.png, cylinder_ohira.png, cylinder_compare.png"
+
+# `make demo && make test` in a fresh minimal Debian 12 root (a clean clone of committed main,
+# only the Rust toolchain mounted in): proves that the project installs all it needs. Not part
+# of `make test`; CI runs `make test` this way. Needs root.
+fresh-check:
+	bash ../shared/tools/fresh-machine-check
 
 test: setup lint test-rust doc test-ffi test-cpp-host test-figures test-valgrind
 	@echo "make test: all checks passed"

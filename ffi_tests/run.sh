@@ -13,7 +13,6 @@ mkdir -p "$build"
 prefix="$build/prefix"
 rm -rf "$prefix" "$build/cmake_consumer"
 scripts/install.sh "$prefix" >/dev/null
-cargo run --release -q -p aniso-capi --example ffi_vectors -- "$build/vectors.txt"
 
 cflags=(-std=c99 -Wall -Wextra -Wpedantic -Werror -I include)
 cc "${cflags[@]}" ffi_tests/c/smoke.c -o "$build/smoke_shared" -L"$prefix/lib" -laniso -Wl,-rpath,"$prefix/lib" -lm
@@ -23,13 +22,19 @@ cc "${cflags[@]}" -g -fsanitize=address,undefined -fno-sanitize-recover=all -fno
 for variant in shared static asan; do
   printf 'smoke (%s): ' "$variant"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    "$build/smoke_$variant" "$build/vectors.txt"
+    "$build/smoke_$variant"
+done
+# A SIMD level this CPU cannot run, and an unknown one: ANISO_STATUS_UNSUPPORTED.
+foreign=neon; [ "$(uname -m)" = x86_64 ] || foreign=avx2
+for value in bogus "$foreign"; do
+  printf 'smoke (ANISO_SIMD=%s): ' "$value"
+  ANISO_SIMD=$value "$build/smoke_asan" unsupported
 done
 
 # Valgrind memcheck once: zero errors, zero definite or indirect leaks.
 memcheck=(valgrind -q --error-exitcode=3 --leak-check=full --show-possibly-lost=no --errors-for-leak-kinds=definite,indirect)
 printf 'smoke (valgrind): '
-"${memcheck[@]}" "$build/smoke_shared" "$build/vectors.txt"
+"${memcheck[@]}" "$build/smoke_shared"
 
 # Concurrency: every evaluation entry point from many threads at once against a
 # single-threaded run, with materials created and freed meanwhile; plain, under ASan+UBSan

@@ -36,7 +36,8 @@
 typedef struct AnisoMaterial AnisoMaterial;
 
 // The result of every fallible entry point. Grouped: 0 success; 1-99 caller errors;
-// 255 an internal fault.
+// 255 an internal fault. On a caller error (1-99) no output was written; on
+// `ANISO_STATUS_PANIC` see there.
 typedef uint32_t AnisoStatus;
 
 // A 3-vector by value.
@@ -261,7 +262,14 @@ typedef struct AnisoPlugin {
 // written.
 #define ANISO_STATUS_INVALID_ARGUMENT 3
 
-// A Rust panic was caught at the boundary (a bug in aniso). Outputs are unspecified.
+// The environment variable `ANISO_SIMD` names a SIMD level that is unknown or that this CPU
+// cannot run (accepted: `auto`, `scalar`, and the levels the CPU has). Nothing was written.
+#define ANISO_STATUS_UNSUPPORTED 4
+
+// A Rust panic was caught at the boundary (a bug in aniso). Out-parameters of single-point
+// functions and constructors were not written. A batch's output arrays may be partly
+// written (with finite values only) if the panic struck while the batch was computed;
+// treat them as unspecified.
 #define ANISO_STATUS_PANIC 255
 
 #ifdef __cplusplus

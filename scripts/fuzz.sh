@@ -14,12 +14,24 @@ export RUSTC_BOOTSTRAP=1
 targets=${FUZZ_TARGETS:-"capi_models capi_shade capi_tangents core_levels scene_file cli_args"}
 for target in $targets; do
   mkdir -p "corpus/$target" "regressions/$target"
+  # A target that does not build is a build failure, never a crash: nothing is saved.
+  if ! cargo fuzz build "$target" >"build-$target.log" 2>&1; then
+    grep -E -A12 '^error' "build-$target.log" | head -60 >&2 || tail -40 "build-$target.log" >&2
+    echo "fuzz: $target did not build (full log: fuzz/build-$target.log)" >&2
+    exit 1
+  fi
   echo "== fuzz $target for ${seconds}s"
+  artifacts="artifacts/$target"
+  rm -rf "$artifacts"
   if ! cargo fuzz run "$target" "corpus/$target" -- -max_total_time="$seconds" -max_len=4096 \
        -print_final_stats=1 2>"artifacts-$target.log"; then
-    cp fuzz/artifacts/"$target"/* "regressions/$target/" 2>/dev/null || cp artifacts/"$target"/* "regressions/$target/" 2>/dev/null || true
     tail -40 "artifacts-$target.log"
-    echo "fuzz: $target found a crash, saved in fuzz/regressions/$target" >&2
+    if compgen -G "$artifacts/*" >/dev/null; then
+      cp "$artifacts"/* "regressions/$target/"
+      echo "fuzz: $target found a crash, saved in fuzz/regressions/$target" >&2
+    else
+      echo "fuzz: $target failed without leaving a crash input (see fuzz/artifacts-$target.log)" >&2
+    fi
     exit 1
   fi
   grep -E "stat::number_of_executed_units|stat::peak_rss_mb|cov: " "artifacts-$target.log" | tail -3

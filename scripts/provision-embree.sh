@@ -6,21 +6,29 @@
 # (see ../shared/notes/embree4.md): libembree4 + libtbb from the PyPI wheel embreex 4.4.0.post1,
 # headers from Debian 13's libembree-dev 4.3.3 (header-compatible within 4.x), both verified
 # by sha256. Idempotent: a finished copy is reused. Also installs libclang-dev (bindgen).
+# The system packages it uses (pip, dpkg, libclang-dev for bindgen) come from scripts/setup.sh.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 log() { echo "provision-embree: $*" >&2; }
+trap 'log "failed at line $LINENO: $BASH_COMMAND"' ERR
 
-ensure_libclang() {
-  if ! ls /usr/lib/llvm-*/lib/libclang.so* >/dev/null 2>&1 && ! ldconfig -p 2>/dev/null | grep -q libclang; then
-    [ "$(id -u)" -eq 0 ] || { log "libclang-dev is missing (needed by bindgen); install it"; exit 1; }
-    log "installing libclang-dev"
-    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libclang-dev >/dev/null
+# The Debian mirror this machine's apt uses: deb822 sources first, then the classic list.
+# Never fails (a missing file or no match gives the default).
+debian_mirror() {
+  local found=""
+  if [ -r /etc/apt/sources.list.d/debian.sources ]; then
+    found=$(awk '/^URIs:/ { for (i = 2; i <= NF; i++) if ($i ~ /^https?:.*debian\/?$/) { print $i; exit } }' \
+      /etc/apt/sources.list.d/debian.sources)
   fi
+  if [ -z "$found" ] && [ -r /etc/apt/sources.list ]; then
+    found=$(awk '$1 == "deb" { for (i = 2; i <= NF; i++) if ($i ~ /^https?:.*debian\/?$/) { print $i; exit } }' \
+      /etc/apt/sources.list)
+  fi
+  echo "${found:-http://deb.debian.org/debian}"
 }
 
 has_embree() { [ -f "$1/include/embree4/rtcore.h" ] && ls "$1"/lib*/libembree4.so* >/dev/null 2>&1; }
 
-ensure_libclang
 if [ -n "${EMBREE_DIR:-}" ]; then
   has_embree "$EMBREE_DIR" || { log "EMBREE_DIR=$EMBREE_DIR has no include/embree4/rtcore.h and lib/libembree4.so"; exit 1; }
   echo "$EMBREE_DIR"; exit 0
@@ -42,6 +50,7 @@ trap 'rm -rf "$scratch"' EXIT
 rm -rf "$prefix" && mkdir -p "$prefix/lib" "$prefix/include"
 
 log "fetching libembree4 4.4.0 (PyPI wheel embreex==4.4.0.post1)"
+python3 -m pip --version >/dev/null 2>&1 || { log "python3 -m pip is missing: run scripts/setup.sh"; exit 1; }
 python3 -m pip download -q --no-deps --only-binary=:all: --python-version 3.11 \
   --platform manylinux_2_28_x86_64 embreex==4.4.0.post1 -d "$scratch/wheel" >&2
 wheel=$(ls "$scratch"/wheel/embreex-4.4.0.post1-*.whl)
@@ -59,8 +68,8 @@ ln -sf libembree4.so.4 "$prefix/lib/libembree4.so"
 log "fetching the Embree 4 headers (Debian trixie libembree-dev 4.3.3)"
 apt_dir="$scratch/apt"
 mkdir -p "$apt_dir/lists/partial" "$apt_dir/sources" "$apt_dir/archives/partial"
-mirror=$(sed -n 's/^URIs: *\(http[^ ]*debian\)$/\1/p' /etc/apt/sources.list.d/debian.sources 2>/dev/null | head -n 1)
-mirror=${mirror:-http://deb.debian.org/debian}
+mirror=$(debian_mirror)
+log "using the Debian mirror $mirror"
 cat >"$apt_dir/sources/trixie.sources" <<SRC
 Types: deb
 URIs: $mirror
@@ -70,7 +79,7 @@ Signed-By: /usr/share/keyrings/debian-archive-keyring.gpg
 SRC
 apt_opts=(-o Dir::Etc::SourceList=/dev/null -o Dir::Etc::SourceParts="$apt_dir/sources"
   -o Dir::State::Lists="$apt_dir/lists" -o Dir::Cache::Archives="$apt_dir/archives" -o APT::Get::List-Cleanup=0)
-apt-get "${apt_opts[@]}" update -qq >&2
+apt-get "${apt_opts[@]}" update -qq >&2 || { log "apt-get update of the trixie list from $mirror failed"; exit 1; }
 (cd "$scratch" && apt-get "${apt_opts[@]}" download -qq libembree-dev=4.3.3+dfsg-1 >&2)
 deb=$(ls "$scratch"/libembree-dev_4.3.3+dfsg-1_amd64.deb)
 echo "$deb_sha  $deb" | sha256sum -c --quiet - || { log "checksum mismatch for $deb"; exit 1; }

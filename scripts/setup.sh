@@ -1,6 +1,13 @@
 #!/usr/bin/env bash
-# Installs what the build and the tests need when it is missing; does nothing otherwise.
+# Installs every system package that a target of the Makefile needs, when it is missing; does
+# nothing otherwise. Each check looks for the very file, command or module that is used, never
+# for a neighbour (libclang-cpp14 is not libclang).
 set -euo pipefail
+fail() { echo "setup: $*" >&2; exit 1; }
+trap 'fail "failed at line $LINENO: $BASH_COMMAND"' ERR
+
+arch=$(uname -m)
+have_glob() { compgen -G "$1" >/dev/null; }
 
 need_apt=()
 command -v cc >/dev/null || need_apt+=(gcc)
@@ -10,20 +17,45 @@ command -v cmake >/dev/null || need_apt+=(cmake)
 command -v pkg-config >/dev/null || need_apt+=(pkg-config)
 command -v nm >/dev/null || need_apt+=(binutils)
 command -v valgrind >/dev/null || need_apt+=(valgrind)
-ls /usr/lib/gcc/x86_64-linux-gnu/*/libtsan.so >/dev/null 2>&1 || [ "$(uname -m)" != x86_64 ] || need_apt+=(libtsan2)
+command -v unzip >/dev/null || need_apt+=(unzip)
+command -v sha256sum >/dev/null || need_apt+=(coreutils)
+command -v dpkg >/dev/null || need_apt+=(dpkg)
+[ -f /usr/share/keyrings/debian-archive-keyring.gpg ] || need_apt+=(debian-archive-keyring)
+# bindgen (embree4-sys) loads libclang.so itself: the -dev package's unversioned link, or a
+# versioned libclang-N.so.* (not libclang-cppN).
+have_glob '/usr/lib/llvm-*/lib/libclang.so' || have_glob "/usr/lib/$arch-linux-gnu/libclang-[0-9]*.so*" ||
+  need_apt+=(libclang-dev)
+# gcc's sanitizer runtimes are separate packages on Debian.
+if [ "$arch" = x86_64 ]; then
+  have_glob '/usr/lib/gcc/x86_64-linux-gnu/*/libtsan.so' || need_apt+=(libtsan2)
+  have_glob '/usr/lib/gcc/x86_64-linux-gnu/*/libasan.so' || need_apt+=(libasan8)
+  have_glob '/usr/lib/gcc/x86_64-linux-gnu/*/libubsan.so' || need_apt+=(libubsan1)
+fi
 [ -f /usr/include/png.h ] || need_apt+=(libpng-dev)
 [ -f /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ] || need_apt+=(fonts-dejavu-core)
+# Python: Embree's provisioning downloads a wheel with pip; the Python package builds in a venv.
 command -v python3 >/dev/null || need_apt+=(python3)
-# The sanitizer runtimes come with gcc; libasan/libubsan are separate packages on Debian.
-ls /usr/lib/gcc/x86_64-linux-gnu/*/libasan.so >/dev/null 2>&1 || [ "$(uname -m)" != x86_64 ] || need_apt+=(libasan8 libubsan1)
+python3 -m pip --version >/dev/null 2>&1 || need_apt+=(python3-pip)
+python3 -c 'import ensurepip, venv' >/dev/null 2>&1 || need_apt+=(python3-venv)
+# The figures page is checked in headless Chromium.
+command -v chromium >/dev/null || need_apt+=(chromium)
+
 if ((${#need_apt[@]})); then
   if [ "$(id -u)" -ne 0 ]; then
-    echo "setup: missing ${need_apt[*]}; install them (as root: apt-get install ${need_apt[*]})" >&2
-    exit 1
+    fail "missing ${need_apt[*]}; install them (as root: apt-get install ${need_apt[*]})"
   fi
   echo "setup: installing ${need_apt[*]}"
-  apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${need_apt[@]}" >/dev/null
+  apt-get update -qq || fail "apt-get update failed; check the apt sources and the network"
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${need_apt[@]}" >/dev/null ||
+    fail "apt-get install ${need_apt[*]} failed"
 fi
-command -v cargo >/dev/null || { echo "setup: cargo is required (https://rustup.rs)" >&2; exit 1; }
-rustup component list --installed 2>/dev/null | grep -q '^clippy' || rustup component add clippy rustfmt 2>/dev/null || true
+
+# Check that what was installed is really there (a package can be renamed between releases).
+have_glob '/usr/lib/llvm-*/lib/libclang.so' || have_glob "/usr/lib/$arch-linux-gnu/libclang-[0-9]*.so*" ||
+  fail "libclang.so is still missing after installing libclang-dev (bindgen needs it)"
+python3 -m pip --version >/dev/null 2>&1 || fail "python3 -m pip still fails after installing python3-pip"
+
+command -v cargo >/dev/null || fail "cargo is required (install Rust with rustup)"
+if ! { cargo fmt --version && cargo clippy --version; } >/dev/null 2>&1; then
+  rustup component add clippy rustfmt || fail "cargo fmt and cargo clippy are missing and rustup could not add them"
+fi

@@ -1,6 +1,7 @@
 /* The C smoke test of libaniso: every entry point, every error path, and the results
- * checked against reference values written by the Rust core (ffi_vectors example).
- * Usage: smoke VECTORS_FILE */
+ * checked against an independent reference: the paper's textbook formulas (eq. 5, 9, 7)
+ * evaluated in double precision by this program.
+ * Usage: smoke */
 #include "aniso.h"
 
 #include <math.h>
@@ -24,14 +25,117 @@ static int failed = 0;
 
 #define COLUMNS 20 /* 12 inputs, phi, rho, plastic rgb, metal rgb */
 
-static float from_bits(unsigned long bits) {
-    uint32_t b = (uint32_t)bits;
-    float f;
-    memcpy(&f, &b, sizeof f);
-    return f;
+/* ---- The independent reference: the paper's textbook formulas in double precision. ---- */
+
+typedef struct { double x, y, z; } D3;
+
+static D3 d3(double x, double y, double z) { D3 v; v.x = x; v.y = y; v.z = z; return v; }
+static D3 add(D3 a, D3 b) { return d3(a.x + b.x, a.y + b.y, a.z + b.z); }
+static D3 scale(D3 a, double s) { return d3(a.x * s, a.y * s, a.z * s); }
+static double dot(D3 a, D3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+static D3 cross(D3 a, D3 b) { return d3(a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x); }
+/* Unit vector, or 0 for a zero or non-finite one. */
+static int unit(D3 a, D3 *out) {
+    double len = sqrt(dot(a, a));
+    if (!isfinite(len) || len == 0.0) return 0;
+    *out = scale(a, 1.0 / len);
+    return 1;
 }
 
-/* The stated SIMD bound: 1e-5 relative, or 1e-5 of the lobe's peak near zero. */
+/* Section 3's frame: w = N, u the tangent projected into the tangent plane, v = w x u. */
+static int frame(D3 n, D3 t, D3 *u, D3 *v, D3 *w) {
+    if (!unit(n, w) || !unit(t, u)) return 0;
+    if (!unit(add(*u, scale(*w, -dot(*u, *w))), u) || fabs(dot(*u, *w)) > 1e-9) return 0;
+    *v = cross(*w, *u);
+    return 1;
+}
+
+/* Eq. 9 with the appendix's h_w <= 0 -> 0, for unit H = normalize(L/|L| + E/|E|). */
+static double textbook_phi(double a, double b, double c, D3 n, D3 t, D3 l, D3 e) {
+    D3 u, v, w, h;
+    double hu, hv, hw;
+    if (!frame(n, t, &u, &v, &w) || !unit(l, &l) || !unit(e, &e) || !unit(add(l, e), &h)) return 0.0;
+    hu = dot(h, u); hv = dot(h, v); hw = dot(h, w);
+    if (hw <= 0.0) return 0.0;
+    return 2.0 * (hw / c) / ((hu / a) * (hu / a) + (hv / b) * (hv / b) + (hw / c) * (hw / c));
+}
+
+/* Eq. 1-5: R = 2(N.L)N - L, W = R, V = W x M, U = V x W; the chord along E (e_w > 0).
+ * Where R is parallel to M, V = W x N (the library's documented fallback). */
+static double textbook_rho(double p, double q, double r, D3 n, D3 t, D3 l, D3 e) {
+    D3 u, v, w, big_u, big_v, big_w;
+    double eu, ev, ew;
+    if (!frame(n, t, &u, &v, &w) || !unit(l, &l) || !unit(e, &e)) return 0.0;
+    big_w = add(scale(w, 2.0 * dot(w, l)), scale(l, -1.0));
+    if (!unit(big_w, &big_w)) return 0.0;
+    if (!unit(cross(big_w, u), &big_v) && !unit(cross(big_w, w), &big_v)) return 0.0;
+    big_u = cross(big_v, big_w);
+    eu = dot(e, big_u); ev = dot(e, big_v); ew = dot(e, big_w);
+    if (ew <= 0.0) return 0.0;
+    return 2.0 * (ew / r) / ((eu / p) * (eu / p) + (ev / q) * (ev / q) + (ew / r) * (ew / r));
+}
+
+/* Eq. 7 with the presets' constants (d = 0.05, k_d = 0.9, k = 0.9 / peak), cos(theta) clamped,
+ * the specular term only where N.L > 0 and N.E > 0. */
+static void textbook_shade(double factor, double peak, const double cd[3], const double cs[3], D3 n, D3 l, D3 e,
+                           double rgb[3]) {
+    D3 un, ul, ue;
+    double cos_theta = 0.0, lit, k = 0.9 / peak;
+    int c, ok = unit(n, &un) && unit(l, &ul) && unit(e, &ue);
+    if (ok) cos_theta = dot(un, ul) > 0.0 ? dot(un, ul) : 0.0;
+    lit = 0.05 + 0.9 * cos_theta;
+    for (c = 0; c < 3; c++) {
+        double specular = ok && dot(un, ul) > 0.0 && dot(un, ue) > 0.0 ? k * factor * cs[c] : 0.0;
+        rgb[c] = lit * (cd[c] + specular);
+    }
+}
+
+/* The test's points: the cylinder's top and side (section 4.2) under one distant light and eye,
+ * with the spun field's tangent, then degenerate points (zero, NaN, infinite, parallel, below). */
+static size_t make_points(float *columns[COLUMNS], size_t capacity) {
+    const float light[3] = {1.0f, 1.2f, 0.4f}, eye[3] = {0.6f, 2.7f, 3.0f};
+    float rows[160][12];
+    size_t count = 0, i;
+    int k, c;
+    for (k = 0; k < 61; k++) {
+        float theta = (float)k * 0.1031f, s = sinf(theta), co = cosf(theta);
+        float top[12] = {0, 1, 0, -s, 0, co, 0, 0, 0, 0, 0, 0};
+        float side[12] = {co, 0, s, -s, 0, co, 0, 0, 0, 0, 0, 0};
+        memcpy(rows[count++], top, sizeof top);
+        memcpy(rows[count++], side, sizeof side);
+    }
+    for (i = 0; i < count; i++)
+        for (c = 0; c < 3; c++) { rows[i][6 + c] = light[c]; rows[i][9 + c] = eye[c]; }
+    {
+        float degenerate[6][12] = {
+            {0, 0, 0, 1, 0, 0, 1.0f, 1.2f, 0.4f, 0.2f, 0.9f, 1.0f},
+            {0, 1, 0, NAN, 0, 1, 1.0f, 1.2f, 0.4f, 0.2f, 0.9f, 1.0f},
+            {0, 1, 0, 1, 0, 0, INFINITY, 1, 0, 0.2f, 0.9f, 1.0f},
+            {0, 1, 0, 0, 2, 0, 1.0f, 1.2f, 0.4f, 0.2f, 0.9f, 1.0f},
+            {0, 1, 0, 1, 0, 0, 0, -1, 0.3f, 0.2f, 0.9f, 1.0f},
+            {0, 1, 0, 1, 0, 0, 0.3f, 0.8f, 0.1f, -0.3f, -0.8f, -0.1f}, /* light opposite the eye */
+        };
+        for (k = 0; k < 6; k++) memcpy(rows[count++], degenerate[k], sizeof degenerate[k]);
+    }
+    if (count > capacity) return 0;
+    for (i = 0; i < count; i++)
+        for (c = 0; c < 12; c++) columns[c][i] = rows[i][c];
+    for (i = 0; i < count; i++) {
+        D3 n = d3(columns[0][i], columns[1][i], columns[2][i]), t = d3(columns[3][i], columns[4][i], columns[5][i]);
+        D3 l = d3(columns[6][i], columns[7][i], columns[8][i]), e = d3(columns[9][i], columns[10][i], columns[11][i]);
+        const double plastic[3] = {0.8, 0.3, 0.1}, white[3] = {1, 1, 1}, black[3] = {0, 0, 0}, metal[3] = {0.9, 0.8, 0.6};
+        double phi = textbook_phi(1.0, 4.0, 40.0, n, t, l, e), rho = textbook_rho(1.0, 4.0, 20.0, n, t, l, e), rgb[3];
+        columns[12][i] = (float)phi;
+        columns[13][i] = (float)rho;
+        textbook_shade(phi, 80.0, plastic, white, n, l, e, rgb);
+        for (c = 0; c < 3; c++) columns[14 + c][i] = (float)rgb[c];
+        textbook_shade(rho, 40.0, black, metal, n, l, e, rgb);
+        for (c = 0; c < 3; c++) columns[17 + c][i] = (float)rgb[c];
+    }
+    return count;
+}
+
+/* The stated bound against the f64 textbook: 1e-5 relative, or 1e-5 of the lobe's peak near zero. */
 static int close_to(float got, float want, float peak) {
     float bound = 1e-5f * (fabsf(want) > peak ? fabsf(want) : peak);
     return isfinite(got) && got >= 0.0f && fabsf(got - want) <= bound;
@@ -53,9 +157,40 @@ static AnisoVec3 vec3_at(float *const columns[COLUMNS], int first, size_t i) {
     return v;
 }
 
+/* Run with ANISO_SIMD set to a level this CPU cannot run: every batch entry point that
+ * dispatches says ANISO_STATUS_UNSUPPORTED and writes nothing. */
+static int unsupported_level(void) {
+    float one[1] = {1.0f}, zero[1] = {0.0f}, out[1] = {7.0f}, g[1] = {7.0f}, b[1] = {7.0f};
+    AnisoMicrofacetParams mp = {1.0f, 4.0f, 40.0f};
+    AnisoOhiraParams op = {1.0f, 4.0f, 20.0f};
+    AnisoSpecular micro = {ANISO_MODEL_MICROFACET, {1.0f, 4.0f, 40.0f}, {1.0f, 4.0f, 20.0f}};
+    AnisoVec3 grey = {0.5f, 0.5f, 0.5f};
+    AnisoMaterial *material = NULL;
+    AnisoShadingSoa in;
+    AnisoSoa3Mut rgb;
+    AnisoMicrofacetParams bad = {0.0f, 4.0f, 40.0f};
+    in.normal.x = zero; in.normal.y = one; in.normal.z = zero;
+    in.tangent.x = one; in.tangent.y = zero; in.tangent.z = zero;
+    in.light = in.normal;
+    in.view = in.normal;
+    rgb.x = out; rgb.y = g; rgb.z = b;
+    CHECK(aniso_microfacet_eval(&mp, &in, 1, out) == ANISO_STATUS_UNSUPPORTED);
+    CHECK(aniso_ohira_eval(&op, &in, 1, out) == ANISO_STATUS_UNSUPPORTED);
+    /* Parameters are checked before the level. */
+    CHECK(aniso_microfacet_eval(&bad, &in, 1, out) == ANISO_STATUS_INVALID_PARAMETERS);
+    CHECK(aniso_material_new_metal(&micro, grey, &material) == ANISO_STATUS_OK);
+    CHECK(aniso_material_shade(material, &in, 1, &rgb) == ANISO_STATUS_UNSUPPORTED);
+    CHECK(out[0] == 7.0f && g[0] == 7.0f && b[0] == 7.0f);
+    CHECK(strstr(aniso_status_message(ANISO_STATUS_UNSUPPORTED), "ANISO_SIMD") != NULL);
+    /* The single-point functions run the scalar reference and need no level. */
+    CHECK(aniso_microfacet_eval_one(&mp, grey, grey, grey, grey, out) == ANISO_STATUS_OK);
+    aniso_material_free(material);
+    printf("unsupported level: %d passed, %d failed\n", passed, failed);
+    return failed == 0 ? 0 : 1;
+}
+
 int main(int argc, char **argv) {
-    FILE *file;
-    unsigned long count = 0;
+    enum { CAPACITY = 160 };
     size_t n, i;
     int c;
     float *columns[COLUMNS];
@@ -65,29 +200,35 @@ int main(int argc, char **argv) {
     AnisoOhiraParams op = {1.0f, 4.0f, 20.0f};
     AnisoStatus status;
 
-    if (argc != 2 || (file = fopen(argv[1], "r")) == NULL || fscanf(file, "%lu", &count) != 1) {
-        fprintf(stderr, "usage: smoke VECTORS_FILE (written by the ffi_vectors example)\n");
+    if (argc == 2 && strcmp(argv[1], "unsupported") == 0) return unsupported_level();
+    if (argc != 1) {
+        fprintf(stderr, "usage: smoke [unsupported]\n");
         return 2;
     }
-    n = (size_t)count;
-    for (c = 0; c < COLUMNS; c++) columns[c] = malloc(n * sizeof(float));
-    for (i = 0; i < n; i++) {
-        for (c = 0; c < COLUMNS; c++) {
-            unsigned long bits;
-            if (fscanf(file, "%lx", &bits) != 1) {
-                fprintf(stderr, "bad vectors file\n");
-                return 2;
-            }
-            columns[c][i] = from_bits(bits);
-        }
+    for (c = 0; c < COLUMNS; c++) columns[c] = malloc(CAPACITY * sizeof(float));
+    n = make_points(columns, CAPACITY);
+    if (n == 0) {
+        fprintf(stderr, "too many test points\n");
+        return 2;
     }
-    fclose(file);
     out = malloc(n * sizeof(float));
     for (c = 0; c < 3; c++) rgb[c] = malloc(n * sizeof(float));
     in.normal = soa(columns, 0);
     in.tangent = soa(columns, 3);
     in.light = soa(columns, 6);
     in.view = soa(columns, 9);
+
+    /* The reference itself: light opposite the eye gives 0; the points cover real highlights. */
+    CHECK(columns[12][n - 1] == 0.0f && columns[13][n - 1] == 0.0f);
+    {
+        float brightest = 0.0f;
+        size_t lit = 0;
+        for (i = 0; i < n; i++) {
+            brightest = columns[12][i] > brightest ? columns[12][i] : brightest;
+            lit += columns[12][i] > 0.0f;
+        }
+        CHECK(brightest > 0.01f * 80.0f && lit > n / 2);
+    }
 
     /* Version and messages. */
     {
@@ -98,6 +239,7 @@ int main(int argc, char **argv) {
         CHECK(aniso_status_message(ANISO_STATUS_NULL_POINTER) != NULL);
         CHECK(aniso_status_message(ANISO_STATUS_INVALID_PARAMETERS) != NULL);
         CHECK(aniso_status_message(ANISO_STATUS_INVALID_ARGUMENT) != NULL);
+        CHECK(aniso_status_message(ANISO_STATUS_UNSUPPORTED) != NULL && ANISO_STATUS_UNSUPPORTED == 4);
         CHECK(aniso_status_message(ANISO_STATUS_PANIC) != NULL);
         CHECK(strcmp(aniso_status_message(12345), "unknown status code") == 0);
     }
@@ -145,6 +287,18 @@ int main(int argc, char **argv) {
                                         vec3_at(columns, 9, 0), sentinel) == ANISO_STATUS_INVALID_PARAMETERS);
         CHECK(aniso_microfacet_eval_one(&mp, vec3_at(columns, 0, 0), vec3_at(columns, 3, 0), vec3_at(columns, 6, 0),
                                         vec3_at(columns, 9, 0), NULL) == ANISO_STATUS_NULL_POINTER);
+        /* Several errors at once: the first in the documented order (NULL pointers, then
+         * layout and overlap, then parameters) is reported. */
+        CHECK(aniso_microfacet_eval_one(&bad[0], vec3_at(columns, 0, 0), vec3_at(columns, 3, 0), vec3_at(columns, 6, 0),
+                                        vec3_at(columns, 9, 0), NULL) == ANISO_STATUS_NULL_POINTER);
+        CHECK(aniso_ohira_eval_one(&bad_ohira, vec3_at(columns, 0, 0), vec3_at(columns, 3, 0), vec3_at(columns, 6, 0),
+                                   vec3_at(columns, 9, 0), NULL) == ANISO_STATUS_NULL_POINTER);
+        CHECK(aniso_microfacet_eval(&bad[0], &in, 8, NULL) == ANISO_STATUS_NULL_POINTER);
+        CHECK(aniso_microfacet_eval(&bad[0], &holed, 8, sentinel) == ANISO_STATUS_NULL_POINTER);
+        CHECK(aniso_ohira_eval(&op, &holed, 4, (float *)((char *)sentinel + 1)) == ANISO_STATUS_NULL_POINTER);
+        CHECK(aniso_microfacet_eval(&bad[0], &in, 4, (float *)((char *)sentinel + 1)) == ANISO_STATUS_INVALID_ARGUMENT);
+        CHECK(aniso_microfacet_eval(&bad[1], &in, 8, columns[7]) == ANISO_STATUS_INVALID_ARGUMENT);
+        CHECK(aniso_ohira_eval(&bad_ohira, &in, SIZE_MAX / 2, sentinel) == ANISO_STATUS_INVALID_ARGUMENT);
         for (k = 0; k < 8; k++) CHECK(sentinel[k] == 7.0f);
     }
 
@@ -180,6 +334,21 @@ int main(int argc, char **argv) {
         desc.colour.y = NAN;
         CHECK(aniso_material_new(&desc, &untouched) == ANISO_STATUS_INVALID_PARAMETERS);
         CHECK(aniso_material_new(NULL, &untouched) == ANISO_STATUS_NULL_POINTER);
+        /* Several errors at once: NULL first, then the model kind, then the parameters. */
+        desc.diffuse = -1.0f;
+        CHECK(aniso_material_new(&desc, NULL) == ANISO_STATUS_NULL_POINTER);
+        desc.model = unknown;
+        CHECK(aniso_material_new(&desc, &untouched) == ANISO_STATUS_INVALID_ARGUMENT);
+        desc.model = micro;
+        desc.diffuse = 0.9f;
+        {
+            AnisoSpecular bad_kind_and_params = {9u, {0.0f, 4.0f, 40.0f}, {1.0f, 4.0f, 20.0f}};
+            AnisoSpecular bad_params = {ANISO_MODEL_OHIRA, {1.0f, 4.0f, 40.0f}, {1.0f, NAN, 20.0f}};
+            CHECK(aniso_material_new_metal(&bad_kind_and_params, metal_colour, NULL) == ANISO_STATUS_NULL_POINTER);
+            CHECK(aniso_material_new_metal(&bad_kind_and_params, metal_colour, &untouched) ==
+                  ANISO_STATUS_INVALID_ARGUMENT);
+            CHECK(aniso_material_new_plastic(&bad_params, plastic_colour, &untouched) == ANISO_STATUS_INVALID_PARAMETERS);
+        }
         CHECK(untouched == (AnisoMaterial *)&passed);
 
         CHECK(aniso_material_shade(plastic, &in, n, &rgb_out) == ANISO_STATUS_OK);
@@ -198,6 +367,10 @@ int main(int argc, char **argv) {
         CHECK(aniso_material_shade(plastic, &in, n, NULL) == ANISO_STATUS_NULL_POINTER);
         rgb_out.y = rgb[0];
         CHECK(aniso_material_shade(plastic, &in, n, &rgb_out) == ANISO_STATUS_INVALID_ARGUMENT);
+        CHECK(aniso_material_shade(plastic, NULL, n, &rgb_out) == ANISO_STATUS_NULL_POINTER);
+        CHECK(aniso_material_shade(NULL, &in, n, &rgb_out) == ANISO_STATUS_NULL_POINTER);
+        CHECK(aniso_material_shade_one(NULL, vec3_at(columns, 0, 0), vec3_at(columns, 3, 0), vec3_at(columns, 6, 0),
+                                       vec3_at(columns, 9, 0), NULL) == ANISO_STATUS_NULL_POINTER);
         CHECK(aniso_material_shade(plastic, NULL, 0, NULL) == ANISO_STATUS_OK);
         aniso_material_free(plastic);
         aniso_material_free(metal);
@@ -244,6 +417,31 @@ int main(int argc, char **argv) {
         CHECK(aniso_tangents_linear(&linear, &positions, &normals, POINTS, &tangents) == ANISO_STATUS_OK);
         CHECK(tx[2] == 1.0f && ty[2] == 0.0f && tz[2] == 0.0f);
         CHECK(aniso_tangents_linear(&linear, &positions, NULL, POINTS, &tangents) == ANISO_STATUS_NULL_POINTER);
+        CHECK(aniso_tangents_spun(NULL, &positions, &normals, POINTS, &tangents) == ANISO_STATUS_NULL_POINTER);
+        CHECK(aniso_tangents_spiral(&spiral, NULL, &normals, POINTS, &tangents) == ANISO_STATUS_NULL_POINTER);
+        CHECK(aniso_tangents_spiral(&spiral, &positions, &normals, POINTS, NULL) == ANISO_STATUS_NULL_POINTER);
+        /* Several errors at once: NULL before layout before parameters. */
+        CHECK(aniso_tangents_spun(&no_axis, &positions, NULL, POINTS, &tangents) == ANISO_STATUS_NULL_POINTER);
+        {
+            AnisoSoa3 holed_normals = normals;
+            AnisoSoa3Mut misaligned = tangents;
+            AnisoSoa3Mut overlapping = tangents;
+            AnisoSpiralField bad_pitch = {{0.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}, NAN};
+            holed_normals.z = NULL;
+            misaligned.y = (float *)((char *)ty + 1);
+            overlapping.z = nz;
+            CHECK(aniso_tangents_spun(&no_axis, &positions, &holed_normals, POINTS, &misaligned) ==
+                  ANISO_STATUS_NULL_POINTER);
+            CHECK(aniso_tangents_spiral(&bad_pitch, &positions, &normals, POINTS, &misaligned) ==
+                  ANISO_STATUS_INVALID_ARGUMENT);
+            CHECK(aniso_tangents_spiral(&bad_pitch, &positions, &normals, POINTS, &tangents) ==
+                  ANISO_STATUS_INVALID_ARGUMENT);
+            CHECK(aniso_tangents_linear(&linear, &positions, &normals, POINTS, &overlapping) ==
+                  ANISO_STATUS_INVALID_ARGUMENT);
+            CHECK(aniso_tangents_linear(&linear, &positions, &normals, SIZE_MAX / 2, &tangents) ==
+                  ANISO_STATUS_INVALID_ARGUMENT);
+        }
+        CHECK(tx[2] == 1.0f && ty[2] == 0.0f && tz[2] == 0.0f && nz[0] == 0.0f);
         CHECK(aniso_tangents_linear(NULL, NULL, NULL, 0, NULL) == ANISO_STATUS_OK);
     }
 

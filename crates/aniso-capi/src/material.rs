@@ -6,7 +6,7 @@ use crate::guard;
 use crate::models::{AnisoMicrofacetParams, AnisoOhiraParams, ModelParams, write_one};
 use crate::pointers::{self, read, writable};
 use crate::soa::{AnisoShadingSoa, AnisoSoa3Mut, AnisoVec3};
-use crate::status::{ANISO_STATUS_INVALID_ARGUMENT, ANISO_STATUS_INVALID_PARAMETERS, AnisoStatus};
+use crate::status::{self, ANISO_STATUS_INVALID_ARGUMENT, AnisoStatus};
 
 /// Which specular model a material uses.
 pub type AnisoModel = u32;
@@ -74,9 +74,11 @@ unsafe fn preset(
     make: fn(aniso_core::glam::Vec3, Specular) -> Result<Material, aniso_core::ParamError>,
 ) -> AnisoStatus {
     guard::status(|| {
+        // Null pointers first, then the model kind, then the parameters.
         // SAFETY: the caller's contract.
-        let model = unsafe { read(specular)? }.model()?;
-        publish(out, make(colour.into(), model).map_err(|_| ANISO_STATUS_INVALID_PARAMETERS)?)
+        let specular = unsafe { read(specular)? };
+        writable(out)?;
+        publish(out, make(colour.into(), specular.model()?).map_err(status::from_param)?)
     })
 }
 
@@ -97,8 +99,10 @@ pub unsafe extern "C" fn aniso_material_new(
     out: *mut *mut AnisoMaterial,
 ) -> AnisoStatus {
     guard::status(|| {
+        // Null pointers first, then the model kind, then the parameters.
         // SAFETY: the caller's contract.
         let desc = unsafe { read(desc)? };
+        writable(out)?;
         let model = desc.model.model()?;
         let material = Material::new(
             desc.ambient,
@@ -108,7 +112,7 @@ pub unsafe extern "C" fn aniso_material_new(
             desc.specular_colour.into(),
             model,
         )
-        .map_err(|_| ANISO_STATUS_INVALID_PARAMETERS)?;
+        .map_err(status::from_param)?;
         publish(out, material)
     })
 }
@@ -178,7 +182,7 @@ pub unsafe extern "C" fn aniso_material_shade(
         let out = unsafe { read(out)? };
         // SAFETY: the caller's contract.
         let (batch, [r, g, b]) = unsafe { pointers::shading_batch(input, pointers::components_mut(&out), n)? };
-        material.shade_batch(&batch, aniso_core::Soa3Mut::new(r, g, b)).map_err(|_| ANISO_STATUS_INVALID_ARGUMENT)
+        material.shade_batch(&batch, aniso_core::Soa3Mut::new(r, g, b)).map_err(status::from_batch)
     })
 }
 

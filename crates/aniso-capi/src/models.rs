@@ -11,7 +11,7 @@ use aniso_core::{Microfacet, Ohira, Specular};
 use crate::guard;
 use crate::pointers::{self, read, writable};
 use crate::soa::{AnisoShadingSoa, AnisoVec3};
-use crate::status::{ANISO_STATUS_INVALID_PARAMETERS, AnisoStatus};
+use crate::status::{self, AnisoStatus};
 
 /// The ellipsoid of facet normals, eq. 6: semi-axes `a` along the scratches, `b` across them,
 /// `c` along the normal. Each finite and > 0; the paper's regime is `a <= b <= c`.
@@ -45,13 +45,13 @@ pub(crate) trait ModelParams: Copy + std::panic::RefUnwindSafe {
 
 impl ModelParams for AnisoMicrofacetParams {
     fn model(&self) -> Result<Specular, AnisoStatus> {
-        Microfacet::new(self.a, self.b, self.c).map(Specular::Microfacet).map_err(|_| ANISO_STATUS_INVALID_PARAMETERS)
+        Microfacet::new(self.a, self.b, self.c).map(Specular::Microfacet).map_err(status::from_param)
     }
 }
 
 impl ModelParams for AnisoOhiraParams {
     fn model(&self) -> Result<Specular, AnisoStatus> {
-        Ohira::new(self.p, self.q, self.r).map(Specular::Ohira).map_err(|_| ANISO_STATUS_INVALID_PARAMETERS)
+        Ohira::new(self.p, self.q, self.r).map(Specular::Ohira).map_err(status::from_param)
     }
 }
 
@@ -74,7 +74,7 @@ unsafe fn eval_batch<P: ModelParams>(
         }
         // SAFETY: the caller's contract.
         let (batch, [out]) = unsafe { pointers::shading_batch(input, [out], n)? };
-        params.model()?.eval_batch(&batch, out).map_err(|_| crate::status::ANISO_STATUS_INVALID_ARGUMENT)
+        params.model()?.eval_batch(&batch, out).map_err(status::from_batch)
     })
 }
 
@@ -84,9 +84,11 @@ unsafe fn eval_batch<P: ModelParams>(
 /// As for [`aniso_microfacet_eval_one`].
 unsafe fn eval_one<P: ModelParams>(params: *const P, vectors: [AnisoVec3; 4], out: *mut f32) -> AnisoStatus {
     guard::status(|| {
+        // Null pointers first, then the parameters.
         // SAFETY: the caller's contract.
-        let model = unsafe { read(params)? }.model()?;
+        let params = unsafe { read(params)? };
         writable(out)?;
+        let model = params.model()?;
         let [normal, tangent, light, view] = vectors;
         write_one(out, model.eval(normal.into(), tangent.into(), light.into(), view.into()))
     })

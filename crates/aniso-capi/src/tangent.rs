@@ -12,7 +12,7 @@ use aniso_core::{Brush, Frame, Linear, Spiral, Spun, TangentField};
 use crate::guard;
 use crate::pointers::{self, components, components_mut, read};
 use crate::soa::{AnisoSoa3, AnisoSoa3Mut, AnisoVec3};
-use crate::status::{ANISO_STATUS_INVALID_ARGUMENT, AnisoStatus};
+use crate::status::{self, AnisoStatus};
 
 /// Scratches in circles about the line through `centre` along `axis` (concentric on a face
 /// across the axis, around the side of a body of revolution).
@@ -60,7 +60,7 @@ fn unit_tangents(
     let inputs = [p[0], p[1], p[2], q[0], q[1], q[2]];
     // SAFETY: the callers' contract.
     let (inputs, [x, y, z]) = unsafe { pointers::arrays(inputs, components_mut(&out), n)? };
-    let field = field().map_err(|_| ANISO_STATUS_INVALID_ARGUMENT)?;
+    let field = field().map_err(status::from_field)?;
     for i in 0..n {
         let position = Vec3::new(inputs[0][i], inputs[1][i], inputs[2][i]);
         let normal = Vec3::new(inputs[3][i], inputs[4][i], inputs[5][i]);

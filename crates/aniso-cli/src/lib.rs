@@ -346,11 +346,12 @@ where
     T: Into<std::ffi::OsString> + Clone,
 {
     let cli = Cli::parse_from(args);
-    let result = match cli.command {
+    // A bad `ANISO_SIMD` is reported once, before any work.
+    let result = aniso::simd::active_level().map_err(|e| e.to_string()).and_then(|_| match cli.command {
         Command::Render(args) => render(args).map(|()| true),
         Command::Figures(args) => figures(args).map(|()| true),
         Command::Compare(args) => compare(args),
-    };
+    });
     match result {
         Ok(true) => ExitCode::SUCCESS,
         Ok(false) => ExitCode::from(1),

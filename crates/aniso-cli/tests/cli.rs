@@ -101,6 +101,24 @@ fn bad_input_is_a_clear_error_with_exit_code_2() {
 }
 
 #[test]
+fn a_bad_simd_variable_is_one_clear_error() {
+    let foreign = if cfg!(target_arch = "x86_64") { "neon" } else { "avx2" };
+    for value in ["bogus", foreign] {
+        let result = Command::new(env!("CARGO_BIN_EXE_aniso"))
+            .args(["render", "--width", "16", "--height", "16", "--out", temp_dir("simd").to_str().unwrap()])
+            .env("ANISO_SIMD", value)
+            .output()
+            .expect("the binary runs");
+        let stderr = String::from_utf8_lossy(&result.stderr);
+        assert_eq!(result.status.code(), Some(2), "{value}: {stderr}");
+        assert!(stderr.contains(&format!("ANISO_SIMD=\"{value}\"")), "{value}: {stderr}");
+        assert!(stderr.contains("accepted here: auto, scalar"), "{value}: {stderr}");
+        assert_eq!(stderr.lines().count(), 1, "{value}: one message: {stderr}");
+        assert!(!stderr.contains("panicked"), "{value}: {stderr}");
+    }
+}
+
+#[test]
 fn help_shows_examples() {
     let result = aniso(&["render", "--help"]);
     let stdout = String::from_utf8_lossy(&result.stdout);

@@ -172,6 +172,9 @@ pub enum RenderError {
     /// A setting is out of range.
     #[error("invalid setting: {0}")]
     Setting(String),
+    /// `ANISO_SIMD` names no SIMD level this CPU can run.
+    #[error(transparent)]
+    Simd(#[from] aniso::SimdError),
 }
 
 /// A scene built into Embree, ready to render many times.
@@ -277,12 +280,13 @@ impl Renderer {
         }
         let camera = Ray::new(&self.description, settings)?;
         let material = self.material(model, settings)?;
+        let level = aniso::simd::active_level()?;
         let settings = &Settings { light: settings.light.normalized(), ..*settings };
         let tiles: Vec<(usize, usize)> = (0..settings.height.div_ceil(TILE))
             .flat_map(|ty| (0..settings.width.div_ceil(TILE)).map(move |tx| (tx * TILE, ty * TILE)))
             .collect();
         let run = || -> Vec<TileOutput> {
-            tiles.par_iter().map(|&(x0, y0)| self.tile(x0, y0, &camera, &material, settings, shade)).collect()
+            tiles.par_iter().map(|&(x0, y0)| self.tile((x0, y0), &camera, &material, level, settings, shade)).collect()
         };
         let start = Instant::now();
         let outputs = match settings.threads {
@@ -320,10 +324,10 @@ impl Renderer {
 
     fn tile(
         &self,
-        x0: usize,
-        y0: usize,
+        (x0, y0): (usize, usize),
         camera: &Ray,
         material: &Material,
+        level: aniso::Level,
         settings: &Settings,
         shade: bool,
     ) -> TileOutput {
@@ -372,7 +376,9 @@ impl Renderer {
             let soa = |i: usize| Soa3::new(&columns[i], &columns[i + 1], &columns[i + 2]);
             let batch = ShadingBatch { normal: soa(0), tangent: soa(3), light: soa(6), view: soa(9) };
             let (mut r, mut g, mut b) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-            material.shade_batch(&batch, Soa3Mut::new(&mut r, &mut g, &mut b)).expect("columns have equal lengths");
+            material
+                .shade_batch_at(level, &batch, Soa3Mut::new(&mut r, &mut g, &mut b))
+                .expect("columns have equal lengths and the level was checked");
             let e = settings.exposure;
             for (i, &(pixel, ..)) in hits.iter().enumerate() {
                 rgb[3 * pixel..3 * pixel + 3].copy_from_slice(&[e * r[i], e * g[i], e * b[i]]);
@@ -381,7 +387,10 @@ impl Renderer {
             if hits.iter().any(|&(_, face, ..)| face != Face::Other) {
                 let batch = ShadingBatch { light: soa(12), ..batch };
                 let mut factor = vec![0.0; n];
-                material.model().eval_batch(&batch, &mut factor).expect("columns have equal lengths");
+                material
+                    .model()
+                    .eval_batch_at(level, &batch, &mut factor)
+                    .expect("columns have equal lengths and the level was checked");
                 for (i, &(_, face, theta)) in hits.iter().enumerate() {
                     let normal = batch.normal.get(i);
                     if normal.dot(batch.light.get(i)) <= 0.0 || normal.dot(batch.view.get(i)) <= 0.0 {

@@ -76,4 +76,14 @@ pub enum SimdError {
     /// A level name (from the API or `ANISO_SIMD`) is not known.
     #[error("unknown SIMD level `{0}` (expected scalar, sse2, avx2, avx512, neon or auto)")]
     UnknownName(String),
+    /// The environment variable `ANISO_SIMD` names no level this CPU can run.
+    #[error("ANISO_SIMD={value:?} is not usable: {cause}; accepted here: {accepted}")]
+    Environment {
+        /// The variable's value as set.
+        value: String,
+        /// Why it cannot be used (an unknown name, or a level this CPU lacks).
+        cause: Box<SimdError>,
+        /// The values accepted on this CPU, such as `auto, scalar, sse2, avx2`.
+        accepted: String,
+    },
 }

@@ -145,15 +145,26 @@ impl std::fmt::Display for Level {
 }
 
 /// The level the dispatching batch functions use: `ANISO_SIMD` if set (it must name a
-/// supported level, or `auto`), else [`Level::best`]. Read once per process.
+/// supported level, or `auto`), else [`Level::best`]. Read once per process; a bad value is
+/// [`SimdError::Environment`], naming the variable, its value and the accepted values.
 pub fn active_level() -> Result<Level, SimdError> {
     static ACTIVE: OnceLock<Result<Level, SimdError>> = OnceLock::new();
     ACTIVE
         .get_or_init(|| match std::env::var("ANISO_SIMD") {
-            Ok(text) => Ok(Level::parse_choice(&text)?.unwrap_or_else(Level::best)).and_then(Level::checked),
+            Ok(text) => level_from_variable(&text),
             Err(_) => Ok(Level::best()),
         })
         .clone()
+}
+
+/// Reads a value of `ANISO_SIMD` (see [`active_level`]).
+pub fn level_from_variable(text: &str) -> Result<Level, SimdError> {
+    Level::parse_choice(text).map(|choice| choice.unwrap_or_else(Level::best)).and_then(Level::checked).map_err(
+        |cause| {
+            let accepted = std::iter::once("auto").chain(Level::supported().map(Level::name)).collect::<Vec<_>>();
+            SimdError::Environment { value: text.to_owned(), cause: Box::new(cause), accepted: accepted.join(", ") }
+        },
+    )
 }
 
 /// Runs a kernel over a length-checked batch at `level`, which is checked here.
@@ -209,4 +220,25 @@ fn run_scalar<const K: usize, F: Kernel<K>>(kernel: &F, input: &ShadingBatch<'_>
 pub(crate) fn prescaled_scalar(v: Vec3) -> Vec3 {
     let v = lanes::V3 { x: v.x, y: v.y, z: v.z }.prescaled();
     Vec3::new(v.x, v.y, v.z)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_bad_simd_variable_names_the_variable_the_value_and_the_accepted_values() {
+        let foreign = if cfg!(target_arch = "x86_64") { "neon" } else { "avx2" };
+        for value in ["bogus", foreign] {
+            let error = level_from_variable(value).unwrap_err();
+            let text = error.to_string();
+            assert!(matches!(error, SimdError::Environment { .. }), "{text}");
+            assert!(text.starts_with(&format!("ANISO_SIMD=\"{value}\"")), "{text}");
+            assert!(text.contains("accepted here: auto, scalar"), "{text}");
+            let accepted = text.split("accepted here: ").nth(1).unwrap_or_default();
+            assert!(!accepted.contains(foreign), "a level the CPU lacks is not offered: {text}");
+        }
+        assert_eq!(level_from_variable("scalar"), Ok(Level::Scalar));
+        assert_eq!(level_from_variable(" AUTO "), Ok(Level::best()));
+    }
 }
