@@ -4,7 +4,6 @@ CARGO ?= cargo
 PREFIX ?= $(CURDIR)/build/prefix
 BASE ?= main
 
-
 .PHONY: all setup demo fresh-check figures fuzz test test-rust test-ffi test-cpp-host test-figures test-valgrind cpp-host lint doc header install bench bench-compare clean
 
 all: test
