@@ -62,16 +62,10 @@ test-figures: setup
 cpp-host: setup
 	ffi_tests/cpp_host/run.sh
 
-# The host once more under ASan+UBSan, then its images against `aniso render`'s. Tolerance:
-# mean <= 0.5/255 and <= 1% of pixels off by more than 2/255. Both trace the same file's
-# tessellation and camera with the same float operations; only the tangent's length (unit
-# from the C ABI, raw in Rust) and libm's last bits differ, so pixels move by rounding only.
+# The host under ASan+UBSan and valgrind, then its images and highlight centres against
+# `aniso render`'s (tolerances in ffi_tests/cpp_host/check.sh).
 test-cpp-host: setup
-	ANISO_SANITIZE=1 ffi_tests/cpp_host/run.sh
-	$(CARGO) run --release -q -p aniso-cli -- render --out out >/dev/null
-	for model in microfacet ohira; do \
-	  $(CARGO) run --release -q -p aniso-cli -- compare out/cylinder_$$model.png out/cpp_host_$$model.png || exit 1; \
-	done
+	ffi_tests/cpp_host/check.sh
 
 # Regenerates include/aniso.h with the pinned cbindgen; `make test` fails while it is stale.
 header:

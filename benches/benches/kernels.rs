@@ -25,6 +25,18 @@ fn functions() -> Vec<(String, Level)> {
     out
 }
 
+/// The plain glam loop of `benches/src/textbook.rs`: the baseline a user would write.
+fn textbook(model: &Specular, batch: &ShadingBatch<'_>, out: &mut [f32]) {
+    match model {
+        Specular::Microfacet(m) => {
+            aniso_benches::textbook::each(batch, out, |n, t, l, v| aniso_benches::textbook::microfacet(m, n, t, l, v))
+        }
+        Specular::Ohira(m) => {
+            aniso_benches::textbook::each(batch, out, |n, t, l, v| aniso_benches::textbook::ohira(m, n, t, l, v))
+        }
+    }
+}
+
 fn model_group(c: &mut Criterion, group_name: &str, model: Specular, run: EvalFn) {
     let mut group = c.benchmark_group(group_name);
     for length in LENGTHS {
@@ -32,6 +44,9 @@ fn model_group(c: &mut Criterion, group_name: &str, model: Specular, run: EvalFn
         let batch = points.batch();
         let mut out = vec![0.0f32; length];
         group.throughput(Throughput::Elements(length as u64));
+        group.bench_with_input(BenchmarkId::new("textbook", length), &length, |b, _| {
+            b.iter(|| textbook(&model, std::hint::black_box(&batch), &mut out))
+        });
         for (name, level) in functions() {
             group.bench_with_input(BenchmarkId::new(name, length), &length, |b, _| {
                 b.iter(|| run(&model, level, std::hint::black_box(&batch), &mut out))
@@ -69,6 +84,15 @@ fn shade(c: &mut Criterion) {
         let (mut r, mut g, mut b) = (vec![0.0f32; length], vec![0.0f32; length], vec![0.0f32; length]);
         group.throughput(Throughput::Elements(length as u64));
         for (model, material) in &materials {
+            group.bench_with_input(BenchmarkId::new(format!("{model}_textbook"), length), &length, |bench, _| {
+                bench.iter(|| {
+                    aniso_benches::textbook::shade_each(
+                        material,
+                        std::hint::black_box(&batch),
+                        Soa3Mut::new(&mut r, &mut g, &mut b),
+                    )
+                })
+            });
             for (kind, level) in
                 [("scalar", Level::Scalar), ("simd", aniso::simd::active_level().expect("valid ANISO_SIMD"))]
             {

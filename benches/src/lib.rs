@@ -6,6 +6,8 @@ use aniso::{ShadingBatch, Soa3, Spun, TangentField};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 
+pub mod textbook;
+
 /// The batch lengths of the `microfacet` and `ohira` groups.
 pub const LENGTHS: [usize; 4] = [64, 1024, 16384, 262144];
 

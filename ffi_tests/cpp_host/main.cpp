@@ -418,14 +418,21 @@ int main(int argc, char **argv) {
     std::printf("rendered %dx%d in %.1f ms (%.2f Mrays/s)\n", width, height, seconds * 1e3, total / seconds / 1e6);
     write_png(out, width, height, image);
     std::printf("wrote %s (aniso %s, %s)\n", out.c_str(), api.version, plugin.empty() ? "linked" : "plugin");
+    // The top is symmetric under theta + pi (eq. 18): fold it into the half-turn nearest the
+    // side's centre, as `aniso render` prints it.
+    if (best_top.found && best_side.found) {
+        float d = std::remainder(best_top.theta - best_side.theta, 6.2831855f);
+        if (std::fabs(d) > 1.5707964f) best_top.theta += 3.1415927f;
+    }
     auto degrees = [](const Best &b) {
         if (!b.found) return std::string("none");
-        float t = b.theta < 0 ? b.theta + 6.2831855f : b.theta;
+        float t = std::fmod(b.theta, 6.2831855f);
+        if (t < 0) t += 6.2831855f;
         char text[32];
         std::snprintf(text, sizeof text, "%.1f", t * 57.29578f);
         return std::string(text);
     };
-    std::printf("highlight %s: top=%s side=%s (top unfolded)\n", model.c_str(), degrees(best_top).c_str(),
+    std::printf("highlight %s: top=%s side=%s\n", model.c_str(), degrees(best_top).c_str(),
                 degrees(best_side).c_str());
     return 0;
 }

@@ -103,6 +103,9 @@ pub struct CompareArgs {
     /// Largest share of pixels with a channel off.
     #[arg(long, default_value_t = 0.01)]
     max_share: f64,
+    /// Largest difference of any channel of any pixel, in 1/255.
+    #[arg(long, default_value_t = 8)]
+    max_diff: u8,
 }
 
 /// Whether the images agree; the statistics line is printed either way.
@@ -119,7 +122,7 @@ fn compare(args: CompareArgs) -> Result<bool, String> {
         100.0 * stats.share_off,
         args.threshold
     );
-    Ok(stats.mean <= args.max_mean && stats.share_off <= args.max_share)
+    Ok(stats.mean <= args.max_mean && stats.share_off <= args.max_share && stats.max <= args.max_diff)
 }
 
 /// `--model`.

@@ -139,6 +139,13 @@ fn compare_passes_equal_images_and_fails_different_ones() {
     let differ = aniso(&["compare", a.to_str().unwrap(), b.to_str().unwrap()]);
     assert_eq!(differ.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&differ.stdout).contains("12.500% of pixels off"));
+    // One pixel off by 190/255: within a 100% share, but beyond the largest difference.
+    let lenient = ["--max-share", "1", "--max-mean", "255"];
+    let one_pixel = aniso(&[&["compare", a.to_str().unwrap(), b.to_str().unwrap()][..], &lenient].concat());
+    assert_eq!(one_pixel.status.code(), Some(1));
+    let allowed =
+        aniso(&[&["compare", a.to_str().unwrap(), b.to_str().unwrap(), "--max-diff", "190"][..], &lenient].concat());
+    assert_eq!(allowed.status.code(), Some(0));
     let sizes = aniso(&["compare", a.to_str().unwrap(), c.to_str().unwrap()]);
     assert_eq!(sizes.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&sizes.stderr).contains("sizes differ"));

@@ -258,37 +258,46 @@ fn capi_tangents_inner(u: &mut Unstructured<'_>) -> Result<()> {
         z: out[2].as_mut_ptr() as *mut f32,
     };
     let (c, a) = (Vec3::from(centre), Vec3::from(axis));
-    // SAFETY: valid field structs and arrays of n floats.
+    // Which pointer, if any, is NULL: none, the field, positions, normals, out, or one array.
+    let hole = u.int_in_range(0..=5u8)?;
+    let mut positions = positions;
+    if hole == 5 {
+        positions.y = std::ptr::null();
+    }
+    let null_if = |k: u8, p: *const AnisoSoa3| if hole == k { std::ptr::null() } else { p };
+    let (positions, normals) = (null_if(2, &positions), null_if(3, &normals));
+    let out_ptr: *const AnisoSoa3Mut = if hole == 4 { std::ptr::null() } else { &out_soa };
+    let field_ptr = |field: *const u8| if hole == 1 { std::ptr::null() } else { field };
+    let (spun, spiral, linear) = (
+        AnisoSpunField { centre: vec3(centre), axis: vec3(axis) },
+        AnisoSpiralField { centre: vec3(centre), axis: vec3(axis), pitch },
+        AnisoLinearField { direction: vec3(axis) },
+    );
+    // SAFETY: each pointer is NULL or points to a valid field struct or arrays of n floats.
     let (status, valid) = unsafe {
         match kind {
             0 => (
-                aniso_tangents_spun(
-                    &AnisoSpunField { centre: vec3(centre), axis: vec3(axis) },
-                    &positions,
-                    &normals,
-                    n,
-                    &out_soa,
-                ),
+                aniso_tangents_spun(field_ptr((&raw const spun).cast()).cast(), positions, normals, n, out_ptr),
                 Spun::new(c, a).is_ok(),
             ),
             1 => (
-                aniso_tangents_spiral(
-                    &AnisoSpiralField { centre: vec3(centre), axis: vec3(axis), pitch },
-                    &positions,
-                    &normals,
-                    n,
-                    &out_soa,
-                ),
+                aniso_tangents_spiral(field_ptr((&raw const spiral).cast()).cast(), positions, normals, n, out_ptr),
                 Spiral::new(c, a, pitch).is_ok(),
             ),
             _ => (
-                aniso_tangents_linear(&AnisoLinearField { direction: vec3(axis) }, &positions, &normals, n, &out_soa),
+                aniso_tangents_linear(field_ptr((&raw const linear).cast()).cast(), positions, normals, n, out_ptr),
                 Linear::new(a).is_ok(),
             ),
         }
     };
-    let expected = if n == 0 || valid { ANISO_STATUS_OK } else { ANISO_STATUS_INVALID_ARGUMENT };
-    assert_eq!(status, expected);
+    // The documented order: NULL pointers before the field's parameters.
+    let expected = match (n, hole, valid) {
+        (0, ..) => ANISO_STATUS_OK,
+        (_, 1..=5, _) => ANISO_STATUS_NULL_POINTER,
+        (_, _, true) => ANISO_STATUS_OK,
+        _ => ANISO_STATUS_INVALID_ARGUMENT,
+    };
+    assert_eq!(status, expected, "hole {hole}, valid field {valid}");
     if status != ANISO_STATUS_OK || n == 0 {
         assert!(out.iter().flatten().all(|&w| w == UNWRITTEN));
         return Ok(());

@@ -8,6 +8,9 @@ use aniso::{Frame, Linear, Microfacet, Ohira, Specular, TangentField};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 
+mod common;
+use aniso::glam::DVec3;
+
 const SAMPLES: usize = 3600;
 const STEP: f32 = TAU / SAMPLES as f32;
 
@@ -46,6 +49,30 @@ fn top_maximum_is_at_alpha_or_alpha_plus_pi() {
         let found = argmax(Face::Top, &model, h);
         let off = angle_difference(found, alpha).abs().min(angle_difference(found, alpha + PI).abs());
         assert!(off <= STEP, "H = {h}, {model:?}: max at {found}, alpha = {alpha}");
+    }
+}
+
+#[test]
+fn top_has_maxima_at_both_alpha_and_alpha_plus_pi() {
+    // Eq. 18: both, with equal values (the top frame at theta + pi is the frame at theta with
+    // u and v reversed, and eq. 9 is even in h_u and h_v).
+    for (h, model) in cases(300, 4) {
+        let alpha = cylinder::alpha(h);
+        let mut peaks = Vec::new();
+        for centre in [alpha, alpha + PI] {
+            // The largest value over the half-turn about `centre`.
+            let (mut best_theta, mut best) = (0.0, f32::MIN);
+            for i in 0..SAMPLES / 2 {
+                let theta = centre - FRAC_PI_2 + (i as f32 + 0.5) * STEP;
+                let value = model.phi(h, &cylinder::frame(Face::Top, theta));
+                if value > best {
+                    (best_theta, best) = (theta, value);
+                }
+            }
+            assert!(angle_difference(best_theta, centre).abs() <= STEP, "H = {h}, {model:?}: max at {best_theta}");
+            peaks.push(model.phi(h, &cylinder::frame(Face::Top, centre)));
+        }
+        assert!((peaks[0] - peaks[1]).abs() <= 1e-5 * peaks[0].max(1e-3), "H = {h}: {peaks:?}");
     }
 }
 
@@ -111,6 +138,53 @@ fn ohira_highlights_on_top_and_side_differ() {
     assert!(apart > 10.0, "top {top}, side {side}: only {apart} degrees apart");
 }
 
+/// The highlight centre of Ohira's model (eq. 1-5, `M = (sin t, 0, -cos t)` of eq. 23 on both
+/// faces) by an argmax over `theta` in steps of 0.01 degrees of the `f64` textbook formula,
+/// where the light and the eye are above the surface.
+fn ohira_centre_f64(face: Face, (p, q, r): (f64, f64, f64), light: Vec3, eye: Vec3) -> Option<f64> {
+    let (l, e) = (light.as_dvec3().normalize(), eye.as_dvec3().normalize());
+    let mut best: Option<(f64, f64)> = None;
+    for i in 0..36000 {
+        let theta = (i as f64 / 100.0).to_radians();
+        let n = match face {
+            Face::Top => DVec3::Y,
+            Face::Side => DVec3::new(theta.cos(), 0.0, theta.sin()),
+        };
+        if n.dot(l) <= 0.0 || n.dot(e) <= 0.0 {
+            continue;
+        }
+        let m = DVec3::new(theta.sin(), 0.0, -theta.cos());
+        let value = common::ohira_f64(p, q, r, n, m, l, e);
+        if value > 0.0 && best.is_none_or(|(_, top)| value > top) {
+            best = Some((theta, value));
+        }
+    }
+    best.map(|(theta, _)| theta)
+}
+
+#[test]
+fn ohira_centres_of_the_default_scene_match_an_f64_argmax() {
+    // The default scene (scenes/default.scene): L = (1, 1.2, 0.4), E = (0.2, 0.9, 1),
+    // (p, q, r) = (1, 4, 20). The library's centres within 0.5 degrees of the textbook's.
+    let (light, eye) = cylinder_light_eye();
+    let model = Specular::Ohira(Ohira::new(1.0, 4.0, 20.0).unwrap());
+    let mut centres = Vec::new();
+    for face in [Face::Top, Face::Side] {
+        let want = ohira_centre_f64(face, (1.0, 4.0, 20.0), light, eye).expect("both faces have a highlight");
+        let got = cylinder::highlight_centre(&model, face, light, eye, SAMPLES).unwrap();
+        let off = match face {
+            // The top is symmetric under theta + pi.
+            Face::Top => angle_difference(cylinder::fold_half_turn(got, want as f32), want as f32),
+            Face::Side => angle_difference(got, want as f32),
+        };
+        assert!(off.abs().to_degrees() <= 0.5, "{face:?}: library {got}, textbook {want}");
+        centres.push(want);
+    }
+    // And they part (figure 10a): the textbook's own centres more than 10 degrees apart.
+    let top = cylinder::fold_half_turn(centres[0] as f32, centres[1] as f32);
+    assert!(angle_difference(top, centres[1] as f32).abs().to_degrees() > 10.0, "{centres:?}");
+}
+
 #[test]
 fn ohira_highlight_can_vanish_from_one_face() {
     // Figure 10a's other failure: L = (0.6, 1, 0.9), E = (1, 0.5, 0.2) lights the side but
@@ -139,6 +213,34 @@ fn grazing_light_and_eye_on_the_same_side() {
         assert!(phi > 0.0, "microfacet must still give a highlight");
         assert_eq!(rho, 0.0, "the eye misses Ohira's ellipsoid around R");
     }
+}
+
+#[test]
+fn grazing_highlight_is_a_real_highlight() {
+    // Section 4.3 with figure 15's plate (scratches along x, a = 1, b = 10, c = 40): light 5
+    // degrees above the plate from +z, the eye from the same side at 3 to 30 degrees and up to
+    // 20 degrees to either side. The microfacet peak over these is at least 1% of 2c and at
+    // least 10 times Ohira's (which is 0: the eye misses every ellipsoid about R); both from
+    // the f64 textbook formulas.
+    let microfacet = Specular::Microfacet(Microfacet::new(1.0, 10.0, 40.0).unwrap());
+    let ohira = Specular::Ohira(Ohira::new(1.0, 10.0, 20.0).unwrap());
+    let (normal, tangent) = (Vec3::Y, Vec3::X);
+    let light = Vec3::new(0.0, 5f32.to_radians().sin(), 5f32.to_radians().cos());
+    let (mut phi_peak, mut rho_peak) = (0.0f64, 0.0f64);
+    for elevation in 3..=30 {
+        for azimuth in -20..=20 {
+            let (el, az) = ((elevation as f32).to_radians(), (azimuth as f32).to_radians());
+            let eye = Vec3::new(el.cos() * az.sin(), el.sin(), el.cos() * az.cos());
+            phi_peak = phi_peak.max(common::truth(&microfacet, normal, tangent, light, eye));
+            rho_peak = rho_peak.max(common::truth(&ohira, normal, tangent, light, eye));
+            let library = microfacet.eval(normal, tangent, light, eye) as f64;
+            let exact = common::truth(&microfacet, normal, tangent, light, eye);
+            assert!((library - exact).abs() <= 1e-5 * 80.0, "library {library} vs {exact}");
+        }
+    }
+    assert!(phi_peak >= 0.01 * 80.0, "microfacet peak {phi_peak}");
+    assert!(phi_peak >= 10.0 * rho_peak, "microfacet {phi_peak} vs Ohira {rho_peak}");
+    assert_eq!(rho_peak, 0.0);
 }
 
 #[test]

@@ -4,6 +4,9 @@ use aniso::glam::{Quat, Vec3};
 use aniso::{Frame, Material, Microfacet, Ohira, Specular};
 use proptest::prelude::*;
 
+mod common;
+use common::truth;
+
 fn finite_vector() -> impl Strategy<Value = Vec3> {
     let component = prop_oneof![-1e3f32..1e3, proptest::num::f32::NORMAL | proptest::num::f32::ZERO];
     (component.clone(), component.clone(), component).prop_map(|(x, y, z)| Vec3::new(x, y, z))
@@ -117,28 +120,6 @@ proptest! {
     }
 }
 
-/// Eq. 9 and eq. 5 in `f64`, textbook form: normalize everything, build the frames, evaluate.
-fn truth(model: &Specular, n: Vec3, t: Vec3, l: Vec3, v: Vec3) -> f64 {
-    let (n, t, l, v) = (n.as_dvec3().normalize(), t.as_dvec3(), l.as_dvec3().normalize(), v.as_dvec3().normalize());
-    let u = (t - n * t.dot(n)).normalize();
-    let chord = |x: aniso::glam::DVec3, p: f64, q: f64, r: f64| {
-        if x.z <= 0.0 { 0.0 } else { 2.0 * (x.z / r) / ((x.x / p).powi(2) + (x.y / q).powi(2) + (x.z / r).powi(2)) }
-    };
-    match model {
-        Specular::Microfacet(m) => {
-            let h = l + v;
-            let local = aniso::glam::DVec3::new(h.dot(u), h.dot(n.cross(u)), h.dot(n)) / h.length();
-            chord(local, m.a() as f64, m.b() as f64, m.c() as f64)
-        }
-        Specular::Ohira(m) => {
-            let w = (n * (2.0 * n.dot(l)) - l).normalize();
-            let across = w.cross(u).normalize();
-            let local = aniso::glam::DVec3::new(v.dot(across.cross(w)), v.dot(across), v.dot(w));
-            chord(local, m.p() as f64, m.q() as f64, m.r() as f64)
-        }
-    }
-}
-
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(3000))]
 
@@ -148,16 +129,57 @@ proptest! {
     #[test]
     fn production_form_matches_textbook_form_and_f64(
         microfacet in paper_microfacet(), n in unit_vector(), t in unit_vector(), l in unit_vector(), v in unit_vector(),
-        scale in prop_oneof![Just(1.0f32), 1e-3f32..1e3]
+        scales in prop::array::uniform4(prop_oneof![Just(1.0f32), 1e-3f32..1e3, (-40i32..=37).prop_map(|e| 10f64.powi(e) as f32)])
     ) {
+        // Each vector scaled on its own, from subnormal (1e-40) to huge (1e37) lengths.
         let Some(frame) = Frame::new(n, t) else { return Ok(()) };
+        let [sn, st, sl, sv] = scales;
         for model in [Specular::Microfacet(microfacet), Specular::Ohira(Ohira::matched_to(&microfacet).unwrap())] {
-            let production = model.eval(n * scale, t / scale, l * scale, v);
+            // The scaled vectors are the input: their own f64 truth (a subnormal keeps few bits).
+            let (ns, ts, ls, vs) = (n * sn, t * st, l * sl, v * sv);
+            let production = model.eval(ns, ts, ls, vs);
             let textbook = model.eval_in_frame(&frame, l, v);
             let exact = truth(&model, n, t, l, v);
             let tolerance = (model.peak() * 4e-7 * (microfacet.c() / microfacet.a())) as f64 + 1e-5 * exact;
-            prop_assert!((production as f64 - exact).abs() <= tolerance, "production {production} vs {exact}");
+            let scaled_exact = truth(&model, ns, ts, ls, vs);
+            let scaled_tolerance = (model.peak() * 4e-7 * (microfacet.c() / microfacet.a())) as f64 + 1e-5 * scaled_exact;
+            prop_assert!(
+                (production as f64 - scaled_exact).abs() <= scaled_tolerance,
+                "production {production} vs {scaled_exact} at scales {scales:?}"
+            );
             prop_assert!((textbook as f64 - exact).abs() <= tolerance, "textbook {textbook} vs {exact}");
         }
+    }
+}
+
+proptest! {
+    /// Light opposite the eye: no half vector exists (eq. 14), so eq. 9 gives exactly 0 at
+    /// every scale and every SIMD level; Ohira's eq. 5 needs only `E` and `R` and gives its
+    /// textbook value.
+    #[test]
+    fn light_opposite_the_eye(
+        microfacet in paper_microfacet(), n in unit_vector(), t in unit_vector(), l in unit_vector(), scale in 1e-3f32..1e3
+    ) {
+        prop_assume!(Frame::new(n, t).is_some());
+        let model = Specular::Microfacet(microfacet);
+        prop_assert_eq!(model.eval(n, t, l, -l * scale), 0.0);
+        let batch_in = [n, t, l, -l * scale].map(|v| v.to_array());
+        let column = |k: usize, c: usize| [batch_in[k][c]];
+        let (nx, ny, nz, tx, ty, tz) = (column(0, 0), column(0, 1), column(0, 2), column(1, 0), column(1, 1), column(1, 2));
+        let (lx, ly, lz, vx, vy, vz) = (column(2, 0), column(2, 1), column(2, 2), column(3, 0), column(3, 1), column(3, 2));
+        let batch = aniso::ShadingBatch {
+            normal: aniso::Soa3::new(&nx, &ny, &nz),
+            tangent: aniso::Soa3::new(&tx, &ty, &tz),
+            light: aniso::Soa3::new(&lx, &ly, &lz),
+            view: aniso::Soa3::new(&vx, &vy, &vz),
+        };
+        for level in aniso::Level::supported() {
+            let mut out = [7.0f32];
+            model.eval_batch_at(level, &batch, &mut out).unwrap();
+            prop_assert_eq!(out[0], 0.0, "{}", level);
+        }
+        let ohira = Specular::Ohira(Ohira::matched_to(&microfacet).unwrap());
+        let exact = truth(&ohira, n, t, l, -l);
+        prop_assert!((ohira.eval(n, t, l, -l * scale) as f64 - exact).abs() <= 1e-5 * 2.0 * ohira.peak() as f64);
     }
 }
