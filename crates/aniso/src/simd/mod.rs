@@ -197,20 +197,15 @@ pub(crate) fn run<const K: usize, F: Kernel<K>>(
     Ok(())
 }
 
-/// The scalar level: the kernel at one `f32` lane, one point per call. The call is kept out
-/// of line so that the compiler does not vectorize the loop: this level is the reference a
-/// plain scalar loop gives (its auto-vectorized equivalent is the SSE2 level).
+/// The scalar level: the kernel at one `f32` lane, point after point, as a plain loop with no
+/// hand-written SIMD. The compiler may vectorize it (SSE2 on x86-64); it rounds as the
+/// reference does either way, since every lane performs the same IEEE operations.
 fn run_scalar<const K: usize, F: Kernel<K>>(kernel: &F, input: &ShadingBatch<'_>, out: [&mut [f32]; K]) {
-    #[inline(never)]
-    fn one_point<const K: usize, F: Kernel<K>>(kernel: &F, vectors: [Vec3; 4]) -> [f32; K] {
-        let [normal, tangent, light, view] = vectors;
-        kernel.point(normal, tangent, light, view)
-    }
     let mut out = out;
-    let at = |soa: &crate::batch::Soa3<'_>, i: usize| soa.get(i);
     for i in 0..out[0].len() {
-        let vectors = [at(&input.normal, i), at(&input.tangent, i), at(&input.light, i), at(&input.view, i)];
-        for (slot, value) in out.iter_mut().zip(one_point(kernel, vectors)) {
+        let at = |soa: &crate::batch::Soa3<'_>| soa.get(i);
+        let values = kernel.point(at(&input.normal), at(&input.tangent), at(&input.light), at(&input.view));
+        for (slot, value) in out.iter_mut().zip(values) {
             slot[i] = value;
         }
     }
