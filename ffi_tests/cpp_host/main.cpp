@@ -113,6 +113,10 @@ struct SceneFile {
         while (in >> v) out.push_back(v);
         return out;
     }
+    // A key that may be missing: `fallback` then (the models' parameters, as in Rust).
+    std::vector<float> numbers_or(const std::string &key, std::vector<float> fallback) const {
+        return entries.count(key) ? numbers(key) : fallback;
+    }
     float number(const std::string &key) const {
         auto v = numbers(key);
         if (v.size() != 1) fail("scene file: " + key + " needs one number");
@@ -301,7 +305,10 @@ int main(int argc, char **argv) {
     const float fit = file.number("fit"), shadow_offset = file.number("shadow_offset");
     const float background = file.number("background"), exposure = file.number("exposure");
     const V3 light_towards = normalize(file.vector("light"));
-    const std::vector<float> m = file.numbers("microfacet"), o = file.numbers("ohira");
+    // The models' keys are optional; missing, they keep the paper's parameters (figure 26 and
+    // Ohira's lobe matched to it), as the Rust parser does.
+    const std::vector<float> m = file.numbers_or("microfacet", {1, 4, 40}), o = file.numbers_or("ohira", {1, 4, 20});
+    if (m.size() != 3 || o.size() != 3) fail("scene file: microfacet and ohira need three numbers each");
 
     Embree embree;
     build(embree, segments, static_cast<int>(file.number("segments")), file.number("rings"));

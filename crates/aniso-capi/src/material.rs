@@ -1,6 +1,6 @@
 //! The colour equation, eq. 7, behind an opaque, immutable handle.
 
-use aniso_core::{Material, Specular};
+use aniso_core::{Material, ModelKind, Specular};
 
 use crate::guard;
 use crate::models::{AnisoMicrofacetParams, AnisoOhiraParams, ModelParams, write_one};
@@ -53,12 +53,22 @@ pub struct AnisoMaterial {
     material: Material,
 }
 
+/// The one mapping from the C model values to the core's list of models; an unknown value
+/// (C enums are read as integers) is `ANISO_STATUS_INVALID_ARGUMENT`.
+pub(crate) fn model_kind(model: AnisoModel) -> Result<ModelKind, AnisoStatus> {
+    match model {
+        ANISO_MODEL_MICROFACET => Ok(ModelKind::Microfacet),
+        ANISO_MODEL_OHIRA => Ok(ModelKind::Ohira),
+        _ => Err(ANISO_STATUS_INVALID_ARGUMENT),
+    }
+}
+
 impl AnisoSpecular {
-    fn model(&self) -> Result<Specular, AnisoStatus> {
-        match self.model {
-            ANISO_MODEL_MICROFACET => self.microfacet.model(),
-            ANISO_MODEL_OHIRA => self.ohira.model(),
-            _ => Err(ANISO_STATUS_INVALID_ARGUMENT),
+    /// The model the `model` field selects, from the member for it (the other is ignored).
+    pub(crate) fn model(&self) -> Result<Specular, AnisoStatus> {
+        match model_kind(self.model)? {
+            ModelKind::Microfacet => self.microfacet.model(),
+            ModelKind::Ohira => self.ohira.model(),
         }
     }
 }

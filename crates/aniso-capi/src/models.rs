@@ -6,7 +6,7 @@
 //! No hemisphere masking (that is the material's job). A point with a zero or non-finite
 //! vector, or a tangent parallel to the normal, gets 0. Values are finite and `>= 0`.
 
-use aniso_core::{Microfacet, Ohira, Specular};
+use aniso_core::{ModelKind, Specular};
 
 use crate::guard;
 use crate::pointers::{self, read, writable};
@@ -38,20 +38,29 @@ pub struct AnisoOhiraParams {
     pub r: f32,
 }
 
-/// Parameters from C that build a specular model.
+/// Parameters from C that build a specular model of the core's list ([`ModelKind`]).
 pub(crate) trait ModelParams: Copy + std::panic::RefUnwindSafe {
-    fn model(&self) -> Result<Specular, AnisoStatus>;
+    /// The model these parameters are for.
+    const KIND: ModelKind;
+    /// The parameters in the order of [`ModelKind::parameter_names`].
+    fn parameters(&self) -> [f32; 3];
+
+    fn model(&self) -> Result<Specular, AnisoStatus> {
+        Self::KIND.with_parameters(self.parameters()).map_err(status::from_param)
+    }
 }
 
 impl ModelParams for AnisoMicrofacetParams {
-    fn model(&self) -> Result<Specular, AnisoStatus> {
-        Microfacet::new(self.a, self.b, self.c).map(Specular::Microfacet).map_err(status::from_param)
+    const KIND: ModelKind = ModelKind::Microfacet;
+    fn parameters(&self) -> [f32; 3] {
+        [self.a, self.b, self.c]
     }
 }
 
 impl ModelParams for AnisoOhiraParams {
-    fn model(&self) -> Result<Specular, AnisoStatus> {
-        Ohira::new(self.p, self.q, self.r).map(Specular::Ohira).map_err(status::from_param)
+    const KIND: ModelKind = ModelKind::Ohira;
+    fn parameters(&self) -> [f32; 3] {
+        [self.p, self.q, self.r]
     }
 }
 

@@ -42,3 +42,34 @@ fn version_macros_match_cargo() {
     assert_eq!(aniso::version::ANISO_VERSION_MINOR.to_string(), env!("CARGO_PKG_VERSION_MINOR"));
     assert_eq!(aniso::version::ANISO_VERSION_PATCH.to_string(), env!("CARGO_PKG_VERSION_PATCH"));
 }
+
+/// Every function the header declares is in the plugin table (a field documented with its
+/// name), except `aniso_plugin` itself and `aniso_version_string`, whose value the table holds
+/// as `version`: a host that only `dlopen`s the library reaches the whole ABI.
+#[test]
+fn the_plugin_table_lists_every_function() {
+    let header = std::fs::read_to_string(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../include/aniso.h"))
+        .expect("include/aniso.h exists");
+    let table_start = header.find("typedef struct AnisoPlugin").expect("the header has the plugin table");
+    let table = &header[table_start..table_start + header[table_start..].find("} AnisoPlugin;").expect("table ends")];
+    let outside = header[..table_start].to_owned() + &header[table_start + table.len()..];
+    // `aniso_name(` outside the table: a declared function.
+    let mut declared: Vec<&str> = outside
+        .match_indices("aniso_")
+        .filter_map(|(at, _)| {
+            let rest = &outside[at..];
+            let end = rest.find(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))?;
+            rest[end..].starts_with('(').then(|| &rest[..end])
+        })
+        .collect();
+    declared.sort_unstable();
+    declared.dedup();
+    assert!(declared.len() >= 16, "{declared:?}");
+    let missing: Vec<&&str> = declared
+        .iter()
+        .filter(|name| !matches!(**name, "aniso_plugin" | "aniso_version_string"))
+        .filter(|name| !table.contains(&format!("// `{name}`.")))
+        .collect();
+    assert!(missing.is_empty(), "functions missing from the plugin table: {missing:?}");
+    assert!(table.contains("`aniso_version_string`"), "the table holds the version string");
+}

@@ -6,10 +6,11 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use aniso::glam::Vec3;
-use aniso::{Microfacet, Ohira};
+use aniso::{Microfacet, Ohira, Specular};
 use aniso_render::output::{write_exr, write_png, write_side_by_side};
 use aniso_render::{Light, ModelKind, Renderer, SceneDescription, SceneKind, Settings, description};
-use clap::{Parser, Subcommand, ValueEnum};
+use clap::builder::TypedValueParser;
+use clap::{Parser, Subcommand};
 
 /// Prints a line to standard output; a closed pipe (`aniso render | head`) is not an error.
 macro_rules! say {
@@ -125,28 +126,21 @@ fn compare(args: CompareArgs) -> Result<bool, String> {
     Ok(stats.mean <= args.max_mean && stats.share_off <= args.max_share && stats.max <= args.max_diff)
 }
 
-/// `--model`.
-#[derive(Clone, Copy, ValueEnum)]
-pub enum ModelChoice {
-    /// The paper's microfacet model (eq. 9).
-    Microfacet,
-    /// Ohira's model (eq. 5).
-    Ohira,
-    /// Both, side by side.
-    Both,
+/// The models `--model` chose.
+#[derive(Debug, Clone)]
+pub struct ModelChoice(Vec<ModelKind>);
+
+/// `--model`: a model's name (`ModelKind::name`) or `both`, from the core's one list.
+fn model_parser() -> impl clap::builder::TypedValueParser<Value = ModelChoice> {
+    let names = ModelKind::ALL.map(ModelKind::name).into_iter().chain(["both"]);
+    clap::builder::PossibleValuesParser::new(names)
+        .map(|name| ModelChoice(ModelKind::from_name(&name).map_or_else(|| ModelKind::ALL.to_vec(), |kind| vec![kind])))
 }
 
-/// `--scene`.
-#[derive(Clone, Copy, ValueEnum)]
-pub enum SceneChoice {
-    /// The paper's brushed cylinder (figure 9).
-    Cylinder,
-    /// A record with spiral grooves.
-    Record,
-    /// A knob with a bevel.
-    Knob,
-    /// A plate brushed in straight lines.
-    Plate,
+/// `--scene`: a scene's name (`SceneKind::name`).
+fn scene_parser() -> impl clap::builder::TypedValueParser<Value = SceneKind> {
+    clap::builder::PossibleValuesParser::new(SceneKind::ALL.map(SceneKind::name))
+        .map(|name| SceneKind::from_name(&name).expect("a listed scene"))
 }
 
 fn vector(text: &str) -> Result<Vec3, String> {
@@ -163,12 +157,13 @@ fn vector(text: &str) -> Result<Vec3, String> {
 #[derive(clap::Args)]
 #[command(allow_negative_numbers = true)]
 pub struct RenderArgs {
-    /// Which model shades the image.
-    #[arg(long, value_enum, default_value = "both")]
+    /// Which model shades the image (microfacet: eq. 9; ohira: eq. 5), or both side by side.
+    #[arg(long, value_parser = model_parser(), default_value = "both")]
     model: ModelChoice,
-    /// Which scene.
-    #[arg(long, value_enum, default_value = "cylinder")]
-    scene: SceneChoice,
+    /// Which scene: the paper's brushed cylinder (figure 9), a record with spiral grooves, a
+    /// knob with a bevel, or a plate brushed in straight lines.
+    #[arg(long, value_parser = scene_parser(), default_value = "cylinder")]
+    scene: SceneKind,
     /// Image width in pixels [default: from scenes/default.scene].
     #[arg(long)]
     width: Option<usize>,
@@ -226,29 +221,22 @@ pub struct RenderArgs {
 pub fn render_settings(args: &RenderArgs) -> Result<(SceneKind, Settings), String> {
     let defaults = description::default_scene();
     let mut settings = defaults.settings;
-    let kind = match args.scene {
-        SceneChoice::Cylinder => SceneKind::Cylinder,
-        SceneChoice::Record => SceneKind::Record,
-        SceneChoice::Knob => SceneKind::Knob,
-        SceneChoice::Plate => SceneKind::Plate,
-    };
+    let kind = args.scene;
     settings.width = args.width.unwrap_or(settings.width);
     settings.height = args.height.unwrap_or(settings.height);
-    let microfacet = Microfacet::new(
-        args.a.unwrap_or(settings.microfacet.a()),
-        args.b.unwrap_or(settings.microfacet.b()),
-        args.c.unwrap_or(settings.microfacet.c()),
-    )
-    .map_err(|e| e.to_string())?;
+    let file = settings.models.microfacet();
+    let microfacet =
+        Microfacet::new(args.a.unwrap_or(file.a()), args.b.unwrap_or(file.b()), args.c.unwrap_or(file.c()))
+            .map_err(|e| e.to_string())?;
     let matched = if args.a.is_some() || args.b.is_some() || args.c.is_some() {
         Ohira::matched_to(&microfacet).map_err(|e| e.to_string())?
     } else {
-        settings.ohira
+        settings.models.ohira()
     };
-    settings.ohira =
-        Ohira::new(args.p.unwrap_or(matched.p()), args.q.unwrap_or(matched.q()), args.r.unwrap_or(matched.r()))
-            .map_err(|e| e.to_string())?;
-    settings.microfacet = microfacet;
+    let ohira = Ohira::new(args.p.unwrap_or(matched.p()), args.q.unwrap_or(matched.q()), args.r.unwrap_or(matched.r()))
+        .map_err(|e| e.to_string())?;
+    settings.models.set(Specular::Microfacet(microfacet));
+    settings.models.set(Specular::Ohira(ohira));
     if let Some(light) = args.light {
         settings.light = Light::Directional(light);
     }
@@ -290,13 +278,8 @@ fn render(args: RenderArgs) -> Result<(), String> {
         .map_err(|e| format!("cannot create output folder {}: {e}", args.out.display()))?;
 
     let renderer = Renderer::new(SceneDescription::new(kind)).map_err(|e| e.to_string())?;
-    let models = match args.model {
-        ModelChoice::Microfacet => vec![ModelKind::Microfacet],
-        ModelChoice::Ohira => vec![ModelKind::Ohira],
-        ModelChoice::Both => vec![ModelKind::Microfacet, ModelKind::Ohira],
-    };
     let mut images = Vec::new();
-    for model in models {
+    for &model in &args.model.0 {
         let output = renderer.render(model, &settings, true).map_err(|e| e.to_string())?;
         let seconds = output.elapsed.as_secs_f64();
         say!(

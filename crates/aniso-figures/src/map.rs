@@ -26,7 +26,7 @@ fn colour(value: f32, peak: f32) -> Rgb<u8> {
 
 /// Writes the map; returns its figure.
 pub fn figure_26(out: &Path, options: &Options) -> Result<Vec<Figure>, FigureError> {
-    let microfacet = description::default_scene().settings.microfacet;
+    let microfacet = description::default_scene().settings.models.microfacet();
     let (light, eye) = light_eye();
     let h = (light + eye).normalize();
     let disk = options.size.max(64) as u32;

@@ -7,21 +7,12 @@ use std::sync::OnceLock;
 
 use aniso::cylinder::{self, Face};
 use aniso::glam::Vec3;
-use aniso::{Microfacet, Ohira};
+use aniso::{ModelKind, Specular};
 use aniso_render::description;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::{Figure, FigureError, FigureFile, Options, file_path};
-
-/// Which model a plot shows.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum PlotModel {
-    /// `phi(H)` of eq. 9.
-    Microfacet,
-    /// Ohira's chord of eq. 5.
-    Ohira,
-}
 
 /// Plot size in pixels.
 pub const SIZE: (u32, u32) = (880, 520);
@@ -38,18 +29,19 @@ pub fn light_eye() -> (Vec3, Vec3) {
 
 /// The data behind a plot: `(theta in degrees, value)` over `samples` steps of a turn, on a face.
 /// No hemisphere masking: the models' own values (eq. 9 is 0 where `h_w <= 0`, eq. 32-33).
-pub fn curve(model: PlotModel, face: Face, samples: usize) -> Vec<(f32, f32)> {
+pub fn curve(model: ModelKind, face: Face, samples: usize) -> Vec<(f32, f32)> {
     let settings = description::default_scene().settings;
     let (light, eye) = light_eye();
     let h = (light + eye).normalize();
-    let (microfacet, ohira): (Microfacet, Ohira) = (settings.microfacet, settings.ohira);
+    let specular = settings.models.get(model);
     (0..samples)
         .map(|i| {
             let theta = cylinder::sample_angle(i, samples);
             let frame = cylinder::frame(face, theta);
-            let value = match model {
-                PlotModel::Microfacet => microfacet.phi(h, &frame),
-                PlotModel::Ohira => ohira.eval_in_frame(&frame, light, eye),
+            // The textbook forms: eq. 9 of the half vector, eq. 5 in Ohira's lobe frame.
+            let value = match specular {
+                Specular::Microfacet(microfacet) => microfacet.phi(h, &frame),
+                Specular::Ohira(ohira) => ohira.eval_in_frame(&frame, light, eye),
             };
             (theta.to_degrees(), value)
         })
@@ -80,7 +72,7 @@ fn font() -> Result<(), String> {
     .clone()
 }
 
-fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, model: PlotModel, samples: usize) -> Result<(), String>
+fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, model: ModelKind, samples: usize) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
@@ -90,8 +82,8 @@ where
     let side = curve(model, Face::Side, samples);
     let peak = top.iter().chain(&side).map(|&(_, v)| v).fold(0.0f32, f32::max).max(1e-6) * 1.1;
     let (name, symbol) = match model {
-        PlotModel::Microfacet => ("microfacet model, a=1, b=4, c=40", "phi(H), eq. 9"),
-        PlotModel::Ohira => ("Ohira's model, p=1, q=4, r=20", "chord along E, eq. 5"),
+        ModelKind::Microfacet => ("microfacet model, a=1, b=4, c=40", "phi(H), eq. 9"),
+        ModelKind::Ohira => ("Ohira's model, p=1, q=4, r=20", "chord along E, eq. 5"),
     };
     let error = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     root.fill(&WHITE).map_err(error)?;
@@ -142,11 +134,9 @@ where
 }
 
 /// Writes the plot of one model as SVG and PNG.
-pub fn figure(out: &Path, options: &Options, model: PlotModel) -> Result<Vec<Figure>, FigureError> {
-    let name = match model {
-        PlotModel::Microfacet => "fig22_24_25_microfacet",
-        PlotModel::Ohira => "fig22_24_25_ohira",
-    };
+pub fn figure(out: &Path, options: &Options, model: ModelKind) -> Result<Vec<Figure>, FigureError> {
+    let name = format!("fig22_24_25_{}", model.name());
+    let name = name.as_str();
     let plot_error = |path: &str, message: String| FigureError::Plot { path: path.to_owned(), message };
     font().map_err(|m| plot_error(name, m))?;
     let svg = format!("{name}.svg");
@@ -165,12 +155,12 @@ pub fn figure(out: &Path, options: &Options, model: PlotModel) -> Result<Vec<Fig
     let (top, side) =
         (argmax(&curve(model, Face::Top, options.samples)), argmax(&curve(model, Face::Side, options.samples)));
     let (title, finding) = match model {
-        PlotModel::Microfacet => (
+        ModelKind::Microfacet => (
             "phi(H) against theta, microfacet model",
             "Both maxima sit at alpha (top also at alpha + 180°): eq. 18, eq. 22 and the appendix (eq. 26-31); \
              the side is 0 more than 90° from alpha (eq. 32-33).",
         ),
-        PlotModel::Ohira => (
+        ModelKind::Ohira => (
             "Ohira's chord against theta",
             "R is fixed on the top (eq. 24) but turns on the side (eq. 25), so the maxima leave alpha and part.",
         ),

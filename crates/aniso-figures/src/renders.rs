@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use aniso::glam::{Quat, Vec3};
-use aniso::{Microfacet, Ohira};
+use aniso::{Microfacet, ModelSet};
 use aniso_render::output::{side_by_side, write_exr, write_png};
 use aniso_render::scene::Finish;
 use aniso_render::{Image, Light, ModelKind, Output, Renderer, SceneDescription, SceneKind, Settings, description};
@@ -50,7 +50,7 @@ fn light_eye(settings: &Settings) -> String {
 }
 
 fn parameters(settings: &Settings) -> String {
-    let (m, o) = (settings.microfacet, settings.ohira);
+    let (m, o) = (settings.models.microfacet(), settings.models.ohira());
     format!("microfacet a={}, b={}, c={}; Ohira p={}, q={}, r={}", m.a(), m.b(), m.c(), o.p(), o.q(), o.r())
 }
 
@@ -133,8 +133,7 @@ pub fn figure_17(out: &Path, options: &Options) -> Result<Vec<Figure>, FigureErr
         let mut images = Vec::new();
         for (label, microfacet, turn) in renders {
             let mut settings = base;
-            settings.microfacet = microfacet;
-            settings.ohira = Ohira::matched_to(&microfacet).expect("the paper's parameters match");
+            settings.models = ModelSet::matched(microfacet).expect("the paper's parameters match");
             // Turning the object about x by `turn` = turning the light and the eye by -`turn`.
             let rotation = Quat::from_rotation_x(-turn.to_radians());
             settings.camera.direction = rotation * settings.camera.direction;
@@ -193,8 +192,7 @@ pub fn grazing_settings(options: &Options) -> Settings {
     let mut settings = settings(options);
     settings.light = Light::Point(Vec3::new(0.0, 0.2, 2.2));
     settings.camera.direction = Vec3::new(0.25, 0.36, 1.0);
-    settings.microfacet = m(1.0, 10.0, 40.0);
-    settings.ohira = Ohira::matched_to(&settings.microfacet).expect("valid");
+    settings.models = ModelSet::matched(m(1.0, 10.0, 40.0)).expect("valid");
     settings
 }
 

@@ -11,7 +11,7 @@
 use arbitrary::{Result, Unstructured};
 
 use aniso::glam::Vec3;
-use aniso::{Level, Linear, Material, Microfacet, Ohira, ShadingBatch, Soa3, Soa3Mut, Specular, Spiral, Spun};
+use aniso::{Level, Linear, Material, Microfacet, Ohira, ShadingBuf, Soa3Buf, Soa3Mut, Specular, Spiral, Spun};
 use capi::material::{
     AnisoMaterial, AnisoMaterialDesc, AnisoSpecular, aniso_material_free, aniso_material_new, aniso_material_shade,
 };
@@ -48,30 +48,30 @@ fn floats(u: &mut Unstructured<'_>, n: usize) -> Result<Vec<f32>> {
     (0..n).map(|_| u.arbitrary::<f32>()).collect()
 }
 
-fn columns(u: &mut Unstructured<'_>, n: usize) -> Result<Vec<Vec<f32>>> {
-    (0..12).map(|_| floats(u, n)).collect()
+/// Twelve columns of `n` arbitrary floats, read column after column.
+fn columns(u: &mut Unstructured<'_>, n: usize) -> Result<ShadingBuf> {
+    let mut buf = ShadingBuf::default();
+    for column in buf.columns_mut() {
+        *column = floats(u, n)?;
+    }
+    Ok(buf)
 }
 
-fn batch(columns: &[Vec<f32>]) -> ShadingBatch<'_> {
-    let soa = |i: usize| Soa3::new(&columns[i], &columns[i + 1], &columns[i + 2]);
-    ShadingBatch { normal: soa(0), tangent: soa(3), light: soa(6), view: soa(9) }
+fn soa3(columns: &Soa3Buf) -> AnisoSoa3 {
+    AnisoSoa3 { x: columns.x.as_ptr(), y: columns.y.as_ptr(), z: columns.z.as_ptr() }
 }
 
-fn soa3(columns: &[Vec<f32>], first: usize) -> AnisoSoa3 {
-    AnisoSoa3 { x: columns[first].as_ptr(), y: columns[first + 1].as_ptr(), z: columns[first + 2].as_ptr() }
-}
-
-fn c_batch(columns: &[Vec<f32>]) -> AnisoShadingSoa {
+fn c_batch(columns: &ShadingBuf) -> AnisoShadingSoa {
     AnisoShadingSoa {
-        normal: soa3(columns, 0),
-        tangent: soa3(columns, 3),
-        light: soa3(columns, 6),
-        view: soa3(columns, 9),
+        normal: soa3(&columns.normal),
+        tangent: soa3(&columns.tangent),
+        light: soa3(&columns.light),
+        view: soa3(&columns.view),
     }
 }
 
-fn point(columns: &[Vec<f32>], i: usize) -> [Vec3; 4] {
-    std::array::from_fn(|k| Vec3::new(columns[3 * k][i], columns[3 * k + 1][i], columns[3 * k + 2][i]))
+fn point(columns: &ShadingBuf, i: usize) -> [Vec3; 4] {
+    [columns.normal.get(i), columns.tangent.get(i), columns.light.get(i), columns.view.get(i)]
 }
 
 fn bits(values: &[f32]) -> Vec<u32> {
@@ -95,7 +95,7 @@ fn capi_models_inner(u: &mut Unstructured<'_>) -> Result<()> {
     let faults: u8 = u.arbitrary()?;
     let (null_component, alias_column) = (u.int_in_range(0..=11usize)?, u.int_in_range(0..=11usize)?);
     let mut columns = columns(u, n)?;
-    let before: Vec<Vec<u32>> = columns.iter().map(|c| bits(c)).collect();
+    let before: Vec<Vec<u32>> = columns.columns().iter().map(|c| bits(c)).collect();
     let mut c_in = c_batch(&columns);
     if faults & 8 != 0 {
         let soa = match null_component / 3 {
@@ -112,7 +112,7 @@ fn capi_models_inner(u: &mut Unstructured<'_>) -> Result<()> {
     }
     let mut out = vec![UNWRITTEN; n + 1];
     let out_ptr: *mut f32 = if faults & 32 != 0 {
-        columns[alias_column].as_mut_ptr()
+        columns.columns_mut()[alias_column].as_mut_ptr()
     } else if faults & 16 != 0 {
         // SAFETY: one byte into a buffer of n + 1 words still leaves n floats of room.
         unsafe { (out.as_mut_ptr() as *mut u8).add(1) as *mut f32 }
@@ -149,7 +149,7 @@ fn capi_models_inner(u: &mut Unstructured<'_>) -> Result<()> {
     };
     assert!(DOCUMENTED.contains(&status), "undocumented status {status}");
     assert_eq!(status, expected, "faults {faults:#x}, n {n}");
-    assert!(columns.iter().map(|c| bits(c)).eq(before.iter().cloned()), "inputs are never written");
+    assert!(columns.columns().iter().map(|c| bits(c)).eq(before.iter().cloned()), "inputs are never written");
     if status != ANISO_STATUS_OK || n == 0 {
         assert!(out.iter().all(|&w| w == UNWRITTEN), "nothing is written on failure");
         return Ok(());
@@ -325,7 +325,7 @@ fn core_levels_inner(u: &mut Unstructured<'_>) -> Result<()> {
     let Ok(microfacet) = Microfacet::new(a, b, c) else { return Ok(()) };
     let n = u.int_in_range(0..=70usize)?;
     let columns = columns(u, n)?;
-    let input = batch(&columns);
+    let input = columns.batch();
     let mut models = vec![Specular::Microfacet(microfacet)];
     models.extend(Ohira::matched_to(&microfacet).ok().map(Specular::Ohira));
     for model in models {

@@ -1,13 +1,14 @@
 //! The scene file shared by `aniso render` and the C++ host: `key = value ...` lines.
-//! `scenes/default.scene` documents every key.
+//! `scenes/default.scene` documents every key. This is the top layer of the renderer: it
+//! builds a [`SceneDescription`] and [`Settings`] from a file; neither needs it.
 
 use std::collections::HashMap;
 
 use aniso::glam::Vec3;
-use aniso::{Brush, Microfacet, Ohira, Spun};
+use aniso::{Brush, ModelKind, ModelSet, Spun};
 
-use crate::render::{Camera, Light, Settings};
 use crate::scene::{Constants, Face, Finish, SceneDescription, SceneKind, revolved};
+use crate::settings::{Camera, Light, Settings};
 
 /// The repository's default scene file, built in.
 pub const DEFAULT: &str = include_str!("../../../scenes/default.scene");
@@ -21,106 +22,167 @@ pub struct SceneFile {
     pub settings: Settings,
 }
 
-struct Entries(HashMap<String, String>);
+/// What is wrong with a scene file: the key (or `None` for a line that is not `key = value`),
+/// the line it is on (`None` for a missing key), and why.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("scene file{}{}: {message}", line.map(|l| format!(", line {l}")).unwrap_or_default(), key.as_ref().map(|k| format!(", `{k}`")).unwrap_or_default())]
+pub struct SceneFileError {
+    /// The key concerned.
+    pub key: Option<String>,
+    /// The 1-based line number.
+    pub line: Option<usize>,
+    /// What is wrong.
+    pub message: String,
+}
+
+/// The file's entries with the line each is on.
+struct Entries(HashMap<String, (usize, String)>);
 
 impl Entries {
-    fn get(&self, key: &str) -> Result<&str, String> {
-        self.0.get(key).map(String::as_str).ok_or_else(|| format!("missing key `{key}`"))
+    fn error(&self, key: &str, message: impl Into<String>) -> SceneFileError {
+        SceneFileError {
+            key: Some(key.to_owned()),
+            line: self.0.get(key).map(|(line, _)| *line),
+            message: message.into(),
+        }
     }
 
-    fn numbers(&self, key: &str) -> Result<Vec<f32>, String> {
+    fn optional(&self, key: &str) -> Option<&str> {
+        self.0.get(key).map(|(_, value)| value.as_str())
+    }
+
+    fn get(&self, key: &str) -> Result<&str, SceneFileError> {
+        self.optional(key).ok_or_else(|| self.error(key, "missing key"))
+    }
+
+    fn numbers(&self, key: &str) -> Result<Vec<f32>, SceneFileError> {
         let value = self.get(key)?;
         let parsed: Result<Vec<f32>, _> = value.split_whitespace().map(str::parse::<f32>).collect();
         match parsed {
             Ok(values) if values.iter().all(|v| v.is_finite()) => Ok(values),
-            _ => Err(format!("`{key}` needs finite numbers, got `{value}`")),
+            _ => Err(self.error(key, format!("needs finite numbers, got `{value}`"))),
         }
     }
 
-    fn fixed<const N: usize>(&self, key: &str) -> Result<[f32; N], String> {
+    fn fixed<const N: usize>(&self, key: &str) -> Result<[f32; N], SceneFileError> {
         let values = self.numbers(key)?;
         <[f32; N]>::try_from(values.as_slice())
-            .map_err(|_| format!("`{key}` needs {N} number(s), got {}", values.len()))
+            .map_err(|_| self.error(key, format!("needs {N} number(s), got {}", values.len())))
     }
 
-    fn vector(&self, key: &str) -> Result<Vec3, String> {
+    fn vector(&self, key: &str) -> Result<Vec3, SceneFileError> {
         self.fixed::<3>(key).map(Vec3::from_array)
     }
 
-    fn scalar(&self, key: &str) -> Result<f32, String> {
+    fn scalar(&self, key: &str) -> Result<f32, SceneFileError> {
         self.fixed::<1>(key).map(|[v]| v)
     }
 
-    fn count(&self, key: &str, max: f32) -> Result<usize, String> {
+    fn count(&self, key: &str, max: f32) -> Result<usize, SceneFileError> {
         let v = self.scalar(key)?;
         if (1.0..=max).contains(&v) && v.fract() == 0.0 {
             Ok(v as usize)
         } else {
-            Err(format!("`{key}` must be a whole number from 1 to {max}"))
+            Err(self.error(key, format!("must be a whole number from 1 to {max}")))
         }
     }
 
-    fn positive(&self, key: &str) -> Result<f32, String> {
+    fn positive(&self, key: &str) -> Result<f32, SceneFileError> {
         let v = self.scalar(key)?;
-        if v > 0.0 { Ok(v) } else { Err(format!("`{key}` must be > 0")) }
+        if v > 0.0 { Ok(v) } else { Err(self.error(key, "must be > 0")) }
+    }
+
+    /// The words of `key` after its first word `head`, as numbers.
+    fn tagged_numbers<const N: usize>(&self, key: &str, head: &str, usage: &str) -> Result<[f32; N], SceneFileError> {
+        let value = self.get(key)?;
+        let words: Vec<&str> = value.split_whitespace().collect();
+        let numbers: Option<Vec<f32>> = match words.split_first() {
+            Some((first, rest)) if *first == head => rest.iter().map(|n| n.parse::<f32>().ok()).collect(),
+            _ => None,
+        };
+        numbers
+            .and_then(|v| <[f32; N]>::try_from(v.as_slice()).ok())
+            .filter(|v| v.iter().all(|x| x.is_finite()))
+            .ok_or_else(|| self.error(key, format!("must be `{usage}`, got `{value}`")))
     }
 }
 
-/// Parses a scene file; every key is required.
-pub fn parse(text: &str) -> Result<SceneFile, String> {
+fn entries(text: &str) -> Result<Entries, SceneFileError> {
     let mut map = HashMap::new();
     for (index, line) in text.lines().enumerate() {
         let line = line.split('#').next().unwrap_or("").trim();
         if line.is_empty() {
             continue;
         }
-        let (key, value) = line.split_once('=').ok_or_else(|| format!("line {}: expected `key = value`", index + 1))?;
-        map.insert(key.trim().to_owned(), value.trim().to_owned());
+        let (key, value) = line.split_once('=').ok_or_else(|| SceneFileError {
+            key: None,
+            line: Some(index + 1),
+            message: "expected `key = value`".to_owned(),
+        })?;
+        map.insert(key.trim().to_owned(), (index + 1, value.trim().to_owned()));
     }
-    let entries = Entries(map);
-    let kind = SceneKind::from_name(entries.get("scene")?).ok_or_else(|| "unknown `scene`".to_owned())?;
-    let profile = entries.numbers("profile")?;
-    if profile.len() < 4 || profile.len() % 2 != 0 {
-        return Err("`profile` needs at least two (r, y) points".to_owned());
-    }
-    let points: Vec<[f32; 2]> = profile.chunks(2).map(|p| [p[0], p[1]]).collect();
-    let faces: Result<Vec<Face>, String> = entries
+    Ok(Entries(map))
+}
+
+fn faces(entries: &Entries) -> Result<Vec<Face>, SceneFileError> {
+    entries
         .get("faces")?
         .split_whitespace()
         .map(|word| match word {
             "top" => Ok(Face::Top),
             "side" => Ok(Face::Side),
             "other" => Ok(Face::Other),
-            _ => Err(format!("unknown face `{word}`")),
+            _ => Err(entries.error("faces", format!("unknown face `{word}`"))),
         })
-        .collect();
-    let faces = faces?;
-    if faces.len() != points.len() - 1 {
-        return Err("`faces` needs one word per profile segment".to_owned());
+        .collect()
+}
+
+fn finish(entries: &Entries) -> Result<Finish, SceneFileError> {
+    let usage = "metal r g b` or `plastic r g b";
+    let value = entries.get("finish")?;
+    let colour = |head| entries.tagged_numbers::<3>("finish", head, usage).map(Vec3::from_array);
+    let finish = match value.split_whitespace().next() {
+        Some("metal") => Finish::Metal(colour("metal")?),
+        Some("plastic") => Finish::Plastic(colour("plastic")?),
+        _ => return Err(entries.error("finish", format!("must be `{usage}`, got `{value}`"))),
+    };
+    let (Finish::Metal(c) | Finish::Plastic(c)) = finish;
+    if c.min_element() < 0.0 {
+        return Err(entries.error("finish", "colour components must be >= 0"));
     }
-    let brush = entries.get("brush")?;
-    let brush = match brush.split_whitespace().collect::<Vec<_>>().as_slice() {
-        ["spun", numbers @ ..] if numbers.len() == 6 => {
-            let v: Result<Vec<f32>, _> = numbers.iter().map(|n| n.parse::<f32>()).collect();
-            let v = v.map_err(|_| "`brush` numbers".to_owned())?;
-            Brush::Spun(Spun::new(Vec3::new(v[0], v[1], v[2]), Vec3::new(v[3], v[4], v[5])).map_err(|e| e.to_string())?)
+    Ok(finish)
+}
+
+/// The models' parameters: one optional key per model, named as [`ModelKind::name`] spells
+/// it, with its three parameters; a missing key keeps the paper's parameters.
+fn models(entries: &Entries) -> Result<ModelSet, SceneFileError> {
+    let mut models = ModelSet::paper();
+    for kind in ModelKind::ALL {
+        if entries.optional(kind.name()).is_some() {
+            let parameters = entries.fixed::<3>(kind.name())?;
+            models.set(kind.with_parameters(parameters).map_err(|e| entries.error(kind.name(), e.to_string()))?);
         }
-        _ => return Err(format!("`brush` must be `spun cx cy cz ax ay az`, got `{brush}`")),
-    };
-    let finish = entries.get("finish")?;
-    let words: Vec<&str> = finish.split_whitespace().collect();
-    let colour = |numbers: &[&str]| -> Result<Vec3, String> {
-        let v: Result<Vec<f32>, _> = numbers.iter().map(|n| n.parse::<f32>()).collect();
-        match v {
-            Ok(v) if v.len() == 3 && v.iter().all(|c| c.is_finite() && *c >= 0.0) => Ok(Vec3::new(v[0], v[1], v[2])),
-            _ => Err(format!("`finish` needs three colour components >= 0, got `{finish}`")),
-        }
-    };
-    let finish = match words.split_first() {
-        Some((&"metal", rest)) => Finish::Metal(colour(rest)?),
-        Some((&"plastic", rest)) => Finish::Plastic(colour(rest)?),
-        _ => return Err(format!("`finish` must be `metal r g b` or `plastic r g b`, got `{finish}`")),
-    };
+    }
+    Ok(models)
+}
+
+/// Parses a scene file. Every key is required except the models' (see `models`).
+pub fn parse(text: &str) -> Result<SceneFile, SceneFileError> {
+    let entries = entries(text)?;
+    let kind = SceneKind::from_name(entries.get("scene")?).ok_or_else(|| entries.error("scene", "unknown scene"))?;
+    let profile = entries.numbers("profile")?;
+    if profile.len() < 4 || profile.len() % 2 != 0 {
+        return Err(entries.error("profile", "needs at least two (r, y) points"));
+    }
+    let points: Vec<[f32; 2]> = profile.chunks(2).map(|p| [p[0], p[1]]).collect();
+    let faces = faces(&entries)?;
+    if faces.len() != points.len() - 1 {
+        return Err(entries.error("faces", "needs one word per profile segment"));
+    }
+    let [cx, cy, cz, ax, ay, az] = entries.tagged_numbers::<6>("brush", "spun", "spun cx cy cz ax ay az")?;
+    let brush = Brush::Spun(
+        Spun::new(Vec3::new(cx, cy, cz), Vec3::new(ax, ay, az)).map_err(|e| entries.error("brush", e.to_string()))?,
+    );
     let exposure = entries.positive("exposure")?;
     let constants = Constants {
         segments: entries.count("segments", 65536.0)?,
@@ -133,14 +195,12 @@ pub fn parse(text: &str) -> Result<SceneFile, String> {
         kind,
         surfaces: revolved(&points, &faces),
         brush,
-        finish,
+        finish: finish(&entries)?,
         centre: entries.vector("centre")?,
         radius: entries.positive("radius")?,
         exposure,
         constants,
     };
-    let [a, b, c] = entries.fixed("microfacet")?;
-    let [p, q, r] = entries.fixed("ohira")?;
     let settings = Settings {
         width: entries.count("width", 32768.0)?,
         height: entries.count("height", 32768.0)?,
@@ -150,8 +210,7 @@ pub fn parse(text: &str) -> Result<SceneFile, String> {
             fov_degrees: None,
         },
         light: Light::Directional(entries.vector("light")?),
-        microfacet: Microfacet::new(a, b, c).map_err(|e| e.to_string())?,
-        ohira: Ohira::new(p, q, r).map_err(|e| e.to_string())?,
+        models: models(&entries)?,
         threads: None,
         exposure,
     };
@@ -164,20 +223,57 @@ pub fn default_scene() -> SceneFile {
     PARSED.get_or_init(|| parse(DEFAULT).expect("scenes/default.scene parses")).clone()
 }
 
+impl SceneDescription {
+    /// The scene of `kind`: the cylinder of `scenes/default.scene`, or a built-in scene with
+    /// its constants ([`SceneDescription::built_in`]).
+    pub fn new(kind: SceneKind) -> Self {
+        let default = default_scene().scene;
+        let constants = default.constants;
+        SceneDescription::built_in(kind, constants).unwrap_or(default)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
-    fn default_scene_parses_and_bad_files_are_errors() {
+    fn default_scene_parses_and_bad_files_are_errors_naming_key_and_line() {
         let file = default_scene();
         assert_eq!(file.scene.kind, SceneKind::Cylinder);
         assert_eq!(file.scene.surfaces.len(), 3);
         assert_eq!((file.settings.width, file.settings.height), (512, 512));
-        assert!(parse("scene = cylinder").unwrap_err().contains("missing key"));
-        assert!(parse(&DEFAULT.replace("eye = 0.2 0.9 1.0", "eye = 0.2 nan 1.0")).unwrap_err().contains("eye"));
-        assert!(parse(&DEFAULT.replace("microfacet = 1 4 40", "microfacet = 0 4 40")).is_err());
-        assert!(parse(&DEFAULT.replace("faces = top side other", "faces = top side")).is_err());
-        assert!(parse(&DEFAULT.replace("brush = spun  0 0 0  0 1 0", "brush = spun 0 0 0 0 0 0")).is_err());
+        let missing = parse("scene = cylinder").unwrap_err();
+        assert_eq!(
+            (missing.key.as_deref(), missing.line, missing.message.as_str()),
+            (Some("profile"), None, "missing key")
+        );
+        let line_of = |key: &str| DEFAULT.lines().position(|l| l.starts_with(key)).unwrap() + 1;
+        for (from, to, key) in [
+            ("eye = 0.2 0.9 1.0", "eye = 0.2 nan 1.0", "eye"),
+            ("microfacet = 1 4 40", "microfacet = 0 4 40", "microfacet"),
+            ("faces = top side other", "faces = top side", "faces"),
+            ("brush = spun  0 0 0  0 1 0", "brush = spun 0 0 0 0 0 0", "brush"),
+            ("finish = metal  0.91 0.92 0.92", "finish = metal 1 -1 1", "finish"),
+        ] {
+            let error = parse(&DEFAULT.replace(from, to)).unwrap_err();
+            assert_eq!((error.key.as_deref(), error.line), (Some(key), Some(line_of(key))), "{error}");
+            let text = error.to_string();
+            assert!(text.contains(&format!("line {}", line_of(key))) && text.contains(&format!("`{key}`")), "{text}");
+        }
+        let not_an_entry = parse("scene = cylinder\nnonsense\n").unwrap_err();
+        assert_eq!((not_an_entry.key, not_an_entry.line), (None, Some(2)));
+    }
+
+    #[test]
+    fn model_keys_are_optional() {
+        let without: String = DEFAULT
+            .lines()
+            .filter(|l| !l.starts_with("microfacet") && !l.starts_with("ohira"))
+            .map(|l| format!("{l}\n"))
+            .collect();
+        assert_eq!(parse(&without).unwrap().settings.models, ModelSet::paper());
+        let changed = parse(&DEFAULT.replace("ohira = 1 4 20", "ohira = 2 3 10")).unwrap();
+        assert_eq!(changed.settings.models.get(ModelKind::Ohira).parameters(), [2.0, 3.0, 10.0]);
     }
 }

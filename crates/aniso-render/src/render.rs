@@ -5,99 +5,15 @@
 use std::time::{Duration, Instant};
 
 use aniso::glam::Vec3;
-use aniso::{Material, Microfacet, Ohira, ShadingBatch, Soa3, Soa3Mut, Specular};
+use aniso::{Material, ModelKind, ShadingBatch, ShadingBuf, Soa3Buf, Soa3Mut};
 use rayon::prelude::*;
 
 use crate::embree::{Device, EmbreeError, Scene};
 use crate::scene::{Face, Finish, SceneDescription};
+use crate::settings::Settings;
 
 /// Tile edge in pixels: 256 shading points per batch.
 pub const TILE: usize = 16;
-
-/// Which specular model shades the image.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum ModelKind {
-    /// The paper's microfacet model, eq. 9.
-    Microfacet,
-    /// Ohira's model, eq. 5.
-    Ohira,
-}
-
-impl ModelKind {
-    /// The model's name in file names and the highlight line.
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Microfacet => "microfacet",
-            Self::Ohira => "ohira",
-        }
-    }
-}
-
-/// The light.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Light {
-    /// A distant light: the direction towards it (any length).
-    Directional(Vec3),
-    /// A point light at a position.
-    Point(Vec3),
-}
-
-impl Light {
-    /// The same light with a distant light's direction made unit length (once per render,
-    /// not per pixel).
-    fn normalized(self) -> Self {
-        match self {
-            Self::Directional(direction) => Self::Directional(direction.normalize()),
-            point => point,
-        }
-    }
-
-    /// The unit direction from `p` towards the light and the distance to it (a directional
-    /// light must be [`Self::normalized`] first).
-    #[inline]
-    fn towards(&self, p: Vec3) -> (Vec3, f32) {
-        match *self {
-            Self::Directional(direction) => (direction, f32::INFINITY),
-            Self::Point(position) => {
-                let d = position - p;
-                let length = d.length();
-                (d / length, length)
-            }
-        }
-    }
-}
-
-/// The camera: it looks at the scene's centre from `direction`, `distance` away.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Camera {
-    /// From the scene's centre towards the eye (any length).
-    pub direction: Vec3,
-    /// Distance in units of the scene's radius. Large values give the paper's distant eye.
-    pub distance: f32,
-    /// Vertical field of view in degrees; `None` fits the scene.
-    pub fov_degrees: Option<f32>,
-}
-
-/// Everything a render needs besides the scene.
-#[derive(Debug, Clone, Copy)]
-pub struct Settings {
-    /// Image width in pixels.
-    pub width: usize,
-    /// Image height in pixels.
-    pub height: usize,
-    /// The camera.
-    pub camera: Camera,
-    /// The light.
-    pub light: Light,
-    /// The microfacet parameters (eq. 6).
-    pub microfacet: Microfacet,
-    /// Ohira's parameters (eq. 5).
-    pub ohira: Ohira,
-    /// Threads; `None` uses rayon's default.
-    pub threads: Option<usize>,
-    /// Scale of the shaded colour (a camera exposure; eq. 7's `k` is fixed by the preset).
-    pub exposure: f32,
-}
 
 /// A linear RGB image, row-major, top row first.
 #[derive(Debug, Clone, PartialEq)]
@@ -131,19 +47,6 @@ impl Highlight {
         let top = self.top.map(|top| fold_half_turn(top, self.side.unwrap_or(alpha)).to_degrees());
         let side = self.side.map(|side| fold_half_turn(side, side).to_degrees());
         (top, side)
-    }
-}
-
-impl Settings {
-    /// `alpha` of eq. 18 and eq. 22 for the distant light and eye: `tan(alpha) = h_z / h_x`
-    /// with `H = normalize(L + E)`; `None` for a point light.
-    pub fn alpha(&self) -> Option<f32> {
-        match self.light {
-            Light::Directional(light) => {
-                Some(aniso::cylinder::alpha((light.normalize() + self.camera.direction.normalize()).normalize()))
-            }
-            Light::Point(_) => None,
-        }
     }
 }
 
@@ -257,14 +160,15 @@ impl Renderer {
     /// The material of the scene under `model`. The Ohira material's `k` is scaled so that its
     /// peak `2r` gives the same brightest highlight as the microfacet peak `2c`.
     pub fn material(&self, model: ModelKind, settings: &Settings) -> Result<Material, RenderError> {
-        let microfacet = Specular::Microfacet(settings.microfacet);
+        let microfacet = settings.models.get(ModelKind::Microfacet);
         let base = match self.description.finish {
             Finish::Metal(colour) => Material::metal(colour, microfacet),
             Finish::Plastic(colour) => Material::plastic(colour, microfacet),
         };
+        // Every other model gets the microfacet material's brightest highlight.
         match model {
             ModelKind::Microfacet => base,
-            ModelKind::Ohira => base.and_then(|base| base.with_model_matched_peak(Specular::Ohira(settings.ohira))),
+            other => base.and_then(|base| base.with_model_matched_peak(settings.models.get(other))),
         }
         .map_err(|e| RenderError::Setting(e.to_string()))
     }
@@ -335,8 +239,9 @@ impl Renderer {
         let height = TILE.min(settings.height - y0);
         let constants = &self.description.constants;
         let mut rgb = vec![constants.background; 3 * width * height];
-        // Normal, tangent, light (zero where shadowed), view; then the light unshadowed.
-        let mut columns: [Vec<f32>; 15] = Default::default();
+        // Normal, tangent, light (zero where shadowed), view; and the light unshadowed.
+        let mut points = ShadingBuf::with_capacity(width * height);
+        let mut unshadowed = Soa3Buf::with_capacity(width * height);
         let mut hits = Vec::with_capacity(width * height);
         let mut rays = 0u64;
         for y in 0..height {
@@ -361,20 +266,15 @@ impl Renderer {
                         light = Vec3::ZERO;
                     }
                 }
-                let values = [normal, self.description.tangent(p, normal), light, -direction, towards_light];
-                for (k, v) in values.iter().enumerate() {
-                    columns[3 * k].push(v.x);
-                    columns[3 * k + 1].push(v.y);
-                    columns[3 * k + 2].push(v.z);
-                }
+                points.push(normal, self.description.tangent(p, normal), light, -direction);
+                unshadowed.push(towards_light);
                 hits.push((y * width + x, face, p.z.atan2(p.x)));
             }
         }
         let (mut top, mut side) = (None, None);
         if shade && !hits.is_empty() {
             let n = hits.len();
-            let soa = |i: usize| Soa3::new(&columns[i], &columns[i + 1], &columns[i + 2]);
-            let batch = ShadingBatch { normal: soa(0), tangent: soa(3), light: soa(6), view: soa(9) };
+            let batch = points.batch();
             let (mut r, mut g, mut b) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
             material
                 .shade_batch_at(level, &batch, Soa3Mut::new(&mut r, &mut g, &mut b))
@@ -385,7 +285,7 @@ impl Renderer {
             }
             // The specular factor alone, unshadowed, for the highlight centres.
             if hits.iter().any(|&(_, face, ..)| face != Face::Other) {
-                let batch = ShadingBatch { light: soa(12), ..batch };
+                let batch = ShadingBatch { light: unshadowed.as_soa(), ..batch };
                 let mut factor = vec![0.0; n];
                 material
                     .model()

@@ -185,14 +185,13 @@ pub fn revolved(profile: &[[f32; 2]], faces: &[Face]) -> Vec<(Surface, Face)> {
 }
 
 impl SceneDescription {
-    /// The scene of `kind`. The cylinder is the one of `scenes/default.scene`; the others are
-    /// built in and share its constants.
-    pub fn new(kind: SceneKind) -> Self {
-        let default = crate::description::default_scene();
-        let constants = default.scene.constants;
+    /// A built-in scene with these tessellation and ray constants: the knob, the record and
+    /// the plate. `None` for the cylinder, which `scenes/default.scene` describes (the parser,
+    /// [`crate::description`], builds it; `SceneDescription::new` gives any scene).
+    pub fn built_in(kind: SceneKind, constants: Constants) -> Option<Self> {
         let spun = Brush::Spun(Spun::new(Vec3::ZERO, Vec3::Y).expect("valid axis"));
-        match kind {
-            SceneKind::Cylinder => default.scene,
+        Some(match kind {
+            SceneKind::Cylinder => return None,
             SceneKind::Knob => Self {
                 kind,
                 surfaces: revolved(
@@ -229,7 +228,7 @@ impl SceneDescription {
                 exposure: 24.0,
                 constants,
             },
-        }
+        })
     }
 
     /// Triangle meshes, one per surface (see [`Constants`]).

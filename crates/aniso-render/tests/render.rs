@@ -101,7 +101,7 @@ fn rendered_ohira_centres_match_an_f64_argmax() {
     let (top, side) = output.highlight.degrees(settings.alpha().unwrap());
     let aniso_render::Light::Directional(light) = settings.light else { panic!("the default light is distant") };
     let (light, eye) = (light.as_dvec3(), settings.camera.direction.as_dvec3());
-    let o = settings.ohira;
+    let o = settings.models.ohira();
     let params = (o.p() as f64, o.q() as f64, o.r() as f64);
     let want_side = ohira_centre_f64(true, params, light, eye).unwrap();
     let want_top = ohira_centre_f64(false, params, light, eye).unwrap();

@@ -1,111 +1,17 @@
-//! Structure-of-arrays batches: what renderers hand over per tile.
+//! The batch functions: every model and the colour equation over SoA batches at a SIMD
+//! level (the dispatched one by default).
 //!
 //! Every batch function checks all slice lengths first and writes nothing when they differ.
-//! Slices may have any alignment and any length.
-
-use glam::Vec3;
 
 use crate::error::BatchError;
+use crate::point::Kernel;
 use crate::simd::{self, Level};
+use crate::soa::{ShadingBatch, Soa3, Soa3Mut, check_length};
 use crate::tangent::TangentField;
 use crate::{Material, Microfacet, Ohira};
 
-/// Three slices holding the `x`, `y` and `z` components of a run of vectors.
-#[derive(Debug, Clone, Copy)]
-pub struct Soa3<'a> {
-    /// The `x` components.
-    pub x: &'a [f32],
-    /// The `y` components.
-    pub y: &'a [f32],
-    /// The `z` components.
-    pub z: &'a [f32],
-}
-
-impl<'a> Soa3<'a> {
-    /// Borrows three component slices.
-    pub fn new(x: &'a [f32], y: &'a [f32], z: &'a [f32]) -> Self {
-        Self { x, y, z }
-    }
-
-    /// The vector at `index`.
-    #[inline]
-    pub fn get(&self, index: usize) -> Vec3 {
-        Vec3::new(self.x[index], self.y[index], self.z[index])
-    }
-
-    fn check(&self, names: [&'static str; 3], expected: usize) -> Result<(), BatchError> {
-        for (name, slice) in names.into_iter().zip([self.x, self.y, self.z]) {
-            check_length(name, slice.len(), expected)?;
-        }
-        Ok(())
-    }
-}
-
-/// Mutable `x`, `y`, `z` (or `r`, `g`, `b`) output slices.
-#[derive(Debug)]
-pub struct Soa3Mut<'a> {
-    /// The `x` (red) components.
-    pub x: &'a mut [f32],
-    /// The `y` (green) components.
-    pub y: &'a mut [f32],
-    /// The `z` (blue) components.
-    pub z: &'a mut [f32],
-}
-
-impl<'a> Soa3Mut<'a> {
-    /// Borrows three mutable component slices.
-    pub fn new(x: &'a mut [f32], y: &'a mut [f32], z: &'a mut [f32]) -> Self {
-        Self { x, y, z }
-    }
-
-    /// Stores `value` at `index`.
-    #[inline]
-    pub fn set(&mut self, index: usize, value: Vec3) {
-        self.x[index] = value.x;
-        self.y[index] = value.y;
-        self.z[index] = value.z;
-    }
-
-    fn check(&self, names: [&'static str; 3], expected: usize) -> Result<(), BatchError> {
-        for (name, length) in names.into_iter().zip([self.x.len(), self.y.len(), self.z.len()]) {
-            check_length(name, length, expected)?;
-        }
-        Ok(())
-    }
-}
-
-fn check_length(name: &'static str, found: usize, expected: usize) -> Result<(), BatchError> {
-    if found == expected { Ok(()) } else { Err(BatchError::LengthMismatch { name, expected, found }) }
-}
-
-/// The inputs of a batch of shading points: normal, brush tangent, direction to the light
-/// and direction to the eye, none of them needing unit length.
-#[derive(Debug, Clone, Copy)]
-pub struct ShadingBatch<'a> {
-    /// Surface normals `N`.
-    pub normal: Soa3<'a>,
-    /// Brush tangents (projected into the tangent plane by the models).
-    pub tangent: Soa3<'a>,
-    /// Directions to the light `L`.
-    pub light: Soa3<'a>,
-    /// Directions to the eye `E`.
-    pub view: Soa3<'a>,
-}
-
-impl ShadingBatch<'_> {
-    /// The batch length: that of `normal.x`, after checking every other slice against it.
-    pub fn checked_len(&self) -> Result<usize, BatchError> {
-        let n = self.normal.x.len();
-        self.normal.check(["normal.x", "normal.y", "normal.z"], n)?;
-        self.tangent.check(["tangent.x", "tangent.y", "tangent.z"], n)?;
-        self.light.check(["light.x", "light.y", "light.z"], n)?;
-        self.view.check(["view.x", "view.y", "view.z"], n)?;
-        Ok(n)
-    }
-}
-
 /// Checks the lengths, then runs a one-output kernel at `level`.
-fn eval_checked<F: simd::Kernel<1>>(
+fn eval_checked<F: Kernel<1>>(
     kernel: &F,
     level: Level,
     input: &ShadingBatch<'_>,

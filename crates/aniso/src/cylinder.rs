@@ -7,7 +7,7 @@
 use glam::Vec3;
 
 use crate::frame::{Frame, direction};
-use crate::material::Specular;
+use crate::model::Specular;
 use crate::tangent::{Spun, TangentField};
 
 /// A face of the cylinder.

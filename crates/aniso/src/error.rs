@@ -1,4 +1,4 @@
-//! Typed errors of the core crate.
+//! Typed errors of the core crate, and the parameter checks that raise them.
 
 /// A model or material parameter is out of its domain.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
@@ -86,4 +86,24 @@ pub enum SimdError {
         /// The values accepted on this CPU, such as `auto, scalar, sse2, avx2`.
         accepted: String,
     },
+}
+
+/// Checks that a parameter is finite and strictly positive.
+pub(crate) fn positive(model: &'static str, name: &'static str, value: f32) -> Result<f32, ParamError> {
+    if value.is_finite() && value > 0.0 { Ok(value) } else { Err(ParamError::NotPositive { model, name, value }) }
+}
+
+/// `(numerator/denominator)^2`, which must be finite.
+pub(crate) fn squared_ratio(
+    model: &'static str,
+    ratio: &'static str,
+    numerator: f32,
+    denominator: f32,
+) -> Result<f32, ParamError> {
+    let value = (numerator / denominator) * (numerator / denominator);
+    if value.is_finite() && numerator.is_finite() && (2.0 * numerator).is_finite() {
+        Ok(value)
+    } else {
+        Err(ParamError::RatioOverflow { model, ratio, value })
+    }
 }

@@ -1,30 +1,9 @@
-//! The local shading frame of section 3 and the rules that make an input degenerate.
+//! The local shading frame of section 3, and the unit direction of a vector (the rules that
+//! make an input degenerate are in [`crate::limits`]).
 
 use glam::Vec3;
 
-/// A vector is degenerate, with no direction, when it is zero or has a NaN or infinite
-/// component. Any other vector, however long or short (subnormal included), has a direction:
-/// it is first scaled by an exact power of two that brings its largest component into
-/// `[1, 2)`, and these bounds on the squared length of the scaled vector then reject only zero
-/// and non-finite vectors.
-pub(crate) const MIN_LENGTH_SQUARED: f32 = f32::MIN_POSITIVE;
-/// See [`MIN_LENGTH_SQUARED`].
-pub(crate) const MAX_LENGTH_SQUARED: f32 = f32::MAX;
-/// A tangent whose component across the normal has a squared sine of its angle to the
-/// normal at or below this is taken as parallel to the normal (angle below about 1e-5 rad).
-pub const PARALLEL_SINE_SQUARED: f32 = 1e-10;
-
-/// Whether a squared length belongs to a vector with a direction (NaN fails).
-#[inline]
-pub(crate) fn is_usable_length_squared(length_squared: f32) -> bool {
-    (MIN_LENGTH_SQUARED..=MAX_LENGTH_SQUARED).contains(&length_squared)
-}
-
-/// `v` scaled by the exact power of two that brings its largest component into `[1, 2)`.
-#[inline]
-pub(crate) fn prescaled(v: Vec3) -> Vec3 {
-    crate::simd::prescaled_scalar(v)
-}
+use crate::limits::{PARALLEL_SINE_SQUARED, is_usable_length_squared, prescaled};
 
 /// The unit vector along `v`, or `None` when `v` is degenerate (zero, NaN, ±inf).
 #[inline]

@@ -35,25 +35,39 @@
 //!
 //! The crate has no I/O. `unsafe` appears only in the SIMD backends ([`simd`]).
 
+//!
+//! Layers, each using only those above it (see `ARCHITECTURE.md`): `error`; `lanes` (the
+//! vector abstraction); `limits` (every threshold, the prescale); `soa` (the columns);
+//! `point` (the shared shading point) and `frame`; the models `microfacet` and `ohira`, each
+//! with its textbook and lane form; `model` (the one list of models); `material` (eq. 7);
+//! `tangent`, `cylinder`; `simd` (dispatch and backends); `batch` (the batch functions).
+
 #![deny(unsafe_code)]
 
 pub mod batch;
 pub mod cylinder;
 pub mod error;
 pub mod frame;
+mod lanes;
+pub mod limits;
 pub mod material;
 pub mod microfacet;
+pub mod model;
 pub mod ohira;
+mod point;
 #[allow(unsafe_code)]
 pub mod simd;
+pub mod soa;
 pub mod tangent;
 
-pub use batch::{ShadingBatch, Soa3, Soa3Mut, tangents_batch};
+pub use batch::tangents_batch;
 pub use error::{BatchError, ParamError, SimdError};
 pub use frame::Frame;
 pub use glam;
-pub use material::{Material, Specular};
+pub use material::Material;
 pub use microfacet::Microfacet;
+pub use model::{ModelKind, ModelSet, Specular};
 pub use ohira::Ohira;
 pub use simd::Level;
+pub use soa::{ShadingBatch, ShadingBuf, Soa3, Soa3Buf, Soa3Mut};
 pub use tangent::{Brush, Explicit, Linear, Spiral, Spun, TangentField};

@@ -3,52 +3,9 @@
 use glam::Vec3;
 
 use crate::error::ParamError;
-use crate::frame::Frame;
-use crate::microfacet::Microfacet;
-use crate::ohira::Ohira;
-
-/// The specular factor of eq. 7: the paper's `phi(H)` or, for comparison, Ohira's chord.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Specular {
-    /// The proposed microfacet model, eq. 9.
-    Microfacet(Microfacet),
-    /// Ohira's model, eq. 5.
-    Ohira(Ohira),
-}
-
-impl Specular {
-    /// The model's value for a built frame and unit light and view directions.
-    #[inline]
-    pub fn eval_in_frame(&self, frame: &Frame, light: Vec3, view: Vec3) -> f32 {
-        match self {
-            Self::Microfacet(model) => model.eval_in_frame(frame, light, view),
-            Self::Ohira(model) => model.eval_in_frame(frame, light, view),
-        }
-    }
-
-    /// The model's value at a shading point (see [`Microfacet::eval`], [`Ohira::eval`]).
-    #[inline]
-    pub fn eval(&self, normal: Vec3, tangent: Vec3, light: Vec3, view: Vec3) -> f32 {
-        crate::simd::Kernel::point(self, normal, tangent, light, view)[0]
-    }
-
-    /// An upper bound of the factor for any direction and any parameters: `2 max(a, b, c)`
-    /// (`2 max(p, q, r)`). It is the peak [`Self::peak`] in the paper's regime `a, b <= c`.
-    pub fn bound(&self) -> f64 {
-        match self {
-            Self::Microfacet(m) => 2.0 * f64::from(m.a().max(m.b()).max(m.c())),
-            Self::Ohira(m) => 2.0 * f64::from(m.p().max(m.q()).max(m.r())),
-        }
-    }
-
-    /// The largest value the lobe reaches in the paper's regime: `2c` (eq. 9) or `2r` (eq. 5).
-    pub fn peak(&self) -> f32 {
-        match self {
-            Self::Microfacet(model) => model.two_c,
-            Self::Ohira(model) => model.two_r,
-        }
-    }
-}
+use crate::lanes::{Lanes, V3};
+use crate::model::Specular;
+use crate::point::{Kernel, guarded_quotient, point, zero};
 
 /// A surface under eq. 7: `C = (d + k_d cos(theta)) (C_d + k phi(H) C_s)`.
 ///
@@ -180,13 +137,36 @@ impl Material {
     /// Eq. 7 at a shading point, linear RGB. Inputs need not be unit length.
     #[inline]
     pub fn shade(&self, normal: Vec3, tangent: Vec3, light: Vec3, view: Vec3) -> Vec3 {
-        Vec3::from_array(crate::simd::Kernel::point(self, normal, tangent, light, view))
+        Vec3::from_array(Kernel::point(self, normal, tangent, light, view))
+    }
+}
+
+/// Eq. 7 with its hemisphere masking (see [`Material`]).
+impl Kernel<3> for Material {
+    #[inline(always)]
+    fn lanes<S: Lanes>(&self, normal: V3<S>, tangent: V3<S>, light: V3<S>, view: V3<S>) -> [S; 3] {
+        let p = point(normal, tangent, light, view);
+        let cos_light = p.normal.dot(p.light);
+        let above = p.directions_ok & cos_light.gt(zero()) & p.normal.dot(p.view).gt(zero());
+        let specular = S::select(above, self.model().lanes(&p), zero());
+        // cos(theta) = N.L / (|N||L|), clamped at 0.
+        let lit_ok = p.directions_ok & cos_light.gt(zero());
+        let cos_light = guarded_quotient(lit_ok, cos_light, (p.normal_squared * p.light_squared).sqrt());
+        let lit = S::splat(self.ambient()) + S::splat(self.diffuse()) * cos_light;
+        let specular = S::splat(self.specular()) * specular;
+        let (colour, specular_colour) = (self.colour(), self.specular_colour());
+        [
+            lit * (S::splat(colour.x) + specular * S::splat(specular_colour.x)),
+            lit * (S::splat(colour.y) + specular * S::splat(specular_colour.y)),
+            lit * (S::splat(colour.z) + specular * S::splat(specular_colour.z)),
+        ]
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::{Microfacet, Ohira};
 
     fn plastic() -> Material {
         Material::plastic(Vec3::new(0.8, 0.2, 0.1), Specular::Microfacet(Microfacet::default())).unwrap()

@@ -1,15 +1,18 @@
 //! The proposed microfacet model (section 3, eq. 6-9).
 
+//!
+//! Both forms live here: the textbook one ([`Microfacet::phi`], in a built [`Frame`]) and the
+//! lane one that every batch and SIMD level runs ([`Microfacet::eval`]).
+
 use glam::Vec3;
 
-use crate::error::ParamError;
+use crate::error::{ParamError, positive, squared_ratio};
 use crate::frame::Frame;
 #[cfg(doc)]
 use crate::frame::direction;
-
-/// Smallest squared length of `L + E` (unit `L`, `E`) that still has a direction: below it
-/// the light and the eye are opposite and no half vector exists (eq. 14).
-pub const MIN_HALF_VECTOR_LENGTH_SQUARED: f32 = 1e-10;
+use crate::lanes::{Lanes, V3};
+use crate::limits::{MIN_HALF_VECTOR_LENGTH_SQUARED, is_usable_length_squared};
+use crate::point::{Kernel, Point, ellipsoid_chord, guarded_quotient, point, zero};
 
 /// The ellipsoid of facet normals of eq. 6: `u^2/a^2 + v^2/b^2 + (w-c)^2/c^2 = 1`,
 /// tangent to the surface at the shading point.
@@ -36,38 +39,6 @@ pub struct Microfacet {
     pub(crate) along_squared: f32,
     pub(crate) across_squared: f32,
     pub(crate) two_c: f32,
-}
-
-/// Checks that a parameter is finite and strictly positive.
-pub(crate) fn positive(model: &'static str, name: &'static str, value: f32) -> Result<f32, ParamError> {
-    if value.is_finite() && value > 0.0 { Ok(value) } else { Err(ParamError::NotPositive { model, name, value }) }
-}
-
-/// `(numerator/denominator)^2`, which must be finite.
-pub(crate) fn squared_ratio(
-    model: &'static str,
-    ratio: &'static str,
-    numerator: f32,
-    denominator: f32,
-) -> Result<f32, ParamError> {
-    let value = (numerator / denominator) * (numerator / denominator);
-    if value.is_finite() && numerator.is_finite() && (2.0 * numerator).is_finite() {
-        Ok(value)
-    } else {
-        Err(ParamError::RatioOverflow { model, ratio, value })
-    }
-}
-
-/// The part of eq. 9 shared with Ohira's eq. 5: `2 k_w x_w / (k_u^2 x_u^2 + k_v^2 x_v^2 + x_w^2)`,
-/// with `x` in frame components. Returns 0 where `x_w <= 0` or the value is not finite.
-#[inline]
-pub(crate) fn ellipsoid_chord(local: Vec3, along_squared: f32, across_squared: f32, two_w: f32) -> f32 {
-    if !(local.z > 0.0) {
-        return 0.0;
-    }
-    let denominator = along_squared * (local.x * local.x) + across_squared * (local.y * local.y) + local.z * local.z;
-    let chord = (two_w * local.z) / denominator;
-    if (0.0..=f32::MAX).contains(&chord) { chord } else { 0.0 }
 }
 
 impl Microfacet {
@@ -110,7 +81,7 @@ impl Microfacet {
     #[inline]
     pub fn phi(&self, h: Vec3, frame: &Frame) -> f32 {
         let length_squared = h.length_squared();
-        if !crate::frame::is_usable_length_squared(length_squared) {
+        if !is_usable_length_squared(length_squared) {
             return 0.0;
         }
         let local = frame.to_local(h);
@@ -125,11 +96,12 @@ impl Microfacet {
     /// the surface still gives eq. 9; see [`crate::Material`]). Degenerate input (see
     /// [`Frame::new`] and [`crate::frame::direction`]) or opposite `L` and `E` give 0.
     ///
-    /// This is the production form that the batch functions run (see [`crate::simd`]): eq. 9
-    /// multiplied through by squared lengths. [`Self::eval_in_frame`] is the textbook form.
+    /// This is the production form that the batch functions run ([`Self::lanes`], see
+    /// [`crate::simd`]): eq. 9 multiplied through by squared lengths. [`Self::eval_in_frame`]
+    /// is the textbook form.
     #[inline]
     pub fn eval(&self, normal: Vec3, tangent: Vec3, light: Vec3, view: Vec3) -> f32 {
-        crate::simd::Kernel::point(self, normal, tangent, light, view)[0]
+        Kernel::point(self, normal, tangent, light, view)[0]
     }
 
     /// The textbook form of [`Self::eval`]: `phi(L + E)` in a built [`Frame`], with `light`
@@ -141,6 +113,36 @@ impl Microfacet {
             return 0.0;
         }
         self.phi(h, frame)
+    }
+}
+
+impl Microfacet {
+    /// Eq. 9 for `H = L/|L| + E/|E|`, multiplied through by `|N|^2 |across|^2`.
+    ///
+    /// With `h = L|E| + E|L|` (`H` times `|L||E|`), `h_w = h.N / |N|`, `h_u = h.across / |across|`,
+    /// `h_v = h.(N x across) / (|N| |across|)`:
+    /// `phi = 2c (h.N) |N| |h| |across|^2 / ((c/a)^2 (h.across)^2 |N|^2 + (c/b)^2 (h.(N x across))^2 + (h.N)^2 |across|^2)`.
+    #[inline(always)]
+    pub(crate) fn lanes<S: Lanes>(&self, p: &Point<S>) -> S {
+        let h = p.light.scale(p.view_squared.sqrt()) + p.view.scale(p.light_squared.sqrt());
+        let h_squared = h.dot(h);
+        // |h|^2 = |L|^2 |E|^2 |H|^2: the light and the eye must not be opposite.
+        let half_ok = h_squared.gt(S::splat(MIN_HALF_VECTOR_LENGTH_SQUARED) * (p.light_squared * p.view_squared));
+        let h_w = h.dot(p.normal);
+        let h_u = h.dot(p.across);
+        let h_v = h.dot(p.normal.cross(p.across));
+        let denominator = S::splat(self.along_squared) * (h_u * h_u) * p.normal_squared
+            + S::splat(self.across_squared) * (h_v * h_v)
+            + (h_w * h_w) * p.across_squared;
+        let numerator = S::splat(self.two_c) * h_w * (p.normal_squared * h_squared).sqrt() * p.across_squared;
+        guarded_quotient(p.directions_ok & p.frame_ok & half_ok & h_w.gt(zero()), numerator, denominator)
+    }
+}
+
+impl Kernel<1> for Microfacet {
+    #[inline(always)]
+    fn lanes<S: Lanes>(&self, normal: V3<S>, tangent: V3<S>, light: V3<S>, view: V3<S>) -> [S; 1] {
+        [self.lanes(&point(normal, tangent, light, view))]
     }
 }
 

@@ -1,10 +1,16 @@
 //! Ohira's model (section 2, eq. 1-5): an ellipsoid lobe around the mirror direction.
+//!
+//! Both forms live here: the textbook one ([`Ohira::chord`] in the lobe frame of eq. 3-4) and
+//! the lane one that every batch and SIMD level runs ([`Ohira::eval`]).
 
 use glam::Vec3;
 
-use crate::error::ParamError;
-use crate::frame::{Frame, direction, is_usable_length_squared};
-use crate::microfacet::{Microfacet, ellipsoid_chord, positive, squared_ratio};
+use crate::error::{ParamError, positive, squared_ratio};
+use crate::frame::{Frame, direction};
+use crate::lanes::{Lanes, V3};
+use crate::limits::{PARALLEL_MIRROR_SINE_SQUARED, is_usable_length_squared};
+use crate::microfacet::Microfacet;
+use crate::point::{Kernel, Point, ellipsoid_chord, guarded_quotient, point, usable, zero};
 
 /// Ohira's intensity ellipsoid of eq. 5: `u^2/p^2 + v^2/q^2 + (w-r)^2/r^2 = 1` in the frame
 /// `W = R`, `V = W x M`, `U = V x W` (eq. 3-4), touching the shading point.
@@ -21,10 +27,6 @@ pub struct Ohira {
     pub(crate) across_squared: f32,
     pub(crate) two_r: f32,
 }
-
-/// Where `|W x M|^2` is at or below this, `R` is taken as parallel to the scratches and
-/// `V = W x N` is used instead (any `V` perpendicular to `R` is valid there).
-pub const PARALLEL_MIRROR_SINE_SQUARED: f32 = 1e-10;
 
 impl Ohira {
     /// Creates the model; fails when a parameter is not finite and > 0, or `r/p`, `r/q` or
@@ -116,7 +118,7 @@ impl Ohira {
     /// textbook form.
     #[inline]
     pub fn eval(&self, normal: Vec3, tangent: Vec3, light: Vec3, view: Vec3) -> f32 {
-        crate::simd::Kernel::point(self, normal, tangent, light, view)[0]
+        Kernel::point(self, normal, tangent, light, view)[0]
     }
 
     /// The textbook form of [`Self::eval`], in a built surface frame with unit `light` and
@@ -127,6 +129,40 @@ impl Ohira {
             Some(lobe) => self.chord(view, &lobe),
             None => 0.0,
         }
+    }
+}
+
+impl Ohira {
+    /// Eq. 1-5 multiplied through by the squared lengths.
+    ///
+    /// `R = 2(N.L)N - L|N|^2` (eq. 1, times `|N|^2 |L|`), `V = R x across` (eq. 3, unnormalized;
+    /// `R x N` where `R` is parallel to the scratches), `U = V x R` (eq. 4, `|V||R|` long):
+    /// `rho = 2r (E.R) |E| |R| |V|^2 / ((r/p)^2 (E.U)^2 + (r/q)^2 (E.V)^2 |R|^2 + (E.R)^2 |V|^2)`.
+    #[inline(always)]
+    pub(crate) fn lanes<S: Lanes>(&self, p: &Point<S>) -> S {
+        let mirror = p.normal.scale(S::splat(2.0) * p.normal.dot(p.light)) - p.light.scale(p.normal_squared);
+        let mirror_squared = mirror.dot(mirror);
+        let across_scratches = mirror.cross(p.across);
+        let not_parallel = across_scratches
+            .dot(across_scratches)
+            .gt(S::splat(PARALLEL_MIRROR_SINE_SQUARED) * mirror_squared * p.across_squared);
+        let v = V3::select(not_parallel, across_scratches, mirror.cross(p.normal));
+        let v_squared = v.dot(v);
+        let u = v.cross(mirror);
+        let (e_u, e_v, e_w) = (p.view.dot(u), p.view.dot(v), p.view.dot(mirror));
+        let denominator = S::splat(self.along_squared) * (e_u * e_u)
+            + S::splat(self.across_squared) * (e_v * e_v) * mirror_squared
+            + (e_w * e_w) * v_squared;
+        let numerator = S::splat(self.two_r) * e_w * (p.view_squared * mirror_squared).sqrt() * v_squared;
+        let ok = p.directions_ok & p.frame_ok & usable(mirror_squared) & usable(v_squared) & e_w.gt(zero());
+        guarded_quotient(ok, numerator, denominator)
+    }
+}
+
+impl Kernel<1> for Ohira {
+    #[inline(always)]
+    fn lanes<S: Lanes>(&self, normal: V3<S>, tangent: V3<S>, light: V3<S>, view: V3<S>) -> [S; 1] {
+        [self.lanes(&point(normal, tangent, light, view))]
     }
 }
 

@@ -3,29 +3,18 @@
 use aniso::glam::Vec3;
 use aniso::simd::TOLERANCE;
 use aniso::{
-    BatchError, Level, Material, Microfacet, Ohira, ShadingBatch, SimdError, Soa3, Soa3Mut, Specular, Spun,
+    BatchError, Level, Material, Microfacet, Ohira, ShadingBatch, ShadingBuf, SimdError, Soa3Mut, Specular, Spun,
     TangentField,
 };
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 
-/// Twelve component columns: normal, tangent, light, view.
-#[derive(Clone, Default)]
-struct Columns([Vec<f32>; 12]);
+/// The test points, owned.
+type Columns = ShadingBuf;
 
-impl Columns {
-    fn push(&mut self, vectors: [Vec3; 4]) {
-        for (i, v) in vectors.iter().enumerate() {
-            self.0[3 * i].push(v.x);
-            self.0[3 * i + 1].push(v.y);
-            self.0[3 * i + 2].push(v.z);
-        }
-    }
-    /// The batch of elements `offset..` (an unaligned start for offset > 0).
-    fn batch(&self, offset: usize) -> ShadingBatch<'_> {
-        let soa = |i: usize| Soa3::new(&self.0[i][offset..], &self.0[i + 1][offset..], &self.0[i + 2][offset..]);
-        ShadingBatch { normal: soa(0), tangent: soa(3), light: soa(6), view: soa(9) }
-    }
+/// Appends one point.
+fn push(columns: &mut Columns, [normal, tangent, light, view]: [Vec3; 4]) {
+    columns.push(normal, tangent, light, view);
 }
 
 /// Realistic points: unit normals, spun tangents, lights and eyes mostly above the surface.
@@ -50,7 +39,7 @@ fn realistic(count: usize, seed: u64) -> Columns {
         if view.dot(normal) < 0.0 {
             view = -view;
         }
-        columns.push([normal, field.tangent(position, normal), light, view]);
+        push(&mut columns, [normal, field.tangent(position, normal), light, view]);
     }
     columns
 }
@@ -62,7 +51,7 @@ fn wild(count: usize, seed: u64) -> Columns {
     for _ in 0..count {
         let mut v =
             || Vec3::new(rng.random_range(-10.0..10.0), rng.random_range(-10.0..10.0), rng.random_range(-10.0..10.0));
-        columns.push([v(), v(), v(), v()]);
+        push(&mut columns, [v(), v(), v(), v()]);
     }
     columns
 }
@@ -77,14 +66,14 @@ fn awkward() -> Columns {
         for &value in &specials {
             let mut vectors = good;
             vectors[slot][which] = value;
-            columns.push(vectors);
+            push(&mut columns, vectors);
         }
     }
     // Tangent along the normal; light opposite the eye; grazing light along the scratches.
-    columns.push([Vec3::Y, Vec3::new(0.0, 3.0, 0.0), Vec3::Y, Vec3::Y]);
-    columns.push([Vec3::Y, Vec3::X, Vec3::new(0.3, 1.0, 0.0), Vec3::new(-0.3, -1.0, 0.0)]);
-    columns.push([Vec3::Y, Vec3::X, Vec3::X, -Vec3::X]);
-    columns.push([Vec3::ZERO; 4]);
+    push(&mut columns, [Vec3::Y, Vec3::new(0.0, 3.0, 0.0), Vec3::Y, Vec3::Y]);
+    push(&mut columns, [Vec3::Y, Vec3::X, Vec3::new(0.3, 1.0, 0.0), Vec3::new(-0.3, -1.0, 0.0)]);
+    push(&mut columns, [Vec3::Y, Vec3::X, Vec3::X, -Vec3::X]);
+    push(&mut columns, [Vec3::ZERO; 4]);
     columns
 }
 
@@ -118,7 +107,7 @@ fn assert_close(level: Level, what: &str, i: usize, got: f32, want: f32, scale: 
 }
 
 fn check_specular(level: Level, columns: &Columns, offset: usize) {
-    let batch = columns.batch(offset);
+    let batch = columns.batch().skip(offset);
     let n = batch.checked_len().unwrap();
     for model in models() {
         let mut got = vec![f32::NAN; n];
@@ -136,7 +125,7 @@ fn check_specular(level: Level, columns: &Columns, offset: usize) {
 }
 
 fn check_shade(level: Level, columns: &Columns) {
-    let batch = columns.batch(0);
+    let batch = columns.batch();
     let n = batch.checked_len().unwrap();
     for model in models() {
         for material in [
@@ -166,7 +155,7 @@ fn suite(level: Level) {
         assert!(matches!(level.checked(), Err(SimdError::Unsupported(_))));
         let columns = realistic(8, 0);
         let mut out = vec![7.0; 8];
-        let err = Microfacet::default().eval_batch_at(level, &columns.batch(0), &mut out).unwrap_err();
+        let err = Microfacet::default().eval_batch_at(level, &columns.batch(), &mut out).unwrap_err();
         assert_eq!(err, BatchError::Simd(SimdError::Unsupported(level.name())));
         assert!(out.iter().all(|&x| x == 7.0));
         return;
@@ -181,7 +170,7 @@ fn suite(level: Level) {
     for offset in 0..3 {
         for length in 0..=40 {
             let mut trimmed = Columns::default();
-            for (target, source) in trimmed.0.iter_mut().zip(&columns.0) {
+            for (target, source) in trimmed.columns_mut().into_iter().zip(columns.columns()) {
                 target.extend_from_slice(&source[..offset + length]);
             }
             check_specular(level, &trimmed, offset);
@@ -189,16 +178,16 @@ fn suite(level: Level) {
     }
     // Unequal lengths: an error naming the slice, and nothing written.
     let mut short = realistic(33, 14);
-    short.0[7].pop();
+    short.light.y.pop();
     let mut out = vec![-1.0f32; 33];
-    let err = Microfacet::default().eval_batch_at(level, &short.batch(0), &mut out).unwrap_err();
+    let err = Microfacet::default().eval_batch_at(level, &short.batch(), &mut out).unwrap_err();
     assert_eq!(err, BatchError::LengthMismatch { name: "light.y", expected: 33, found: 32 });
     let good = realistic(33, 15);
     let mut long = vec![-1.0f32; 34];
-    assert!(Ohira::default().eval_batch_at(level, &good.batch(0), &mut long).is_err());
+    assert!(Ohira::default().eval_batch_at(level, &good.batch(), &mut long).is_err());
     let (mut r, mut g, mut b) = (vec![-1.0f32; 33], vec![-1.0f32; 32], vec![-1.0f32; 33]);
     let material = Material::plastic(Vec3::ONE, Specular::Microfacet(Microfacet::default())).unwrap();
-    assert!(material.shade_batch_at(level, &good.batch(0), Soa3Mut::new(&mut r, &mut g, &mut b)).is_err());
+    assert!(material.shade_batch_at(level, &good.batch(), Soa3Mut::new(&mut r, &mut g, &mut b)).is_err());
     assert!(out.iter().chain(&long).chain(&r).chain(&g).chain(&b).all(|&x| x == -1.0));
 }
 

@@ -1,10 +1,12 @@
 //! SIMD batch evaluation with runtime CPU dispatch.
 //!
-//! The models' production form is written once, generically over a lane type. At one `f32`
-//! lane it is the scalar reference ([`Level::Scalar`], and the single-point functions such as
-//! [`crate::Microfacet::eval`]); side by side, backends run it on SSE2, AVX2 and AVX-512F
-//! vectors on x86-64 and on NEON vectors on aarch64. The textbook forms
-//! ([`crate::Microfacet::phi`]) are kept separately and tested against it.
+//! The models' production form is written once, generically over a lane type, in each
+//! model's own module (`Microfacet::lanes`, `Ohira::lanes`, over the shared point of
+//! `crate::point`). At one `f32` lane it is the scalar reference ([`Level::Scalar`], and the
+//! single-point functions such as [`crate::Microfacet::eval`]); side by side, backends run it
+//! on SSE2, AVX2 and AVX-512F vectors on x86-64 and on NEON vectors on aarch64. This module
+//! only dispatches and feeds batches to it. The textbook forms ([`crate::Microfacet::phi`])
+//! are kept separately and tested against it.
 //!
 //! Mechanism: `std::arch` intrinsics inside `#[target_feature]` entry functions, chosen at
 //! run time with `is_x86_feature_detected!`. It needs no extra dependency, reaches AVX-512 on
@@ -28,19 +30,15 @@
 use std::str::FromStr;
 use std::sync::OnceLock;
 
-use glam::Vec3;
-
-use crate::batch::ShadingBatch;
 use crate::error::{BatchError, SimdError};
+use crate::lanes::{Lanes, V3};
+use crate::point::Kernel;
+use crate::soa::{ShadingBatch, Soa3};
 
-mod kernel;
-mod lanes;
 #[cfg(target_arch = "aarch64")]
 mod neon;
 #[cfg(target_arch = "x86_64")]
 mod x86;
-
-pub(crate) use kernel::Kernel;
 
 /// The stated agreement of every SIMD level with the scalar reference (see the module docs).
 pub const TOLERANCE: f32 = 1e-5;
@@ -203,7 +201,7 @@ pub(crate) fn run<const K: usize, F: Kernel<K>>(
 fn run_scalar<const K: usize, F: Kernel<K>>(kernel: &F, input: &ShadingBatch<'_>, out: [&mut [f32]; K]) {
     let mut out = out;
     for i in 0..out[0].len() {
-        let at = |soa: &crate::batch::Soa3<'_>| soa.get(i);
+        let at = |soa: &Soa3<'_>| soa.get(i);
         let values = kernel.point(at(&input.normal), at(&input.tangent), at(&input.light), at(&input.view));
         for (slot, value) in out.iter_mut().zip(values) {
             slot[i] = value;
@@ -211,10 +209,64 @@ fn run_scalar<const K: usize, F: Kernel<K>>(kernel: &F, input: &ShadingBatch<'_>
     }
 }
 
-/// [`lanes::V3::prescaled`] of one vector.
-pub(crate) fn prescaled_scalar(v: Vec3) -> Vec3 {
-    let v = lanes::V3 { x: v.x, y: v.y, z: v.z }.prescaled();
-    Vec3::new(v.x, v.y, v.z)
+/// The widest lane count of any backend.
+const MAX_WIDTH: usize = 16;
+
+#[inline(always)]
+fn load3<S: Lanes>(soa: &Soa3<'_>, start: usize) -> V3<S> {
+    V3 { x: S::load(&soa.x[start..]), y: S::load(&soa.y[start..]), z: S::load(&soa.z[start..]) }
+}
+
+#[inline(always)]
+fn load_padded<S: Lanes>(padded: &[[f32; MAX_WIDTH]; 12], first: usize) -> V3<S> {
+    V3 { x: S::load(&padded[first]), y: S::load(&padded[first + 1]), z: S::load(&padded[first + 2]) }
+}
+
+/// Runs `kernel` over a batch whose lengths were checked (`out[k].len()` = batch length).
+/// Full chunks are loaded in place; the tail is copied into zero-padded buffers (zero vectors
+/// are degenerate, so padding lanes compute 0) and only its real lanes are stored.
+#[inline(always)]
+pub(super) fn drive<S: Lanes, const K: usize, F: Kernel<K>>(
+    kernel: &F,
+    input: &ShadingBatch<'_>,
+    mut out: [&mut [f32]; K],
+) {
+    let n = out[0].len();
+    let full = n - n % S::WIDTH;
+    let mut start = 0;
+    while start < full {
+        let values = kernel.lanes(
+            load3::<S>(&input.normal, start),
+            load3::<S>(&input.tangent, start),
+            load3::<S>(&input.light, start),
+            load3::<S>(&input.view, start),
+        );
+        for (slot, value) in out.iter_mut().zip(values) {
+            value.store(&mut slot[start..]);
+        }
+        start += S::WIDTH;
+    }
+    let tail = n - full;
+    if tail == 0 {
+        return;
+    }
+    let mut padded = [[0.0f32; MAX_WIDTH]; 12];
+    let sources =
+        [input.normal, input.tangent, input.light, input.view].into_iter().flat_map(|soa| [soa.x, soa.y, soa.z]);
+    for (buffer, source) in padded.iter_mut().zip(sources) {
+        buffer[..tail].copy_from_slice(&source[full..]);
+    }
+    let values = kernel.lanes(
+        load_padded::<S>(&padded, 0),
+        load_padded::<S>(&padded, 3),
+        load_padded::<S>(&padded, 6),
+        load_padded::<S>(&padded, 9),
+    );
+    for (slot, value) in out.iter_mut().zip(values) {
+        let mut buffer = [0.0f32; MAX_WIDTH];
+        value.store(&mut buffer);
+        slot[full..].copy_from_slice(&buffer[..tail]);
+    }
 }
 
 #[cfg(test)]

@@ -3,9 +3,10 @@
 use std::arch::aarch64::*;
 use std::ops::{Add, BitAnd, Div, Mul, Sub};
 
-use super::kernel::{Kernel, drive};
-use super::lanes::Lanes;
-use crate::batch::ShadingBatch;
+use super::drive;
+use crate::lanes::Lanes;
+use crate::point::Kernel;
+use crate::soa::ShadingBatch;
 
 #[derive(Clone, Copy)]
 pub(super) struct Neon(float32x4_t);

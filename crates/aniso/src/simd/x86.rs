@@ -3,9 +3,10 @@
 use std::arch::x86_64::*;
 use std::ops::{Add, BitAnd, Div, Mul, Sub};
 
-use super::kernel::{Kernel, drive};
-use super::lanes::Lanes;
-use crate::batch::ShadingBatch;
+use super::drive;
+use crate::lanes::Lanes;
+use crate::point::Kernel;
+use crate::soa::ShadingBatch;
 
 /// Implements the arithmetic operators of a lane type with the given intrinsics.
 macro_rules! lane_operators {
