@@ -50,6 +50,7 @@ pub mod error;
 pub mod frame;
 mod lanes;
 pub mod limits;
+mod lobe;
 pub mod material;
 pub mod microfacet;
 pub mod model;
@@ -57,6 +58,7 @@ pub mod ohira;
 mod point;
 #[allow(unsafe_code)]
 pub mod simd;
+pub mod smith;
 pub mod soa;
 pub mod tangent;
 

@@ -14,6 +14,10 @@ use crate::lanes::{Lanes, V3};
 use crate::limits::{MIN_HALF_VECTOR_LENGTH_SQUARED, is_usable_length_squared};
 use crate::point::{Kernel, Point, ellipsoid_chord, guarded_quotient, point, zero};
 
+pub mod ndf;
+
+pub use ndf::TakagiNdf;
+
 /// The ellipsoid of facet normals of eq. 6: `u^2/a^2 + v^2/b^2 + (w-c)^2/c^2 = 1`,
 /// tangent to the surface at the shading point.
 ///
@@ -96,7 +100,7 @@ impl Microfacet {
     /// the surface still gives eq. 9; see [`crate::Material`]). Degenerate input (see
     /// [`Frame::new`] and [`crate::frame::direction`]) or opposite `L` and `E` give 0.
     ///
-    /// This is the production form that the batch functions run ([`Self::lanes`], see
+    /// This is the production form that the batch functions run (`Self::lanes`, see
     /// [`crate::simd`]): eq. 9 multiplied through by squared lengths. [`Self::eval_in_frame`]
     /// is the textbook form.
     #[inline]

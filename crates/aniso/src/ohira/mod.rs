@@ -12,6 +12,10 @@ use crate::limits::{PARALLEL_MIRROR_SINE_SQUARED, is_usable_length_squared};
 use crate::microfacet::Microfacet;
 use crate::point::{Kernel, Point, ellipsoid_chord, guarded_quotient, point, usable, zero};
 
+pub mod lobe;
+
+pub use lobe::OhiraLobe;
+
 /// Ohira's intensity ellipsoid of eq. 5: `u^2/p^2 + v^2/q^2 + (w-r)^2/r^2 = 1` in the frame
 /// `W = R`, `V = W x M`, `U = V x W` (eq. 3-4), touching the shading point.
 ///

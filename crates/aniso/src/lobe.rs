@@ -1,0 +1,251 @@
+//! The mathematics both ellipsoid lobes share once normalized (beyond the paper; see
+//! `PAPER.md`, "Towards a BSDF"), in `f64`.
+//!
+//! Eq. 9 and eq. 5 have one shape: for a unit direction at `x = cos(theta)` from the lobe's
+//! axis and azimuth `az` from its first tangent axis, the value is
+//! `2w x / q`, `q = x^2 + k^2 (1 - x^2)`, `k^2(az) = A^2 cos^2(az) + B^2 sin^2(az)`
+//! (`A = c/a, B = c/b, w = c` for eq. 9; `A = r/p, B = r/q, w = r` for eq. 5). With `m = k^2 - 1`:
+//! - the microfacet density `D cos` is proportional to `x^2 / q`, whose integral over `x` is
+//!   `I(k) = int_0^1 x^2 / (k^2 - m x^2) dx` ([`i_integral`]);
+//! - Ohira's lobe is proportional to `x / q`, with `J(k) = ln(k) / (k^2 - 1)` ([`j_integral`]).
+//!
+//! The azimuth is sampled through the stretch `tan(psi) = (B/A) tan(az)`, under which the
+//! density `1/k^2` is uniform (`d az / d psi = k^2 / (A B)`), so that what is left to tabulate,
+//! `k^2 I(k)` or `k^2 J(k)`, varies slowly: [`AzimuthTable`].
+
+use std::f64::consts::{FRAC_PI_2, PI};
+
+/// Gauss-Legendre nodes and weights on `[-1, 1]`, `n` of them (Newton on the Legendre
+/// polynomial, Golub-Welsch not needed at these sizes).
+pub(crate) fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
+    (0..n)
+        .map(|i| {
+            let mut x = (PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+            let mut derivative = 1.0;
+            for _ in 0..100 {
+                let (mut p0, mut p1) = (1.0, x);
+                for j in 2..=n {
+                    let p2 = ((2 * j - 1) as f64 * x * p1 - (j - 1) as f64 * p0) / j as f64;
+                    (p0, p1) = (p1, p2);
+                }
+                derivative = n as f64 * (x * p1 - p0) / (x * x - 1.0);
+                let step = p1 / derivative;
+                x -= step;
+                if step.abs() < 1e-15 {
+                    break;
+                }
+            }
+            (x, 2.0 / ((1.0 - x * x) * derivative * derivative))
+        })
+        .collect()
+}
+
+/// `S(w) = sum_n w^n / (2n + 3) = (atanh(sqrt w) - sqrt w) / w^(3/2)` (its analytic
+/// continuation `(sqrt(-w) - atan(sqrt(-w))) / (-w)^(3/2)` for `w < 0`), for `w < 1`, with
+/// `one_minus_w = 1 - w` passed in exactly.
+fn s_series(w: f64, one_minus_w: f64) -> f64 {
+    if w.abs() < 1e-3 {
+        1.0 / 3.0 + w * (1.0 / 5.0 + w * (1.0 / 7.0 + w * (1.0 / 9.0 + w / 11.0)))
+    } else if w > 0.0 {
+        let r = w.sqrt();
+        // atanh(r) = ln((1 + r)^2 / (1 - w)) / 2, exact for r near 1.
+        let atanh = (1.0 + r).ln() - 0.5 * one_minus_w.ln();
+        (atanh - r) / (w * r)
+    } else {
+        let r = (-w).sqrt();
+        (r - r.atan()) / (-w * r)
+    }
+}
+
+/// `G(x) = int_0^x t^2 / (k^2 - m t^2) dt = (x^3 / k^2) S(m x^2 / k^2)`, `m = k^2 - 1`.
+pub(crate) fn microfacet_partial(k2: f64, x: f64) -> f64 {
+    let x2 = x * x;
+    let q = x2 + k2 * (1.0 - x2);
+    x2 * x / k2 * s_series((k2 - 1.0) * x2 / k2, q / k2)
+}
+
+/// `I(k) = int_0^1 x^2 / (k^2 - m x^2) dx`: `-1/m + k/m^(3/2) atanh(sqrt(m)/k)` for `m > 0`,
+/// the `atan` form for `m < 0`, `1/3` at `m = 0`.
+pub(crate) fn i_integral(k2: f64) -> f64 {
+    microfacet_partial(k2, 1.0)
+}
+
+/// `J(k) = int_0^1 x / (k^2 - m x^2) dx = ln(k) / (k^2 - 1)`, `1/2` at `k = 1`.
+pub(crate) fn j_integral(k2: f64) -> f64 {
+    let m = k2 - 1.0;
+    if m.abs() < 1e-9 { 0.5 * (1.0 - 0.5 * m) } else { 0.5 * m.ln_1p() / m }
+}
+
+/// The lobe's `k^2(az)` from the squares of the direction's two tangent components.
+#[inline]
+pub(crate) fn k_squared(a2: f64, b2: f64, along: f64, across: f64) -> f64 {
+    let s2 = along * along + across * across;
+    if s2 > 0.0 { (a2 * along * along + b2 * across * across) / s2 } else { a2.min(b2) }
+}
+
+/// A piecewise-constant distribution of the azimuth in the stretched angle `psi`, over one
+/// quadrant (the lobes are symmetric in all four), and the exact density it samples.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct AzimuthTable {
+    a: f64,
+    b: f64,
+    /// Cumulative mass at the start of each bin, and after the last; `cdf[BINS] = total`.
+    cdf: Vec<f64>,
+}
+
+/// Bins of the azimuth table over a quadrant of `psi`.
+const BINS: usize = 256;
+
+impl AzimuthTable {
+    /// The table for a lobe with stretch `A`, `B` and azimuthal marginal `marginal(k^2)`
+    /// (`I` or `J`): bin masses of `k^2 marginal(k^2)` over `psi`, each by 4-point
+    /// Gauss-Legendre (the integrand is smooth in `psi`).
+    pub(crate) fn new(a: f64, b: f64, marginal: impl Fn(f64) -> f64) -> Self {
+        let nodes = gauss_legendre(4);
+        let width = FRAC_PI_2 / BINS as f64;
+        let mut cdf = Vec::with_capacity(BINS + 1);
+        let mut total = 0.0;
+        cdf.push(0.0);
+        for i in 0..BINS {
+            let mass: f64 = nodes
+                .iter()
+                .map(|&(t, weight)| {
+                    let psi = width * (i as f64 + 0.5 + 0.5 * t);
+                    let az = (a * psi.sin()).atan2(b * psi.cos());
+                    let k2 = k_squared(a * a, b * b, az.cos(), az.sin());
+                    0.5 * width * weight * k2 * marginal(k2)
+                })
+                .sum();
+            total += mass;
+            cdf.push(total);
+        }
+        Self { a, b, cdf }
+    }
+
+    /// `int_0^{2 pi} marginal(k^2(az)) d az` (= `4 total / (A B)`).
+    pub(crate) fn full_turn_integral(&self) -> f64 {
+        4.0 * self.cdf[BINS] / (self.a * self.b)
+    }
+
+    /// An azimuth for uniform `u` in `[0, 1)`, as `(cos, sin)` of it: the quadrant from the
+    /// first two bits' worth of `u`, then the bin and a uniform `psi` inside it.
+    pub(crate) fn sample(&self, u: f64) -> (f64, f64) {
+        let scaled = (u.clamp(0.0, 1.0) * 4.0).min(4.0 - 1e-12);
+        let quadrant = scaled as usize;
+        let target = (scaled - quadrant as f64) * self.cdf[BINS];
+        let bin = self.cdf.partition_point(|&c| c <= target).clamp(1, BINS) - 1;
+        let mass = self.cdf[bin + 1] - self.cdf[bin];
+        let within = if mass > 0.0 { ((target - self.cdf[bin]) / mass).clamp(0.0, 1.0) } else { 0.5 };
+        let psi = FRAC_PI_2 / BINS as f64 * (bin as f64 + within);
+        let az = (self.a * psi.sin()).atan2(self.b * psi.cos());
+        let (sin, cos) = az.sin_cos();
+        match quadrant {
+            0 => (cos, sin),
+            1 => (-cos, sin),
+            2 => (-cos, -sin),
+            _ => (cos, -sin),
+        }
+    }
+
+    /// The density per radian with which [`Self::sample`] draws the azimuth of a direction
+    /// whose tangent components are `along`, `across`, and that direction's `k^2`.
+    pub(crate) fn density(&self, along: f64, across: f64, k2: f64) -> f64 {
+        let psi = (self.b * across.abs()).atan2(self.a * along.abs());
+        let width = FRAC_PI_2 / BINS as f64;
+        let bin = ((psi / width) as usize).min(BINS - 1);
+        let mass = self.cdf[bin + 1] - self.cdf[bin];
+        0.25 * mass / (self.cdf[BINS] * width) * self.a * self.b / k2
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `int_0^1 f` by composite Simpson with `n` (even) panels, for the closed forms.
+    fn simpson(n: usize, f: impl Fn(f64) -> f64) -> f64 {
+        let h = 1.0 / n as f64;
+        (0..=n)
+            .map(|i| {
+                f(i as f64 * h)
+                    * if i == 0 || i == n {
+                        1.0
+                    } else if i % 2 == 1 {
+                        4.0
+                    } else {
+                        2.0
+                    }
+            })
+            .sum::<f64>()
+            * h
+            / 3.0
+    }
+
+    #[test]
+    fn closed_forms_match_quadrature() {
+        for k2 in [0.04, 0.5, 0.999_9, 1.0, 1.000_1, 2.0, 16.0, 100.0, 1600.0] {
+            let m = k2 - 1.0;
+            let i = simpson(200_000, |x| x * x / (k2 - m * x * x));
+            let j = simpson(200_000, |x| x / (k2 - m * x * x));
+            assert!((i_integral(k2) - i).abs() <= 1e-8 * i, "I({k2}) = {} vs {i}", i_integral(k2));
+            assert!((j_integral(k2) - j).abs() <= 1e-8 * j, "J({k2}) = {} vs {j}", j_integral(k2));
+            // The textbook closed forms (PAPER.md), where they are well conditioned.
+            let k = k2.sqrt();
+            let textbook = if m > 0.1 {
+                Some(-1.0 / m + k / m.powf(1.5) * (m.sqrt() / k).atanh())
+            } else if m < -0.1 {
+                Some(1.0 / -m - k / (-m).powf(1.5) * ((-m).sqrt() / k).atan())
+            } else {
+                None
+            };
+            if let Some(textbook) = textbook {
+                assert!((i_integral(k2) - textbook).abs() <= 1e-12 * textbook, "I({k2}) vs textbook {textbook}");
+            }
+            assert!((j_integral(k2) - if m == 0.0 { 0.5 } else { k.ln() / m }).abs() <= 1e-12);
+            for x in [0.01, 0.3, 0.9, 0.999] {
+                let n = 200_000;
+                let partial = simpson(n, |t| x * (x * t) * (x * t) / (k2 - m * (x * t) * (x * t)));
+                assert!(
+                    (microfacet_partial(k2, x) - partial).abs() <= 1e-8 * partial,
+                    "G({k2}, {x}) = {} vs {partial}",
+                    microfacet_partial(k2, x)
+                );
+            }
+        }
+        assert!((i_integral(1.0) - 1.0 / 3.0).abs() < 1e-15 && (j_integral(1.0) - 0.5).abs() < 1e-15);
+    }
+
+    #[test]
+    fn gauss_legendre_integrates_polynomials_exactly() {
+        for n in [4, 16, 33] {
+            let nodes = gauss_legendre(n);
+            let weights: f64 = nodes.iter().map(|&(_, w)| w).sum();
+            assert!((weights - 2.0).abs() < 1e-13);
+            let degree = 2 * n - 2;
+            let integral: f64 = nodes.iter().map(|&(x, w)| w * x.powi(degree as i32)).sum();
+            assert!((integral - 2.0 / (degree + 1) as f64).abs() < 1e-12, "{n}: {integral}");
+        }
+    }
+
+    #[test]
+    fn the_azimuth_density_integrates_to_one_and_matches_sampling() {
+        let table = AzimuthTable::new(400.0, 10.0, i_integral);
+        // The density is piecewise constant in psi: a midpoint rule with points inside the
+        // bins integrates it exactly (up to rounding). In az, d az = k^2 / (A B) d psi.
+        let steps = 4 * BINS;
+        let total: f64 = (0..4 * steps)
+            .map(|i| {
+                let psi = 2.0 * PI * (i as f64 + 0.5) / (4 * steps) as f64;
+                let az = (400.0 * psi.sin()).atan2(10.0 * psi.cos());
+                let (sin, cos) = az.sin_cos();
+                let k2 = k_squared(160000.0, 100.0, cos, sin);
+                table.density(cos, sin, k2) * k2 / 4000.0 * 2.0 * PI / (4 * steps) as f64
+            })
+            .sum();
+        assert!((total - 1.0).abs() < 1e-9, "{total}");
+        // The sampled azimuth's quadrant and fold: every quadrant is reached.
+        let quadrants: Vec<(bool, bool)> =
+            [0.1, 0.3, 0.6, 0.9].iter().map(|&u| table.sample(u)).map(|(c, s)| (c > 0.0, s > 0.0)).collect();
+        assert_eq!(quadrants, vec![(true, true), (false, true), (false, false), (true, false)]);
+    }
+}

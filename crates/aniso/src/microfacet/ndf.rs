@@ -1,0 +1,152 @@
+//! The paper's facet distribution normalized (beyond the paper; `PAPER.md`, "Towards a
+//! BSDF"): `D(h) = phi(h) / Z` with `phi` of eq. 9, its importance sampling and its Smith
+//! masking, in `f64`, in the local frame (`x` along the scratches, `z` the normal).
+
+use glam::DVec3;
+
+use super::Microfacet;
+use crate::lobe::{AzimuthTable, i_integral, k_squared, microfacet_partial};
+use crate::smith::{Ndf, SmithTable};
+
+/// `D(h) = phi(h) / Z`, `Z = int phi(h) cos(theta_h) dw_h = 2c int_0^{2 pi} I(k(az)) daz`, so
+/// that `int D(h) cos(theta_h) dw_h = 1`; 0 where `h_z <= 0` (appendix eq. 32-33).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TakagiNdf {
+    /// `A = c/a` and `B = c/b`, and their squares.
+    a: f64,
+    b: f64,
+    a2: f64,
+    b2: f64,
+    two_c: f64,
+    z: f64,
+    azimuth: AzimuthTable,
+    smith: SmithTable,
+}
+
+impl TakagiNdf {
+    /// The normalized distribution of `model`, with its tables: the azimuth marginal
+    /// (`I(k(az))`) and Smith's `Lambda`.
+    pub fn new(model: &Microfacet) -> Self {
+        let (a, b) = (f64::from(model.c()) / f64::from(model.a()), f64::from(model.c()) / f64::from(model.b()));
+        let azimuth = AzimuthTable::new(a, b, i_integral);
+        let two_c = 2.0 * f64::from(model.c());
+        let z = two_c * azimuth.full_turn_integral();
+        let mut ndf = Self { a, b, a2: a * a, b2: b * b, two_c, z, azimuth, smith: SmithTable::empty() };
+        ndf.smith = SmithTable::new(&ndf);
+        ndf
+    }
+
+    /// `Z`.
+    pub fn normalization(&self) -> f64 {
+        self.z
+    }
+
+    /// `phi(h)` of eq. 9 for a unit local `h`: `2c h_z / (h_z^2 + A^2 h_x^2 + B^2 h_y^2)`.
+    #[inline]
+    pub fn phi(&self, h: DVec3) -> f64 {
+        if h.z <= 0.0 { 0.0 } else { self.two_c * h.z / (h.z * h.z + self.a2 * h.x * h.x + self.b2 * h.y * h.y) }
+    }
+
+    /// Smith's `Lambda(w)` from the table, for a unit local `w` above the surface.
+    #[inline]
+    pub fn lambda(&self, w: DVec3) -> f64 {
+        self.smith.lambda(w)
+    }
+
+    /// A facet normal drawn with density `D(h) cos(theta_h)` (up to the azimuth table's
+    /// piecewise-constant marginal): the azimuth from the table with `u1`, then
+    /// `x = cos(theta_h)` from the exact conditional `x^2 / (k^2 - m x^2) / I(k)` by inverting
+    /// its closed-form CDF with `u2` (safeguarded Newton).
+    pub fn sample(&self, u1: f64, u2: f64) -> DVec3 {
+        let (cos_az, sin_az) = self.azimuth.sample(u1);
+        let k2 = k_squared(self.a2, self.b2, cos_az, sin_az);
+        let x = invert_cdf(k2, u2.clamp(0.0, 1.0));
+        let sin = ((1.0 - x) * (1.0 + x)).max(0.0).sqrt();
+        DVec3::new(sin * cos_az, sin * sin_az, x)
+    }
+
+    /// The density (per steradian) with which [`Self::sample`] draws the unit local `h`.
+    pub fn sample_density(&self, h: DVec3) -> f64 {
+        if h.z <= 0.0 {
+            return 0.0;
+        }
+        let k2 = k_squared(self.a2, self.b2, h.x, h.y);
+        let q = h.z * h.z + self.a2 * h.x * h.x + self.b2 * h.y * h.y;
+        self.azimuth.density(h.x, h.y, k2) * h.z * h.z / (q * i_integral(k2))
+    }
+}
+
+impl Ndf for TakagiNdf {
+    fn d(&self, h: DVec3) -> f64 {
+        self.phi(h) / self.z
+    }
+    fn stretch(&self) -> (f64, f64) {
+        (self.a, self.b)
+    }
+}
+
+/// The `x` in `[0, 1]` with `G(x) = u G(1)`, `G` of [`microfacet_partial`].
+fn invert_cdf(k2: f64, u: f64) -> f64 {
+    let total = microfacet_partial(k2, 1.0);
+    let target = u * total;
+    // Start from the closed-form inverse of the neighbouring density x / (k^2 - m x^2).
+    let w = (k2 - 1.0) / k2;
+    let mut x = if w.abs() < 1e-12 { u.sqrt() } else { (-(u * (-w).ln_1p()).exp_m1() / w).max(0.0).sqrt() };
+    let (mut lo, mut hi) = (0.0f64, 1.0f64);
+    for _ in 0..60 {
+        let residual = microfacet_partial(k2, x) - target;
+        if residual > 0.0 {
+            hi = x;
+        } else {
+            lo = x;
+        }
+        let x2 = x * x;
+        let slope = x2 / (x2 + k2 * (1.0 - x2));
+        let mut next = if slope > 0.0 { x - residual / slope } else { 0.5 * (lo + hi) };
+        if !(next > lo && next < hi) {
+            next = 0.5 * (lo + hi);
+        }
+        if (next - x).abs() <= 1e-15 || hi - lo <= 1e-15 {
+            return next.clamp(0.0, 1.0);
+        }
+        x = next;
+    }
+    x.clamp(0.0, 1.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ndf(a: f32, b: f32, c: f32) -> TakagiNdf {
+        TakagiNdf::new(&Microfacet::new(a, b, c).unwrap())
+    }
+
+    #[test]
+    fn normalization_matches_the_values_worked_out_in_paper_md() {
+        // PAPER.md, "Towards a BSDF": Z for five parameter sets (four and five digits).
+        for ((a, b, c), z) in [
+            ((1.0, 4.0, 40.0), 3.1225),
+            ((1.0, 1.0, 40.0), 1.0635),
+            ((1.0, 1.0, 1.0), 4.1888),
+            ((0.1, 4.0, 40.0), 0.33703),
+            ((4.0, 4.0, 40.0), 10.197),
+        ] {
+            let got = ndf(a, b, c).normalization();
+            assert!((got - z).abs() <= 6e-5 * z, "({a}, {b}, {c}): Z = {got}, PAPER.md {z}");
+        }
+        // The sphere a = b = c: phi = 2c cos, Z = 4 pi c / 3 exactly.
+        assert!((ndf(2.0, 2.0, 2.0).normalization() - 8.0 * std::f64::consts::PI / 3.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn the_conditional_inverse_is_exact() {
+        for k2 in [0.25, 1.0, 4.0, 100.0, 160000.0] {
+            for u in [0.0, 1e-6, 0.1, 0.5, 0.9, 0.999999, 1.0] {
+                let x = invert_cdf(k2, u);
+                let cdf = microfacet_partial(k2, x) / microfacet_partial(k2, 1.0);
+                assert!((cdf - u).abs() < 1e-10, "k^2 {k2}, u {u}: x {x}, cdf {cdf}");
+            }
+        }
+    }
+}
