@@ -23,13 +23,17 @@
 #define ANISO_VERSION_MAJOR 0
 
 // Minor version.
-#define ANISO_VERSION_MINOR 1
+#define ANISO_VERSION_MINOR 2
 
 // Patch version.
 #define ANISO_VERSION_PATCH 0
 
 // ABI version: the soname is `libaniso.so.<ABI>`, and [`crate::plugin::AnisoPlugin`] carries it.
 #define ANISO_ABI_VERSION 1
+
+// An immutable BSDF. Create with `aniso_bsdf_new_*`, release with `aniso_bsdf_free`; it may
+// be used from many threads at once.
+typedef struct AnisoBsdf AnisoBsdf;
 
 // An immutable material. Create with `aniso_material_new*`, release with
 // `aniso_material_free`; it may be used from many threads at once.
@@ -39,16 +43,6 @@ typedef struct AnisoMaterial AnisoMaterial;
 // 255 an internal fault. On a caller error (1-99) no output was written; on
 // `ANISO_STATUS_PANIC` see there.
 typedef uint32_t AnisoStatus;
-
-// A 3-vector by value.
-typedef struct AnisoVec3 {
-  // x component.
-  float x;
-  // y component.
-  float y;
-  // z component.
-  float z;
-} AnisoVec3;
 
 // Which specular model a material uses.
 typedef uint32_t AnisoModel;
@@ -85,22 +79,19 @@ typedef struct AnisoSpecular {
   struct AnisoOhiraParams ohira;
 } AnisoSpecular;
 
-// Eq. 7, `C = (d + k_d cos(theta)) (C_d + k phi(H) C_s)`: every coefficient and colour
-// component finite and `>= 0`.
-typedef struct AnisoMaterialDesc {
-  // Ambient share `d`.
-  float ambient;
-  // Diffuse coefficient `k_d`.
-  float diffuse;
-  // Specular constant `k`.
-  float specular;
-  // Object colour `C_d` (linear RGB).
-  struct AnisoVec3 colour;
-  // Specular colour `C_s` (linear RGB).
-  struct AnisoVec3 specular_colour;
-  // The specular model.
-  struct AnisoSpecular model;
-} AnisoMaterialDesc;
+// A 3-vector by value.
+typedef struct AnisoVec3 {
+  // x component.
+  float x;
+  // y component.
+  float y;
+  // z component.
+  float z;
+} AnisoVec3;
+
+// A measured metal for `aniso_bsdf_new_metal` (its `F0` from the complex index of refraction
+// at 650, 550 and 450 nm; see the README).
+typedef uint32_t AnisoMetal;
 
 // `n` read-only 3-vectors: `x[i]`, `y[i]`, `z[i]`. Each array holds `n` floats, 4-byte aligned.
 typedef struct AnisoSoa3 {
@@ -134,6 +125,48 @@ typedef struct AnisoSoa3Mut {
   float *z;
 } AnisoSoa3Mut;
 
+// The inputs of `aniso_bsdf_sample`: per point a normal, a tangent, a view direction and two
+// uniform numbers in `[0, 1)`.
+typedef struct AnisoSampleSoa {
+  // Surface normals.
+  struct AnisoSoa3 normal;
+  // Brush tangents.
+  struct AnisoSoa3 tangent;
+  // Directions to the eye `E`.
+  struct AnisoSoa3 view;
+  // First uniform numbers.
+  const float *u1;
+  // Second uniform numbers.
+  const float *u2;
+} AnisoSampleSoa;
+
+// The outputs of `aniso_bsdf_sample`.
+typedef struct AnisoSampleOut {
+  // Unit directions to the light, `(0, 0, 0)` for a failed sample.
+  struct AnisoSoa3Mut light;
+  // Solid-angle densities (as `aniso_bsdf_pdf`), 0 for a failed sample.
+  float *pdf;
+  // `f |n.L| / pdf`, RGB, `(0, 0, 0)` for a failed sample.
+  struct AnisoSoa3Mut weight;
+} AnisoSampleOut;
+
+// Eq. 7, `C = (d + k_d cos(theta)) (C_d + k phi(H) C_s)`: every coefficient and colour
+// component finite and `>= 0`.
+typedef struct AnisoMaterialDesc {
+  // Ambient share `d`.
+  float ambient;
+  // Diffuse coefficient `k_d`.
+  float diffuse;
+  // Specular constant `k`.
+  float specular;
+  // Object colour `C_d` (linear RGB).
+  struct AnisoVec3 colour;
+  // Specular colour `C_s` (linear RGB).
+  struct AnisoVec3 specular_colour;
+  // The specular model.
+  struct AnisoSpecular model;
+} AnisoMaterialDesc;
+
 // Scratches in circles about the line through `centre` along `axis` (concentric on a face
 // across the axis, around the side of a body of revolution).
 typedef struct AnisoSpunField {
@@ -161,7 +194,7 @@ typedef struct AnisoLinearField {
 
 // The plugin table. A host checks `abi_version` (equal to `ANISO_ABI_VERSION` of the header
 // it was built with) and `struct_size` (at least the size it knows) before using the rest.
-// Later ABI versions only append fields.
+// Later versions only append fields (0.2 appended the `bsdf_*` entries), within ABI 1.
 typedef struct AnisoPlugin {
   // `ANISO_ABI_VERSION` of the library.
   uint32_t abi_version;
@@ -239,7 +272,42 @@ typedef struct AnisoPlugin {
                                  const struct AnisoSoa3*,
                                  uintptr_t,
                                  const struct AnisoSoa3Mut*);
+  // `aniso_bsdf_new_conductor`.
+  AnisoStatus (*bsdf_new_conductor)(const struct AnisoSpecular*,
+                                    struct AnisoVec3,
+                                    struct AnisoBsdf**);
+  // `aniso_bsdf_new_metal`.
+  AnisoStatus (*bsdf_new_metal)(const struct AnisoSpecular*, AnisoMetal, struct AnisoBsdf**);
+  // `aniso_bsdf_free`.
+  void (*bsdf_free)(struct AnisoBsdf*);
+  // `aniso_bsdf_eval`.
+  AnisoStatus (*bsdf_eval)(const struct AnisoBsdf*,
+                           const struct AnisoShadingSoa*,
+                           uintptr_t,
+                           const struct AnisoSoa3Mut*);
+  // `aniso_bsdf_pdf`.
+  AnisoStatus (*bsdf_pdf)(const struct AnisoBsdf*, const struct AnisoShadingSoa*, uintptr_t, float*);
+  // `aniso_bsdf_sample`.
+  AnisoStatus (*bsdf_sample)(const struct AnisoBsdf*,
+                             const struct AnisoSampleSoa*,
+                             uintptr_t,
+                             const struct AnisoSampleOut*);
 } AnisoPlugin;
+
+// Aluminium.
+#define ANISO_METAL_ALUMINIUM 1
+
+// Steel (iron).
+#define ANISO_METAL_STEEL 2
+
+// Chromium.
+#define ANISO_METAL_CHROME 3
+
+// Gold.
+#define ANISO_METAL_GOLD 4
+
+// Copper.
+#define ANISO_METAL_COPPER 5
 
 // The paper's microfacet model, eq. 9.
 #define ANISO_MODEL_MICROFACET 1
@@ -275,6 +343,68 @@ typedef struct AnisoPlugin {
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
+
+// A conductor BSDF of the model `*model` selects (the other member is ignored) with
+// Schlick's Fresnel of `f0` (each component in `[0, 1]`); it builds the model's tables.
+// On success `*out` receives the handle; on any error `*out` is untouched. Errors, checked
+// in this order: a NULL `model` or `out`: `NULL_POINTER`; an unknown model kind:
+// `INVALID_ARGUMENT`; bad parameters or `f0`: `INVALID_PARAMETERS`. Thread-safe.
+//
+// # Safety
+// `model` and `out` must be NULL or valid.
+AnisoStatus aniso_bsdf_new_conductor(const struct AnisoSpecular *model,
+                                     struct AnisoVec3 f0,
+                                     struct AnisoBsdf **out);
+
+// A conductor BSDF of a measured metal (`ANISO_METAL_*`); as `aniso_bsdf_new_conductor`, an
+// unknown metal being `INVALID_ARGUMENT`.
+//
+// # Safety
+// `model` and `out` must be NULL or valid.
+AnisoStatus aniso_bsdf_new_metal(const struct AnisoSpecular *model,
+                                 AnisoMetal metal,
+                                 struct AnisoBsdf **out);
+
+// Releases a BSDF. NULL is accepted and ignored. Not concurrently with its use.
+//
+// # Safety
+// `bsdf` must be NULL or a handle from `aniso_bsdf_new_*` not yet freed.
+void aniso_bsdf_free(struct AnisoBsdf *bsdf);
+
+// `value[i] = f(L_i, E_i)`, RGB (`value->x` red), per steradian, without the cosine.
+// `n = 0` returns OK and touches nothing. Errors (nothing written), in this order: a NULL
+// `bsdf`, `in`, `value` or array: `NULL_POINTER`; misaligned, overlapping or overflowing
+// arrays: `INVALID_ARGUMENT`. Thread-safe.
+//
+// # Safety
+// `bsdf` must be NULL or live; `in` and `value` NULL or valid, their arrays `n` floats.
+AnisoStatus aniso_bsdf_eval(const struct AnisoBsdf *bsdf,
+                            const struct AnisoShadingSoa *input,
+                            uintptr_t n,
+                            const struct AnisoSoa3Mut *value);
+
+// `pdf[i]` = the solid-angle density with which `aniso_bsdf_sample` draws `L_i` given
+// `E_i`. Errors as `aniso_bsdf_eval`. Thread-safe.
+//
+// # Safety
+// As for `aniso_bsdf_eval`; `pdf` NULL or `n` floats.
+AnisoStatus aniso_bsdf_pdf(const struct AnisoBsdf *bsdf,
+                           const struct AnisoShadingSoa *input,
+                           uintptr_t n,
+                           float *pdf);
+
+// One sample per point: for uniform `u1`, `u2` in `[0, 1)`, `light[i]` unit, `pdf[i]` as
+// `aniso_bsdf_pdf`, `weight[i] = f |n.L| / pdf`. A failed sample (the direction would be
+// below the surface, degenerate input, `u` not finite) writes `light = (0, 0, 0)`, `pdf = 0`,
+// `weight = (0, 0, 0)`. Errors as `aniso_bsdf_eval` (a NULL `out` or array is
+// `NULL_POINTER`). Thread-safe.
+//
+// # Safety
+// `bsdf` must be NULL or live; `in` and `out` NULL or valid, their arrays `n` floats.
+AnisoStatus aniso_bsdf_sample(const struct AnisoBsdf *bsdf,
+                              const struct AnisoSampleSoa *input,
+                              uintptr_t n,
+                              const struct AnisoSampleOut *out);
 
 // Creates a material from eq. 7's coefficients. On success `*out` receives the handle;
 // on any error `*out` is untouched. Thread-safe.

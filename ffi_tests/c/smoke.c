@@ -445,6 +445,159 @@ int main(int argc, char **argv) {
         CHECK(aniso_tangents_linear(NULL, NULL, NULL, 0, NULL) == ANISO_STATUS_OK);
     }
 
+    /* BSDFs: values against closed forms, consistency of sample with eval and pdf, errors. */
+    {
+        enum { M = 4096 };
+        const double pi = 3.14159265358979323846;
+        AnisoSpecular takagi = {ANISO_MODEL_MICROFACET, {1.0f, 4.0f, 40.0f}, {0.0f, 0.0f, 0.0f}};
+        AnisoSpecular ohira_iso = {ANISO_MODEL_OHIRA, {0.0f, 0.0f, 0.0f}, {1.0f, 1.0f, 20.0f}};
+        AnisoSpecular unknown_kind = {5u, {1.0f, 4.0f, 40.0f}, {1.0f, 4.0f, 20.0f}};
+        AnisoSpecular bad_params = {ANISO_MODEL_MICROFACET, {1.0f, -4.0f, 40.0f}, {1.0f, 4.0f, 20.0f}};
+        AnisoVec3 white = {1.0f, 1.0f, 1.0f}, too_bright = {1.5f, 0.5f, 0.5f};
+        AnisoBsdf *tk = NULL, *oh = NULL, *gold = NULL, *untouched_bsdf = (AnisoBsdf *)&passed;
+        static float nx_[M], ny_[M], nz_[M], tx_[M], ty_[M], tz_[M], lx_[M], ly_[M], lz_[M], vx_[M], vy_[M], vz_[M];
+        static float u1_[M], u2_[M], fr[M], fg[M], fb[M], pdf_[M], spdf[M], sx[M], sy[M], sz[M], wr[M], wg[M], wb[M];
+        AnisoShadingSoa bin;
+        AnisoSampleSoa sin_;
+        AnisoSampleOut sout;
+        AnisoSoa3Mut value;
+        size_t k;
+        double sum = 0.0, sum2 = 0.0, mean, error;
+        unsigned long state = 12345u;
+
+        CHECK(aniso_bsdf_new_conductor(&takagi, white, &tk) == ANISO_STATUS_OK && tk != NULL);
+        CHECK(aniso_bsdf_new_conductor(&ohira_iso, white, &oh) == ANISO_STATUS_OK && oh != NULL);
+        CHECK(aniso_bsdf_new_metal(&takagi, ANISO_METAL_GOLD, &gold) == ANISO_STATUS_OK && gold != NULL);
+        /* Errors: NULL first, then the model kind, then parameters (f0 too); *out untouched. */
+        CHECK(aniso_bsdf_new_conductor(NULL, white, &untouched_bsdf) == ANISO_STATUS_NULL_POINTER);
+        CHECK(aniso_bsdf_new_conductor(&unknown_kind, too_bright, NULL) == ANISO_STATUS_NULL_POINTER);
+        CHECK(aniso_bsdf_new_conductor(&unknown_kind, too_bright, &untouched_bsdf) == ANISO_STATUS_INVALID_ARGUMENT);
+        CHECK(aniso_bsdf_new_conductor(&bad_params, white, &untouched_bsdf) == ANISO_STATUS_INVALID_PARAMETERS);
+        CHECK(aniso_bsdf_new_conductor(&takagi, too_bright, &untouched_bsdf) == ANISO_STATUS_INVALID_PARAMETERS);
+        CHECK(aniso_bsdf_new_metal(&takagi, 99u, &untouched_bsdf) == ANISO_STATUS_INVALID_ARGUMENT);
+        CHECK(untouched_bsdf == (AnisoBsdf *)&passed);
+        aniso_bsdf_free(NULL);
+
+        for (k = 0; k < M; k++) {
+            double a, b;
+            state = state * 6364136223846793005ul + 1442695040888963407ul;
+            a = (double)((state >> 11) & 0xffffff) / 16777216.0;
+            state = state * 6364136223846793005ul + 1442695040888963407ul;
+            b = (double)((state >> 11) & 0xffffff) / 16777216.0;
+            nx_[k] = 0.0f; ny_[k] = 0.0f; nz_[k] = 2.0f; /* not unit on purpose */
+            tx_[k] = 1.0f; ty_[k] = 0.3f; tz_[k] = 0.5f;
+            /* The view: 40 degrees from the normal; the light: anywhere on the sphere. */
+            vx_[k] = (float)sin(0.7); vy_[k] = 0.0f; vz_[k] = (float)cos(0.7);
+            lx_[k] = (float)(sqrt(1.0 - (2.0 * a - 1.0) * (2.0 * a - 1.0)) * cos(2.0 * pi * b));
+            ly_[k] = (float)(sqrt(1.0 - (2.0 * a - 1.0) * (2.0 * a - 1.0)) * sin(2.0 * pi * b));
+            lz_[k] = (float)(2.0 * a - 1.0);
+            u1_[k] = (float)a;
+            u2_[k] = (float)b;
+        }
+        bin.normal.x = nx_; bin.normal.y = ny_; bin.normal.z = nz_;
+        bin.tangent.x = tx_; bin.tangent.y = ty_; bin.tangent.z = tz_;
+        bin.light.x = lx_; bin.light.y = ly_; bin.light.z = lz_;
+        bin.view.x = vx_; bin.view.y = vy_; bin.view.z = vz_;
+        value.x = fr; value.y = fg; value.z = fb;
+
+        /* Ohira with p = q: f = psi / Z_psi with Z_psi = 4 pi r ln(k) / (k^2 - 1), k = r/p, F = 1;
+         * its sampling is exact, so pdf = psi / Z_psi too. psi about R = 2(n.E)n - E. */
+        CHECK(aniso_bsdf_eval(oh, &bin, M, &value) == ANISO_STATUS_OK);
+        CHECK(aniso_bsdf_pdf(oh, &bin, M, pdf_) == ANISO_STATUS_OK);
+        {
+            const double r = 20.0, kk = 20.0, z = 4.0 * pi * r * log(kk) / (kk * kk - 1.0);
+            const double ex = sin(0.7), ez = cos(0.7);
+            for (k = 0; k < M; k++) {
+                double rx = -ex, rz = ez, x = lx_[k] * rx + lz_[k] * rz, s2 = 1.0 - x * x;
+                double psi = (lz_[k] > 0.0f && x > 0.0) ? 2.0 * r * x / (x * x + kk * kk * s2) : 0.0;
+                CHECK(fabs(fr[k] - psi / z) <= 2e-5 * (psi / z) + 1e-7 && fr[k] == fg[k] && fr[k] == fb[k]);
+                CHECK(fabs(pdf_[k] - psi / z) <= 2e-5 * (psi / z) + 1e-7);
+            }
+        }
+        /* Takagi at L = E = N: f = D(N) / 4 = 2c / (4 Z), Lambda(N) = 0; Z = 3.1225 for (1, 4, 40)
+         * (PAPER.md, worked out there by its own quadrature). */
+        {
+            AnisoVec3 up = {0.0f, 0.0f, 1.0f};
+            float fn_x, fn_y, fn_z;
+            AnisoSoa3 one;
+            AnisoSoa3Mut one_out;
+            AnisoShadingSoa at_normal;
+            one.x = &up.x; one.y = &up.y; one.z = &up.z;
+            at_normal.normal = one; at_normal.light = one; at_normal.view = one;
+            at_normal.tangent.x = tx_; at_normal.tangent.y = ty_; at_normal.tangent.z = tz_;
+            one_out.x = &fn_x; one_out.y = &fn_y; one_out.z = &fn_z;
+            CHECK(aniso_bsdf_eval(tk, &at_normal, 1, &one_out) == ANISO_STATUS_OK);
+            CHECK(fabs(80.0 / (4.0 * fn_x) - 3.1225) <= 2e-4 * 3.1225);
+        }
+        /* Takagi is reciprocal: f(L, E) = f(E, L). */
+        CHECK(aniso_bsdf_eval(gold, &bin, M, &value) == ANISO_STATUS_OK);
+        {
+            AnisoShadingSoa swapped = bin;
+            static float gr[M], gg[M], gb[M];
+            AnisoSoa3Mut back;
+            back.x = gr; back.y = gg; back.z = gb;
+            swapped.light = bin.view;
+            swapped.view = bin.light;
+            CHECK(aniso_bsdf_eval(gold, &swapped, M, &back) == ANISO_STATUS_OK);
+            for (k = 0; k < M; k++)
+                CHECK(fabsf(fr[k] - gr[k]) <= 1e-5f * fr[k] + 1e-12f && fabsf(fb[k] - gb[k]) <= 1e-5f * fb[k] + 1e-12f);
+        }
+
+        /* Sampling: weight = f |n.L| / pdf, pdf = aniso_bsdf_pdf, a failed sample writes zeros;
+         * with F0 = 1 the mean weight (the albedo) stays <= 1. */
+        sin_.normal = bin.normal; sin_.tangent = bin.tangent; sin_.view = bin.view;
+        sin_.u1 = u1_; sin_.u2 = u2_;
+        sout.light.x = sx; sout.light.y = sy; sout.light.z = sz;
+        sout.pdf = spdf;
+        sout.weight.x = wr; sout.weight.y = wg; sout.weight.z = wb;
+        CHECK(aniso_bsdf_sample(tk, &sin_, M, &sout) == ANISO_STATUS_OK);
+        bin.light.x = sx; bin.light.y = sy; bin.light.z = sz;
+        CHECK(aniso_bsdf_eval(tk, &bin, M, &value) == ANISO_STATUS_OK);
+        CHECK(aniso_bsdf_pdf(tk, &bin, M, pdf_) == ANISO_STATUS_OK);
+        for (k = 0; k < M; k++) {
+            if (spdf[k] == 0.0f) {
+                CHECK(sx[k] == 0.0f && sy[k] == 0.0f && sz[k] == 0.0f && wr[k] == 0.0f);
+                continue;
+            }
+            CHECK(fabsf(sx[k] * sx[k] + sy[k] * sy[k] + sz[k] * sz[k] - 1.0f) < 1e-5f && sz[k] > 0.0f);
+            CHECK(fabsf(pdf_[k] - spdf[k]) <= 1e-5f * spdf[k]);
+            CHECK(fabsf(wr[k] - fr[k] * sz[k] / spdf[k]) <= 1e-5f * wr[k] + 1e-12f);
+            sum += wr[k];
+            sum2 += (double)wr[k] * wr[k];
+        }
+        mean = sum / M;
+        error = sqrt((sum2 / M - mean * mean) / M);
+        CHECK(mean > 0.5 && mean <= 1.0 + 3.0 * error);
+        bin.light.x = lx_; bin.light.y = ly_; bin.light.z = lz_;
+
+        /* Batch errors: NULL before layout; misaligned, overlapping, overflowing; nothing written. */
+        spdf[0] = 7.0f;
+        CHECK(aniso_bsdf_eval(NULL, &bin, M, &value) == ANISO_STATUS_NULL_POINTER);
+        CHECK(aniso_bsdf_pdf(tk, &bin, M, NULL) == ANISO_STATUS_NULL_POINTER);
+        CHECK(aniso_bsdf_sample(tk, NULL, M, &sout) == ANISO_STATUS_NULL_POINTER);
+        CHECK(aniso_bsdf_sample(tk, &sin_, M, NULL) == ANISO_STATUS_NULL_POINTER);
+        sin_.u2 = NULL;
+        CHECK(aniso_bsdf_sample(tk, &sin_, M, &sout) == ANISO_STATUS_NULL_POINTER);
+        sin_.u2 = u2_;
+        sout.weight.y = wr; /* overlaps weight.x */
+        CHECK(aniso_bsdf_sample(tk, &sin_, M, &sout) == ANISO_STATUS_INVALID_ARGUMENT);
+        sout.weight.y = wg;
+        sout.pdf = u1_; /* overlaps an input */
+        CHECK(aniso_bsdf_sample(tk, &sin_, M, &sout) == ANISO_STATUS_INVALID_ARGUMENT);
+        sout.pdf = spdf;
+        CHECK(aniso_bsdf_pdf(tk, &bin, M, (float *)((char *)spdf + 1)) == ANISO_STATUS_INVALID_ARGUMENT);
+        CHECK(aniso_bsdf_pdf(tk, &bin, SIZE_MAX / 2, spdf) == ANISO_STATUS_INVALID_ARGUMENT);
+        CHECK(spdf[0] == 7.0f);
+        CHECK(aniso_bsdf_sample(NULL, NULL, 0, NULL) == ANISO_STATUS_OK);
+        {
+            const AnisoPlugin *plugin = aniso_plugin();
+            CHECK(plugin->bsdf_pdf(oh, &bin, M, pdf_) == ANISO_STATUS_OK && plugin->bsdf_free == aniso_bsdf_free);
+        }
+        aniso_bsdf_free(tk);
+        aniso_bsdf_free(oh);
+        aniso_bsdf_free(gold);
+    }
+
     /* The plugin table reaches the same functions. */
     {
         const AnisoPlugin *plugin = aniso_plugin();

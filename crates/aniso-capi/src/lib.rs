@@ -9,10 +9,12 @@
 //! - [`models`]: eq. 9 and eq. 5 over batches and single points;
 //! - [`material`]: eq. 7 behind an opaque handle;
 //! - [`tangent`]: the brush tangent fields;
+//! - [`bsdf`]: both models as physically based BSDFs (eval, pdf, sample);
 //! - [`plugin`]: one table of every entry point, for hosts that `dlopen` the library.
 //!
 //! Private: `guard` (the panic boundary) and `pointers` (every pointer check).
 
+pub mod bsdf;
 mod guard;
 pub mod material;
 pub mod models;

@@ -220,9 +220,6 @@ pub unsafe extern "C" fn aniso_material_shade_one(
 /// # Safety
 /// `material` must be NULL or live.
 unsafe fn material_ref<'a>(material: *const AnisoMaterial) -> Result<&'a Material, AnisoStatus> {
-    if material.is_null() {
-        return Err(crate::status::ANISO_STATUS_NULL_POINTER);
-    }
-    // SAFETY: live by the caller's contract; materials are never mutated.
-    Ok(unsafe { &(*material).material })
+    // SAFETY: the caller's contract.
+    Ok(unsafe { &pointers::handle(material)?.material })
 }

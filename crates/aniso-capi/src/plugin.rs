@@ -3,6 +3,7 @@
 
 use std::ffi::c_char;
 
+use crate::bsdf::{AnisoBsdf, AnisoMetal, AnisoSampleOut, AnisoSampleSoa};
 use crate::material::{AnisoMaterial, AnisoMaterialDesc, AnisoSpecular};
 use crate::models::{AnisoMicrofacetParams, AnisoOhiraParams};
 use crate::soa::{AnisoShadingSoa, AnisoSoa3, AnisoSoa3Mut, AnisoVec3};
@@ -12,7 +13,7 @@ use crate::version::ANISO_ABI_VERSION;
 
 /// The plugin table. A host checks `abi_version` (equal to `ANISO_ABI_VERSION` of the header
 /// it was built with) and `struct_size` (at least the size it knows) before using the rest.
-/// Later ABI versions only append fields.
+/// Later versions only append fields (0.2 appended the `bsdf_*` entries), within ABI 1.
 #[repr(C)]
 pub struct AnisoPlugin {
     /// `ANISO_ABI_VERSION` of the library.
@@ -95,6 +96,20 @@ pub struct AnisoPlugin {
         usize,
         *const AnisoSoa3Mut,
     ) -> AnisoStatus,
+    /// `aniso_bsdf_new_conductor`.
+    pub bsdf_new_conductor: unsafe extern "C" fn(*const AnisoSpecular, AnisoVec3, *mut *mut AnisoBsdf) -> AnisoStatus,
+    /// `aniso_bsdf_new_metal`.
+    pub bsdf_new_metal: unsafe extern "C" fn(*const AnisoSpecular, AnisoMetal, *mut *mut AnisoBsdf) -> AnisoStatus,
+    /// `aniso_bsdf_free`.
+    pub bsdf_free: unsafe extern "C" fn(*mut AnisoBsdf),
+    /// `aniso_bsdf_eval`.
+    pub bsdf_eval:
+        unsafe extern "C" fn(*const AnisoBsdf, *const AnisoShadingSoa, usize, *const AnisoSoa3Mut) -> AnisoStatus,
+    /// `aniso_bsdf_pdf`.
+    pub bsdf_pdf: unsafe extern "C" fn(*const AnisoBsdf, *const AnisoShadingSoa, usize, *mut f32) -> AnisoStatus,
+    /// `aniso_bsdf_sample`.
+    pub bsdf_sample:
+        unsafe extern "C" fn(*const AnisoBsdf, *const AnisoSampleSoa, usize, *const AnisoSampleOut) -> AnisoStatus,
 }
 
 // SAFETY: the table is immutable and its pointers refer to static text and functions.
@@ -119,6 +134,12 @@ static PLUGIN: AnisoPlugin = AnisoPlugin {
     tangents_spun: crate::tangent::aniso_tangents_spun,
     tangents_spiral: crate::tangent::aniso_tangents_spiral,
     tangents_linear: crate::tangent::aniso_tangents_linear,
+    bsdf_new_conductor: crate::bsdf::aniso_bsdf_new_conductor,
+    bsdf_new_metal: crate::bsdf::aniso_bsdf_new_metal,
+    bsdf_free: crate::bsdf::aniso_bsdf_free,
+    bsdf_eval: crate::bsdf::aniso_bsdf_eval,
+    bsdf_pdf: crate::bsdf::aniso_bsdf_pdf,
+    bsdf_sample: crate::bsdf::aniso_bsdf_sample,
 };
 
 /// The plugin table: static, immutable, never NULL. Thread-safe.

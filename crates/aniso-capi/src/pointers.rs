@@ -22,6 +22,15 @@ pub(crate) unsafe fn read<T: Copy>(ptr: *const T) -> Result<T, AnisoStatus> {
     Ok(unsafe { ptr.read() })
 }
 
+/// The object behind an opaque handle; NULL is `NULL_POINTER`.
+///
+/// # Safety
+/// A non-null `ptr` must point to a live `T` that nobody mutates for `'a`.
+pub(crate) unsafe fn handle<'a, T>(ptr: *const T) -> Result<&'a T, AnisoStatus> {
+    // SAFETY: non-null and live by the caller's contract; handles are never mutated.
+    unsafe { ptr.as_ref() }.ok_or(ANISO_STATUS_NULL_POINTER)
+}
+
 /// Checks an output pointer is non-null and aligned, without writing.
 pub(crate) fn writable<T>(ptr: *mut T) -> Result<*mut T, AnisoStatus> {
     if ptr.is_null() {

@@ -24,7 +24,8 @@ use capi::tangent::{
 };
 
 /// The names of the harnesses, as the fuzz targets and the corpus folders are named.
-pub const TARGETS: [&str; 6] = ["capi_models", "capi_shade", "capi_tangents", "core_levels", "scene_file", "cli_args"];
+pub const TARGETS: [&str; 7] =
+    ["capi_models", "capi_shade", "capi_tangents", "capi_bsdf", "core_levels", "scene_file", "cli_args"];
 
 /// Runs the harness called `name` on `data`.
 pub fn run(name: &str, data: &[u8]) {
@@ -32,6 +33,7 @@ pub fn run(name: &str, data: &[u8]) {
         "capi_models" => capi_models(data),
         "capi_shade" => capi_shade(data),
         "capi_tangents" => capi_tangents(data),
+        "capi_bsdf" => capi_bsdf(data),
         "core_levels" => core_levels(data),
         "scene_file" => scene_file(data),
         "cli_args" => cli_args(data),
@@ -377,4 +379,113 @@ pub fn cli_args(data: &[u8]) {
     {
         assert!(settings.exposure.is_finite() && settings.exposure > 0.0);
     }
+}
+
+/// `aniso_bsdf_new_conductor`, `_eval`, `_pdf` and `_sample` with arbitrary parameters, F0,
+/// vectors and uniform numbers: the documented status, finite outputs `>= 0`, unit lights,
+/// `pdf` equal to `aniso_bsdf_pdf`'s, zeros for failed samples, nothing written on failure.
+pub fn capi_bsdf(data: &[u8]) {
+    let _ = capi_bsdf_inner(&mut Unstructured::new(data));
+}
+
+fn capi_bsdf_inner(u: &mut Unstructured<'_>) -> Result<()> {
+    use capi::bsdf::*;
+    use capi::material::{ANISO_MODEL_MICROFACET, ANISO_MODEL_OHIRA};
+    let ohira: bool = u.arbitrary()?;
+    let params: [f32; 3] = u.arbitrary()?;
+    let f0: [f32; 3] = u.arbitrary()?;
+    let [a, b, c] = params;
+    let specular = AnisoSpecular {
+        model: if ohira { ANISO_MODEL_OHIRA } else { ANISO_MODEL_MICROFACET },
+        microfacet: AnisoMicrofacetParams { a, b, c },
+        ohira: AnisoOhiraParams { p: a, q: b, r: c },
+    };
+    let model = if ohira {
+        Ohira::new(a, b, c).map(Specular::Ohira)
+    } else {
+        Microfacet::new(a, b, c).map(Specular::Microfacet)
+    };
+    let valid = model.is_ok() && f0.iter().all(|v| v.is_finite() && (0.0..=1.0).contains(v));
+    let sentinel = 0x10 as *mut AnisoBsdf;
+    let mut handle = sentinel;
+    // SAFETY: valid pointers.
+    let status =
+        unsafe { aniso_bsdf_new_conductor(&specular, AnisoVec3 { x: f0[0], y: f0[1], z: f0[2] }, &mut handle) };
+    if !valid {
+        assert_eq!(status, ANISO_STATUS_INVALID_PARAMETERS);
+        assert_eq!(handle, sentinel, "the out-parameter is written only on success");
+        return Ok(());
+    }
+    assert_eq!(status, ANISO_STATUS_OK);
+    let n = u.int_in_range(0..=16usize)?;
+    let columns = columns(u, n)?;
+    let (u1, u2) = (floats(u, n)?, floats(u, n)?);
+    let c_in = c_batch(&columns);
+    let mut f = [vec![UNWRITTEN; n], vec![UNWRITTEN; n], vec![UNWRITTEN; n]];
+    let f_out = AnisoSoa3Mut {
+        x: f[0].as_mut_ptr() as *mut f32,
+        y: f[1].as_mut_ptr() as *mut f32,
+        z: f[2].as_mut_ptr() as *mut f32,
+    };
+    let mut pdf = vec![0.0f32; n];
+    let mut light = Soa3Buf::zeros(n);
+    let mut weight = Soa3Buf::zeros(n);
+    let mut drawn_pdf = vec![0.0f32; n];
+    let s_in = AnisoSampleSoa {
+        normal: soa3(&columns.normal),
+        tangent: soa3(&columns.tangent),
+        view: soa3(&columns.view),
+        u1: u1.as_ptr(),
+        u2: u2.as_ptr(),
+    };
+    let out_soa = |b: &mut Soa3Buf| AnisoSoa3Mut { x: b.x.as_mut_ptr(), y: b.y.as_mut_ptr(), z: b.z.as_mut_ptr() };
+    let s_out =
+        AnisoSampleOut { light: out_soa(&mut light), pdf: drawn_pdf.as_mut_ptr(), weight: out_soa(&mut weight) };
+    // SAFETY: a live handle and arrays of n floats each.
+    let statuses = unsafe {
+        [
+            aniso_bsdf_eval(handle, &c_in, n, &f_out),
+            aniso_bsdf_pdf(handle, &c_in, n, pdf.as_mut_ptr()),
+            aniso_bsdf_sample(handle, &s_in, n, &s_out),
+        ]
+    };
+    assert_eq!(statuses, [ANISO_STATUS_OK; 3]);
+    for i in 0..n {
+        let value = [0, 1, 2].map(|k| f32::from_bits(f[k][i]));
+        assert!(value.iter().all(|v| v.is_finite() && *v >= 0.0), "f = {value:?}");
+        assert!(pdf[i].is_finite() && pdf[i] >= 0.0);
+        let (l, w, p) = (light.get(i), weight.get(i), drawn_pdf[i]);
+        assert!(l.is_finite() && w.is_finite() && p.is_finite() && p >= 0.0 && w.min_element() >= 0.0);
+        if p == 0.0 {
+            assert_eq!((l, w), (Vec3::ZERO, Vec3::ZERO), "a failed sample writes zeros");
+        } else {
+            assert!((l.length() - 1.0).abs() < 1e-5, "light {l} is not unit");
+            // SAFETY: the live handle and one point.
+            let again = unsafe {
+                let one = |v: f32| [v];
+                let (nx, ny, nz) = (one(columns.normal.x[i]), one(columns.normal.y[i]), one(columns.normal.z[i]));
+                let (tx, ty, tz) = (one(columns.tangent.x[i]), one(columns.tangent.y[i]), one(columns.tangent.z[i]));
+                let (vx, vy, vz) = (one(columns.view.x[i]), one(columns.view.y[i]), one(columns.view.z[i]));
+                let (lx, ly, lz) = (one(l.x), one(l.y), one(l.z));
+                let soa = |x: &[f32; 1], y: &[f32; 1], z: &[f32; 1]| AnisoSoa3 {
+                    x: x.as_ptr(),
+                    y: y.as_ptr(),
+                    z: z.as_ptr(),
+                };
+                let point = AnisoShadingSoa {
+                    normal: soa(&nx, &ny, &nz),
+                    tangent: soa(&tx, &ty, &tz),
+                    light: soa(&lx, &ly, &lz),
+                    view: soa(&vx, &vy, &vz),
+                };
+                let mut again = [0.0f32];
+                assert_eq!(aniso_bsdf_pdf(handle, &point, 1, again.as_mut_ptr()), ANISO_STATUS_OK);
+                again[0]
+            };
+            assert!((again - p).abs() <= 1e-5 * p, "pdf {again} vs sampled {p}");
+        }
+    }
+    // SAFETY: made above, freed once.
+    unsafe { aniso_bsdf_free(handle) };
+    Ok(())
 }

@@ -31,6 +31,20 @@ pub enum ParamError {
         /// The parameter's name.
         name: &'static str,
     },
+    /// A parameter must be finite and within `[low, high]`.
+    #[error("{model} parameter `{name}` must be finite and within [{low}, {high}], got {value}")]
+    OutOfRange {
+        /// The model or part the parameter belongs to.
+        model: &'static str,
+        /// The parameter's name.
+        name: &'static str,
+        /// The rejected value (one component of a colour).
+        value: f32,
+        /// The smallest value allowed.
+        low: f32,
+        /// The largest value allowed.
+        high: f32,
+    },
     /// The material's brightest possible colour would overflow `f32`.
     #[error("material coefficients let eq. 7 reach {value:e}, beyond f32")]
     Overflow {

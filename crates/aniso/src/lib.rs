@@ -45,6 +45,7 @@
 #![deny(unsafe_code)]
 
 pub mod batch;
+pub mod bsdf;
 pub mod cylinder;
 pub mod error;
 pub mod frame;
@@ -63,6 +64,7 @@ pub mod soa;
 pub mod tangent;
 
 pub use batch::tangents_batch;
+pub use bsdf::{Bsdf, BsdfSample, Metal};
 pub use error::{BatchError, ParamError, SimdError};
 pub use frame::Frame;
 pub use glam;

@@ -1,0 +1,242 @@
+//! Both models as physically based BSDFs (beyond the paper) behind an opaque, immutable
+//! handle: `eval`, `pdf` and `sample` over SoA batches.
+//!
+//! `light` and `view` point away from the surface and need not be unit length; the tangent is
+//! projected into the tangent plane as elsewhere. `f = 0` and `pdf = 0` whenever `L` or `E`
+//! is below the surface (both models), so that the integral of `pdf` equals the share of
+//! successful samples. Degenerate input gives `f = 0`, `pdf = 0` and a failed sample.
+
+use aniso_core::{Bsdf, Metal};
+
+use crate::guard;
+use crate::material::AnisoSpecular;
+use crate::models::write_one;
+use crate::pointers::{self, components, components_mut, read, writable};
+use crate::soa::{AnisoShadingSoa, AnisoSoa3, AnisoSoa3Mut, AnisoVec3};
+use crate::status::{self, ANISO_STATUS_INVALID_ARGUMENT, ANISO_STATUS_NULL_POINTER, AnisoStatus};
+
+/// An immutable BSDF. Create with `aniso_bsdf_new_*`, release with `aniso_bsdf_free`; it may
+/// be used from many threads at once.
+pub struct AnisoBsdf {
+    bsdf: Bsdf,
+}
+
+/// A measured metal for `aniso_bsdf_new_metal` (its `F0` from the complex index of refraction
+/// at 650, 550 and 450 nm; see the README).
+pub type AnisoMetal = u32;
+/// Aluminium.
+pub const ANISO_METAL_ALUMINIUM: AnisoMetal = 1;
+/// Steel (iron).
+pub const ANISO_METAL_STEEL: AnisoMetal = 2;
+/// Chromium.
+pub const ANISO_METAL_CHROME: AnisoMetal = 3;
+/// Gold.
+pub const ANISO_METAL_GOLD: AnisoMetal = 4;
+/// Copper.
+pub const ANISO_METAL_COPPER: AnisoMetal = 5;
+
+/// The inputs of `aniso_bsdf_sample`: per point a normal, a tangent, a view direction and two
+/// uniform numbers in `[0, 1)`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct AnisoSampleSoa {
+    /// Surface normals.
+    pub normal: AnisoSoa3,
+    /// Brush tangents.
+    pub tangent: AnisoSoa3,
+    /// Directions to the eye `E`.
+    pub view: AnisoSoa3,
+    /// First uniform numbers.
+    pub u1: *const f32,
+    /// Second uniform numbers.
+    pub u2: *const f32,
+}
+
+/// The outputs of `aniso_bsdf_sample`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct AnisoSampleOut {
+    /// Unit directions to the light, `(0, 0, 0)` for a failed sample.
+    pub light: AnisoSoa3Mut,
+    /// Solid-angle densities (as `aniso_bsdf_pdf`), 0 for a failed sample.
+    pub pdf: *mut f32,
+    /// `f |n.L| / pdf`, RGB, `(0, 0, 0)` for a failed sample.
+    pub weight: AnisoSoa3Mut,
+}
+
+/// Hands a new BSDF to C through `out`, written only here, on success.
+fn publish(out: *mut *mut AnisoBsdf, bsdf: Bsdf) -> Result<(), AnisoStatus> {
+    write_one(out, Box::into_raw(Box::new(AnisoBsdf { bsdf })))
+}
+
+/// # Safety
+/// `bsdf` must be NULL or live.
+unsafe fn bsdf_ref<'a>(bsdf: *const AnisoBsdf) -> Result<&'a Bsdf, AnisoStatus> {
+    // SAFETY: the caller's contract.
+    Ok(unsafe { &pointers::handle(bsdf)?.bsdf })
+}
+
+/// A conductor BSDF of the model `*model` selects (the other member is ignored) with
+/// Schlick's Fresnel of `f0` (each component in `[0, 1]`); it builds the model's tables.
+/// On success `*out` receives the handle; on any error `*out` is untouched. Errors, checked
+/// in this order: a NULL `model` or `out`: `NULL_POINTER`; an unknown model kind:
+/// `INVALID_ARGUMENT`; bad parameters or `f0`: `INVALID_PARAMETERS`. Thread-safe.
+///
+/// # Safety
+/// `model` and `out` must be NULL or valid.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn aniso_bsdf_new_conductor(
+    model: *const AnisoSpecular,
+    f0: AnisoVec3,
+    out: *mut *mut AnisoBsdf,
+) -> AnisoStatus {
+    guard::status(|| {
+        // SAFETY: the caller's contract.
+        let model = unsafe { read(model)? };
+        writable(out)?;
+        publish(out, Bsdf::conductor(model.model()?, f0.into()).map_err(status::from_param)?)
+    })
+}
+
+/// A conductor BSDF of a measured metal (`ANISO_METAL_*`); as `aniso_bsdf_new_conductor`, an
+/// unknown metal being `INVALID_ARGUMENT`.
+///
+/// # Safety
+/// `model` and `out` must be NULL or valid.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn aniso_bsdf_new_metal(
+    model: *const AnisoSpecular,
+    metal: AnisoMetal,
+    out: *mut *mut AnisoBsdf,
+) -> AnisoStatus {
+    guard::status(|| {
+        // SAFETY: the caller's contract.
+        let model = unsafe { read(model)? };
+        writable(out)?;
+        let specular = model.model()?;
+        let metal = match metal {
+            ANISO_METAL_ALUMINIUM => Metal::Aluminium,
+            ANISO_METAL_STEEL => Metal::Steel,
+            ANISO_METAL_CHROME => Metal::Chrome,
+            ANISO_METAL_GOLD => Metal::Gold,
+            ANISO_METAL_COPPER => Metal::Copper,
+            _ => return Err(ANISO_STATUS_INVALID_ARGUMENT),
+        };
+        publish(out, Bsdf::metal(specular, metal).map_err(status::from_param)?)
+    })
+}
+
+/// Releases a BSDF. NULL is accepted and ignored. Not concurrently with its use.
+///
+/// # Safety
+/// `bsdf` must be NULL or a handle from `aniso_bsdf_new_*` not yet freed.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn aniso_bsdf_free(bsdf: *mut AnisoBsdf) {
+    if !bsdf.is_null() {
+        // SAFETY: made by `Box::into_raw` in `publish`, freed once by the caller's contract.
+        drop(unsafe { Box::from_raw(bsdf) });
+    }
+}
+
+/// `value[i] = f(L_i, E_i)`, RGB (`value->x` red), per steradian, without the cosine.
+/// `n = 0` returns OK and touches nothing. Errors (nothing written), in this order: a NULL
+/// `bsdf`, `in`, `value` or array: `NULL_POINTER`; misaligned, overlapping or overflowing
+/// arrays: `INVALID_ARGUMENT`. Thread-safe.
+///
+/// # Safety
+/// `bsdf` must be NULL or live; `in` and `value` NULL or valid, their arrays `n` floats.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn aniso_bsdf_eval(
+    bsdf: *const AnisoBsdf,
+    input: *const AnisoShadingSoa,
+    n: usize,
+    value: *const AnisoSoa3Mut,
+) -> AnisoStatus {
+    guard::batch(n, || {
+        // SAFETY: the caller's contract.
+        let bsdf = unsafe { bsdf_ref(bsdf)? };
+        if input.is_null() {
+            return Err(ANISO_STATUS_NULL_POINTER);
+        }
+        // SAFETY: the caller's contract.
+        let value = unsafe { read(value)? };
+        // SAFETY: the caller's contract.
+        let (batch, [r, g, b]) = unsafe { pointers::shading_batch(input, components_mut(&value), n)? };
+        bsdf.eval_batch(&batch, aniso_core::Soa3Mut::new(r, g, b)).map_err(status::from_batch)
+    })
+}
+
+/// `pdf[i]` = the solid-angle density with which `aniso_bsdf_sample` draws `L_i` given
+/// `E_i`. Errors as `aniso_bsdf_eval`. Thread-safe.
+///
+/// # Safety
+/// As for `aniso_bsdf_eval`; `pdf` NULL or `n` floats.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn aniso_bsdf_pdf(
+    bsdf: *const AnisoBsdf,
+    input: *const AnisoShadingSoa,
+    n: usize,
+    pdf: *mut f32,
+) -> AnisoStatus {
+    guard::batch(n, || {
+        // SAFETY: the caller's contract.
+        let bsdf = unsafe { bsdf_ref(bsdf)? };
+        if input.is_null() || pdf.is_null() {
+            return Err(ANISO_STATUS_NULL_POINTER);
+        }
+        // SAFETY: the caller's contract.
+        let (batch, [pdf]) = unsafe { pointers::shading_batch(input, [pdf], n)? };
+        bsdf.pdf_batch(&batch, pdf).map_err(status::from_batch)
+    })
+}
+
+/// One sample per point: for uniform `u1`, `u2` in `[0, 1)`, `light[i]` unit, `pdf[i]` as
+/// `aniso_bsdf_pdf`, `weight[i] = f |n.L| / pdf`. A failed sample (the direction would be
+/// below the surface, degenerate input, `u` not finite) writes `light = (0, 0, 0)`, `pdf = 0`,
+/// `weight = (0, 0, 0)`. Errors as `aniso_bsdf_eval` (a NULL `out` or array is
+/// `NULL_POINTER`). Thread-safe.
+///
+/// # Safety
+/// `bsdf` must be NULL or live; `in` and `out` NULL or valid, their arrays `n` floats.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn aniso_bsdf_sample(
+    bsdf: *const AnisoBsdf,
+    input: *const AnisoSampleSoa,
+    n: usize,
+    out: *const AnisoSampleOut,
+) -> AnisoStatus {
+    guard::batch(n, || {
+        // SAFETY: the caller's contract.
+        let bsdf = unsafe { bsdf_ref(bsdf)? };
+        // SAFETY: the caller's contract.
+        let (input, out) = unsafe { (read(input)?, read(out)?) };
+        let [n0, n1, n2] = components(&input.normal);
+        let [t0, t1, t2] = components(&input.tangent);
+        let [v0, v1, v2] = components(&input.view);
+        let [l0, l1, l2] = components_mut(&out.light);
+        let [w0, w1, w2] = components_mut(&out.weight);
+        // SAFETY: the caller's contract.
+        let (inputs, outputs) = unsafe {
+            pointers::arrays(
+                [n0, n1, n2, t0, t1, t2, v0, v1, v2, input.u1, input.u2],
+                [l0, l1, l2, out.pdf, w0, w1, w2],
+                n,
+            )?
+        };
+        let soa3 = |i: usize| aniso_core::Soa3::new(inputs[i], inputs[i + 1], inputs[i + 2]);
+        let batch = aniso_core::bsdf::SampleBatch {
+            normal: soa3(0),
+            tangent: soa3(3),
+            view: soa3(6),
+            u1: inputs[9],
+            u2: inputs[10],
+        };
+        let [l0, l1, l2, pdf, w0, w1, w2] = outputs;
+        let out = aniso_core::bsdf::SampleOut {
+            light: aniso_core::Soa3Mut::new(l0, l1, l2),
+            pdf,
+            weight: aniso_core::Soa3Mut::new(w0, w1, w2),
+        };
+        bsdf.sample_batch(&batch, out).map_err(status::from_batch)
+    })
+}

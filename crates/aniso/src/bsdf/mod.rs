@@ -1,0 +1,220 @@
+//! Both models as physically based BSDFs (beyond the paper; `PAPER.md`, "Towards a BSDF"):
+//! normalized, importance-sampled, with the exact density of the sampling.
+//!
+//! Conventions: `light` (`L`) and `view` (`E`) point away from the surface and need not be
+//! unit length; the tangent is projected into the tangent plane (the frame of section 3, `u`
+//! along the scratches, `w` the normal). `f` is per steradian, without the cosine. Where `L`
+//! or `E` is below the surface, or any input is degenerate, `f = 0` and `pdf = 0`, and a
+//! sample fails, so that `int pdf dw` is the share of successful samples.
+//!
+//! - **Takagi** (eq. 9 as an NDF): `f = F(E.h) D(h) G2(L, E) / (4 |n.L| |n.E|)`,
+//!   `h = normalize(L + E)`, `D = phi / Z` ([`TakagiNdf`]), Smith's height-correlated
+//!   `G2 = 1 / (1 + Lambda(L) + Lambda(E))`. Reciprocal. Sampling draws `h` with density
+//!   `D cos(theta_h)` and reflects `E` about it: `pdf = p(h) / (4 |E.h|)`.
+//! - **Ohira** (eq. 5 as a lobe): `f = F(E.h) psi(L) / Z_psi` about the mirror direction of
+//!   the eye, `R = 2(n.E)n - E` (eq. 5 with `L` and `E` exchanged so that `L` can be sampled
+//!   from `E`), in the frame `W = R`, `V = normalize(W x T)`, `U = V x W` ([`OhiraLobe`]). Not
+//!   reciprocal, in either order: the lobe follows the mirror direction of one of the two.
+//! - `F` is a conductor's Schlick Fresnel ([`Schlick`], [`Metal`]).
+//!
+//! The azimuth of either lobe is sampled from a table (piecewise constant in a stretched
+//! angle), so the sampling density differs slightly from `D cos` or `psi / Z`: `pdf` returns
+//! exactly the density sampled (the estimator stays unbiased), while `f` keeps the exact
+//! lobe. Evaluation runs in `f64`; the batches loop over points at the scalar level.
+
+use glam::{DVec3, Vec3};
+
+use crate::error::ParamError;
+use crate::frame::{Frame, direction};
+use crate::microfacet::TakagiNdf;
+use crate::model::Specular;
+use crate::ohira::OhiraLobe;
+
+mod batch;
+pub mod fresnel;
+
+pub use batch::{SampleBatch, SampleOut};
+pub use fresnel::{Metal, Schlick};
+
+/// A model's normalized lobe, made from the one list of models ([`Specular`]).
+#[derive(Debug, Clone, PartialEq)]
+enum Lobe {
+    Takagi(Box<TakagiNdf>),
+    Ohira(OhiraLobe),
+}
+
+/// A conductor BSDF of either model. Immutable; share it between threads freely.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Bsdf {
+    model: Specular,
+    lobe: Lobe,
+    fresnel: Schlick,
+}
+
+/// A drawn direction: `light` unit, `pdf` as [`Bsdf::pdf`] gives it, `weight = f |n.L| / pdf`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BsdfSample {
+    /// The unit direction to the light.
+    pub light: Vec3,
+    /// Its solid-angle density.
+    pub pdf: f32,
+    /// `f |n.L| / pdf`, RGB.
+    pub weight: Vec3,
+}
+
+/// A shading point in `f64`: the frame of section 3 and the unit eye direction in it.
+struct Local {
+    u: DVec3,
+    v: DVec3,
+    w: DVec3,
+    view: DVec3,
+}
+
+impl Local {
+    fn new(normal: Vec3, tangent: Vec3, view: Vec3) -> Option<Self> {
+        let frame = Frame::new(normal, tangent)?;
+        let (u, v, w) = (frame.u.as_dvec3(), frame.v.as_dvec3(), frame.w.as_dvec3());
+        let e = direction(view)?.as_dvec3();
+        Some(Self { u, v, w, view: DVec3::new(e.dot(u), e.dot(v), e.dot(w)) })
+    }
+
+    fn to_local(&self, d: DVec3) -> DVec3 {
+        DVec3::new(d.dot(self.u), d.dot(self.v), d.dot(self.w))
+    }
+
+    fn to_world(&self, d: DVec3) -> DVec3 {
+        self.u * d.x + self.v * d.y + self.w * d.z
+    }
+}
+
+/// Ohira's lobe frame about the eye's mirror direction `R = (-e_u, -e_v, e_w)`:
+/// `W = R`, `V = normalize(W x T)` with `T = u`, `U = V x W`; where `R` is parallel to the
+/// scratches, `V = normalize(W x N)` (as the `Ohira` model does).
+fn lobe_frame(view: DVec3) -> (DVec3, DVec3, DVec3) {
+    let w = DVec3::new(-view.x, -view.y, view.z);
+    let across = w.cross(DVec3::X);
+    let v = if across.length_squared() > 1e-20 { across.normalize() } else { w.cross(DVec3::Z).normalize() };
+    (v.cross(w), v, w)
+}
+
+impl Bsdf {
+    /// A conductor with Schlick's Fresnel of `f0` (each component in `[0, 1]`), for either
+    /// model; builds the model's tables (azimuth, and Smith's `Lambda` for Takagi).
+    pub fn conductor(model: Specular, f0: Vec3) -> Result<Self, ParamError> {
+        let fresnel = Schlick::new(f0)?;
+        let lobe = match &model {
+            Specular::Microfacet(m) => Lobe::Takagi(Box::new(TakagiNdf::new(m))),
+            Specular::Ohira(m) => Lobe::Ohira(OhiraLobe::new(m)),
+        };
+        Ok(Self { model, lobe, fresnel })
+    }
+
+    /// A conductor of a measured metal ([`Metal::f0`]).
+    pub fn metal(model: Specular, metal: Metal) -> Result<Self, ParamError> {
+        Self::conductor(model, metal.f0())
+    }
+
+    /// The model.
+    pub fn model(&self) -> &Specular {
+        &self.model
+    }
+
+    /// The Fresnel term.
+    pub fn fresnel(&self) -> &Schlick {
+        &self.fresnel
+    }
+
+    /// `f(L, E)` and, when `with_pdf`, `pdf(L | E)`, for unit local `light` and `view`.
+    fn eval_local(&self, light: DVec3, view: DVec3, with_pdf: bool) -> (DVec3, f64) {
+        if !(light.z > 0.0 && view.z > 0.0) {
+            return (DVec3::ZERO, 0.0);
+        }
+        let h = (light + view).normalize();
+        let fresnel = self.fresnel.eval(view.dot(h));
+        match &self.lobe {
+            Lobe::Takagi(ndf) => {
+                let d = ndf.phi(h) / ndf.normalization();
+                let g2 = 1.0 / (1.0 + ndf.lambda(light) + ndf.lambda(view));
+                let f = fresnel * (d * g2 / (4.0 * light.z * view.z));
+                (f, if with_pdf { ndf.sample_density(h) / (4.0 * view.dot(h)) } else { 0.0 })
+            }
+            Lobe::Ohira(lobe) => {
+                let (u, v, w) = lobe_frame(view);
+                let d = DVec3::new(light.dot(u), light.dot(v), light.dot(w));
+                (fresnel * (lobe.psi(d) / lobe.normalization()), if with_pdf { lobe.sample_density(d) } else { 0.0 })
+            }
+        }
+    }
+
+    /// The shared body of the public evaluations.
+    fn eval_world(&self, normal: Vec3, tangent: Vec3, light: Vec3, view: Vec3, with_pdf: bool) -> (Vec3, f32) {
+        let Some((local, l)) = Local::new(normal, tangent, view).zip(direction(light)) else {
+            return (Vec3::ZERO, 0.0);
+        };
+        let (f, pdf) = self.eval_local(local.to_local(l.as_dvec3()), local.view, with_pdf);
+        finite(f, pdf)
+    }
+
+    /// `f(L, E)` and `pdf(L | E)` together (they share the frame and the half vector).
+    pub fn eval_pdf(&self, normal: Vec3, tangent: Vec3, light: Vec3, view: Vec3) -> (Vec3, f32) {
+        self.eval_world(normal, tangent, light, view, true)
+    }
+
+    /// `f(L, E)`, RGB, per steradian, without the cosine.
+    pub fn eval(&self, normal: Vec3, tangent: Vec3, light: Vec3, view: Vec3) -> Vec3 {
+        self.eval_world(normal, tangent, light, view, false).0
+    }
+
+    /// The solid-angle density with which [`Self::sample`] draws `light` given `view`.
+    pub fn pdf(&self, normal: Vec3, tangent: Vec3, light: Vec3, view: Vec3) -> f32 {
+        self.eval_pdf(normal, tangent, light, view).1
+    }
+
+    /// Draws a light direction for uniform `u1`, `u2` in `[0, 1)`; `None` when the sample
+    /// fails (the direction would be below the surface, or the input is degenerate). The
+    /// returned `pdf` and `f` are those of [`Self::eval_pdf`] at the returned `light` (rounded
+    /// to `f32`), so `pdf` equals [`Self::pdf`] exactly.
+    pub fn sample(&self, normal: Vec3, tangent: Vec3, view: Vec3, u1: f32, u2: f32) -> Option<BsdfSample> {
+        if !(u1.is_finite() && u2.is_finite()) {
+            return None;
+        }
+        let local = Local::new(normal, tangent, view)?;
+        let e = local.view;
+        if !(e.z > 0.0) {
+            return None;
+        }
+        let (u1, u2) = (f64::from(u1), f64::from(u2));
+        let light = match &self.lobe {
+            Lobe::Takagi(ndf) => {
+                let h = ndf.sample(u1, u2);
+                let eh = e.dot(h);
+                if !(eh > 0.0) {
+                    return None;
+                }
+                h * (2.0 * eh) - e
+            }
+            Lobe::Ohira(lobe) => {
+                let (u, v, w) = lobe_frame(e);
+                let d = lobe.sample(u1, u2);
+                u * d.x + v * d.y + w * d.z
+            }
+        };
+        if !(light.z > 0.0) {
+            return None;
+        }
+        let world = local.to_world(light).normalize().as_vec3();
+        let (f, pdf) = self.eval_pdf(normal, tangent, world, view);
+        let cos = f64::from(direction(world)?.dot(direction(normal)?));
+        if !(pdf > 0.0 && cos > 0.0) {
+            return None;
+        }
+        let weight = (f.as_dvec3() * cos / f64::from(pdf)).as_vec3();
+        weight.is_finite().then_some(BsdfSample { light: world, pdf, weight })
+    }
+}
+
+/// `f` and `pdf` in `f32`, with anything not finite (an overflow) reported as 0.
+fn finite(f: DVec3, pdf: f64) -> (Vec3, f32) {
+    let (f, pdf) = (f.as_vec3(), pdf as f32);
+    if f.is_finite() && pdf.is_finite() && f.min_element() >= 0.0 && pdf >= 0.0 { (f, pdf) } else { (Vec3::ZERO, 0.0) }
+}

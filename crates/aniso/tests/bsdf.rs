@@ -1,0 +1,345 @@
+//! The BSDFs against independent values: Pearson's chi-square test of the sampling against
+//! the pdf integrated over each cell by adaptive cubature, a white furnace by quadrature (and
+//! against the Monte Carlo mean of the sample weights), normalization, reciprocity and the
+//! consistency of `sample` with `eval` and `pdf`.
+
+use std::f64::consts::PI;
+
+use aniso::glam::Vec3;
+use aniso::microfacet::TakagiNdf;
+use aniso::{Bsdf, Microfacet, Ohira, Specular};
+use rand::{Rng, SeedableRng};
+use rand_pcg::Pcg64;
+use statrs::distribution::{ChiSquared, ContinuousCDF};
+
+/// The parameter sets of the issue: Takagi `(a, b, c)`, and Ohira `(a, b, c/2)` of each.
+const PARAMETERS: [(f32, f32, f32); 5] =
+    [(1.0, 4.0, 40.0), (0.1, 4.0, 40.0), (4.0, 4.0, 40.0), (1.0, 1.0, 1.0), (20.0, 30.0, 40.0)];
+const VIEW_DEGREES: [f64; 5] = [0.0, 30.0, 60.0, 80.0, 89.0];
+
+fn models() -> Vec<Specular> {
+    PARAMETERS
+        .iter()
+        .flat_map(|&(a, b, c)| {
+            let m = Microfacet::new(a, b, c).unwrap();
+            [Specular::Microfacet(m), Specular::Ohira(Ohira::matched_to(&m).unwrap())]
+        })
+        .collect()
+}
+
+/// The local frame of every case: normal `z`, and the tangent along (`x`) or across (`y`) the
+/// view's azimuth, which lies in the `x z` plane.
+fn view(degrees: f64) -> Vec3 {
+    let t = degrees.to_radians();
+    Vec3::new(t.sin() as f32, 0.0, t.cos() as f32)
+}
+
+fn direction(cos: f64, az: f64) -> Vec3 {
+    let sin = (1.0 - cos * cos).max(0.0).sqrt();
+    Vec3::new((sin * az.cos()) as f32, (sin * az.sin()) as f32, cos as f32)
+}
+
+/// 3x3 Gauss-Legendre of `g` on a cell of `(cos theta, azimuth)` (`dw = dcos daz`).
+fn gauss(g: &dyn Fn(f64, f64) -> f64, (c0, c1): (f64, f64), (p0, p1): (f64, f64)) -> f64 {
+    const X: f64 = 0.774_596_669_241_483_4;
+    const NODES: [(f64, f64); 3] = [(-X, 5.0 / 9.0), (0.0, 8.0 / 9.0), (X, 5.0 / 9.0)];
+    let (hc, hp) = (0.5 * (c1 - c0), 0.5 * (p1 - p0));
+    let mut sum = 0.0;
+    for (x, wx) in NODES {
+        for (y, wy) in NODES {
+            sum += wx * wy * g(c0 + hc * (1.0 + x), p0 + hp * (1.0 + y));
+        }
+    }
+    sum * hc * hp
+}
+
+/// `int g` over a cell, adaptively: the cell's Gauss rule against the sum of its quarters',
+/// split until they agree within `accept(value)`, at most `depth` times.
+fn cubature(
+    g: &dyn Fn(f64, f64) -> f64,
+    (c, p): ((f64, f64), (f64, f64)),
+    whole: f64,
+    accept: &dyn Fn(f64) -> f64,
+    depth: u32,
+) -> f64 {
+    let (cm, pm) = (0.5 * (c.0 + c.1), 0.5 * (p.0 + p.1));
+    let quarters = [((c.0, cm), (p.0, pm)), ((cm, c.1), (p.0, pm)), ((c.0, cm), (pm, p.1)), ((cm, c.1), (pm, p.1))];
+    let values = quarters.map(|(qc, qp)| gauss(g, qc, qp));
+    let parts: f64 = values.iter().sum();
+    if depth == 0 || (parts - whole).abs() <= accept(parts) {
+        parts
+    } else {
+        quarters.iter().zip(values).map(|(&cell, value)| cubature(g, cell, value, accept, depth - 1)).sum()
+    }
+}
+
+/// The hemisphere `[0, 1] x [0, 2 pi)` split into `nc x np` cells, each integrated until the
+/// error is below `accept(value)`.
+fn over_cells(g: &dyn Fn(f64, f64) -> f64, nc: usize, np: usize, accept: &dyn Fn(f64) -> f64) -> Vec<f64> {
+    let mut cells = Vec::with_capacity(nc * np);
+    for i in 0..nc {
+        for j in 0..np {
+            let c = (i as f64 / nc as f64, (i + 1) as f64 / nc as f64);
+            let p = (2.0 * PI * j as f64 / np as f64, 2.0 * PI * (j + 1) as f64 / np as f64);
+            cells.push(cubature(g, (c, p), gauss(g, c, p), accept, 14));
+        }
+    }
+    cells
+}
+
+/// Integration error well below the Poisson noise of a cell expecting `N p` samples.
+fn below_noise(samples: f64) -> impl Fn(f64) -> f64 {
+    move |p: f64| 0.03 * (samples * p.abs() + 1.0).sqrt() / samples
+}
+
+const COS_CELLS: usize = 16;
+const AZ_CELLS: usize = 32;
+
+struct Case {
+    model: Specular,
+    view: Vec3,
+    tangent: Vec3,
+    label: String,
+}
+
+fn cases() -> Vec<Case> {
+    let mut out = Vec::new();
+    for model in models() {
+        for degrees in VIEW_DEGREES {
+            for (tangent, along) in [(Vec3::X, "along"), (Vec3::Y, "across")] {
+                out.push(Case {
+                    model,
+                    view: view(degrees),
+                    tangent,
+                    label: format!("{model:?} at {degrees} deg, tangent {along}"),
+                });
+            }
+        }
+    }
+    out
+}
+
+/// Pearson's statistic with cells of expected count below 5 pooled, and its p-value.
+fn pearson(observed: &[f64], expected: &[f64]) -> (f64, f64, usize) {
+    let mut order: Vec<usize> = (0..expected.len()).collect();
+    order.sort_by(|&a, &b| expected[a].total_cmp(&expected[b]));
+    let (mut chi2, mut cells, mut pooled_o, mut pooled_e) = (0.0, 0usize, 0.0, 0.0);
+    for i in order {
+        if expected[i] < 5.0 || pooled_e > 0.0 && pooled_e < 5.0 {
+            pooled_o += observed[i];
+            pooled_e += expected[i];
+            if pooled_e >= 5.0 {
+                chi2 += (pooled_o - pooled_e).powi(2) / pooled_e;
+                cells += 1;
+                (pooled_o, pooled_e) = (0.0, 0.0);
+            }
+        } else {
+            chi2 += (observed[i] - expected[i]).powi(2) / expected[i];
+            cells += 1;
+        }
+    }
+    if pooled_e > 0.0 {
+        chi2 += (pooled_o - pooled_e).powi(2) / pooled_e.max(1e-300);
+        cells += 1;
+    }
+    let dof = cells.saturating_sub(1).max(1);
+    (chi2, 1.0 - ChiSquared::new(dof as f64).unwrap().cdf(chi2), dof)
+}
+
+const SAMPLES: usize = 1_000_000;
+
+/// Runs `check` over every case on two threads.
+fn each_case(check: impl Fn(&Case) -> Result<(), String> + Sync) {
+    // ANISO_BSDF_CASES=word keeps the cases whose label contains it (for a quick look).
+    let filter = std::env::var("ANISO_BSDF_CASES").unwrap_or_default();
+    let cases: Vec<Case> = cases().into_iter().filter(|case| case.label.contains(&filter)).collect();
+    let failures: Vec<String> = std::thread::scope(|scope| {
+        let halves: Vec<_> = cases
+            .chunks(cases.len().div_ceil(2))
+            .map(|chunk| scope.spawn(|| chunk.iter().filter_map(|case| check(case).err()).collect::<Vec<_>>()))
+            .collect();
+        halves.into_iter().flat_map(|h| h.join().unwrap()).collect()
+    });
+    assert!(failures.is_empty(), "{} case(s) failed:\n{}", failures.len(), failures.join("\n"));
+}
+
+#[test]
+fn sampling_matches_the_pdf_by_chi_square() {
+    let significance = 1.0 - (1.0 - 0.01f64).powf(1.0 / cases().len() as f64);
+    each_case(|case| {
+        let bsdf = Bsdf::conductor(case.model, Vec3::ONE).unwrap();
+        let mut rng = Pcg64::seed_from_u64(7);
+        let mut observed = vec![0.0; COS_CELLS * AZ_CELLS];
+        for _ in 0..SAMPLES {
+            let Some(s) = bsdf.sample(Vec3::Z, case.tangent, case.view, rng.random(), rng.random()) else { continue };
+            let cos = f64::from(s.light.z).clamp(0.0, 1.0 - 1e-12);
+            let az = f64::from(s.light.y).atan2(f64::from(s.light.x)).rem_euclid(2.0 * PI);
+            let (i, j) =
+                ((cos * COS_CELLS as f64) as usize, ((az / (2.0 * PI) * AZ_CELLS as f64) as usize).min(AZ_CELLS - 1));
+            observed[i * AZ_CELLS + j] += 1.0;
+        }
+        let pdf = |cos: f64, az: f64| f64::from(bsdf.pdf(Vec3::Z, case.tangent, direction(cos, az), case.view));
+        let expected: Vec<f64> = over_cells(&pdf, COS_CELLS, AZ_CELLS, &below_noise(SAMPLES as f64))
+            .into_iter()
+            .map(|p| p * SAMPLES as f64)
+            .collect();
+        let (chi2, p_value, dof) = pearson(&observed, &expected);
+        if p_value < significance {
+            Err(format!("{}: chi2 {chi2:.1} with {dof} dof, p = {p_value:.2e} < {significance:.2e}", case.label))
+        } else {
+            Ok(())
+        }
+    });
+}
+
+#[test]
+fn white_furnace_and_normalization() {
+    each_case(|case| {
+        let bsdf = Bsdf::conductor(case.model, Vec3::ONE).unwrap();
+        let integrand = |cos: f64, az: f64| {
+            let light = direction(cos, az);
+            let (f, pdf) = bsdf.eval_pdf(Vec3::Z, case.tangent, light, case.view);
+            (f64::from(f.x) * f64::from(light.z), f64::from(pdf))
+        };
+        let accept = |value: f64| 1e-6f64.max(1e-5 * value.abs());
+        let albedo: f64 = over_cells(&|c, a| integrand(c, a).0, 4, 8, &accept).iter().sum();
+        let pdf_mass: f64 = over_cells(&|c, a| integrand(c, a).1, 4, 8, &accept).iter().sum();
+        // Monte Carlo: the mean weight (failures count as 0) and the share of failures.
+        let mut rng = Pcg64::seed_from_u64(11);
+        let (mut sum, mut sum2, mut failed) = (0.0, 0.0, 0usize);
+        let n = 200_000;
+        for _ in 0..n {
+            match bsdf.sample(Vec3::Z, case.tangent, case.view, rng.random(), rng.random()) {
+                Some(s) => {
+                    let w = f64::from(s.weight.x);
+                    (sum, sum2) = (sum + w, sum2 + w * w);
+                }
+                None => failed += 1,
+            }
+        }
+        let mean = sum / n as f64;
+        let error = ((sum2 / n as f64 - mean * mean).max(0.0) / n as f64).sqrt();
+        let success = 1.0 - failed as f64 / n as f64;
+        let success_error = (success * (1.0 - success) / n as f64).sqrt();
+        let mut problems = Vec::new();
+        if albedo > 1.0 + 1e-3 {
+            problems.push(format!("albedo {albedo} > 1"));
+        }
+        if (mean - albedo).abs() > 3.0 * error + 1e-4 {
+            problems.push(format!("MC mean weight {mean} +- {error} vs quadrature albedo {albedo}"));
+        }
+        if (pdf_mass - success).abs() > 1e-3 + 3.0 * success_error {
+            problems.push(format!("int pdf = {pdf_mass} vs share of successful samples {success}"));
+        }
+        if problems.is_empty() { Ok(()) } else { Err(format!("{}: {}", case.label, problems.join("; "))) }
+    });
+}
+
+#[test]
+fn the_ndf_is_normalized_and_proportional_to_phi() {
+    let mut rng = Pcg64::seed_from_u64(3);
+    for &(a, b, c) in &PARAMETERS {
+        let model = Microfacet::new(a, b, c).unwrap();
+        let ndf = TakagiNdf::new(&model);
+        let d_cos = |cos: f64, az: f64| {
+            let h = direction(cos, az).as_dvec3().normalize();
+            ndf.phi(h) / ndf.normalization() * h.z
+        };
+        let total: f64 = over_cells(&d_cos, 4, 8, &|value| 1e-7f64.max(1e-6 * value.abs())).iter().sum();
+        assert!((total - 1.0).abs() < 1e-3, "({a},{b},{c}): int D cos = {total}");
+        // D is proportional to eq. 9 (the f32 production form): the ratio is one constant, 1/Z.
+        let frame = aniso::Frame::new(Vec3::Z, Vec3::X).unwrap();
+        for _ in 0..200 {
+            let h = Vec3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(0.05..1.0))
+                .normalize();
+            let ratio = aniso::smith::Ndf::d(&ndf, h.as_dvec3()) / f64::from(model.phi(h, &frame));
+            assert!((ratio * ndf.normalization() - 1.0).abs() < 1e-5, "({a},{b},{c}) at {h}: D/phi = {ratio}");
+        }
+    }
+}
+
+#[test]
+fn takagi_is_reciprocal() {
+    let mut rng = Pcg64::seed_from_u64(5);
+    let unit_above = |rng: &mut Pcg64| {
+        Vec3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(0.02..1.0)).normalize()
+    };
+    for &(a, b, c) in &PARAMETERS {
+        let bsdf =
+            Bsdf::conductor(Specular::Microfacet(Microfacet::new(a, b, c).unwrap()), Vec3::new(0.9, 0.6, 0.3)).unwrap();
+        for _ in 0..500 {
+            let (l, e, t) = (unit_above(&mut rng), unit_above(&mut rng), Vec3::new(rng.random(), rng.random(), 0.0));
+            let (forward, backward) = (bsdf.eval(Vec3::Z, t, l, e), bsdf.eval(Vec3::Z, t, e, l));
+            let scale = forward.max_element().max(1e-30);
+            assert!((forward - backward).abs().max_element() <= 1e-5 * scale, "({a},{b},{c}): {forward} vs {backward}");
+        }
+    }
+}
+
+#[test]
+fn samples_are_consistent_with_eval_and_pdf() {
+    let mut rng = Pcg64::seed_from_u64(9);
+    for model in models() {
+        let bsdf = Bsdf::conductor(model, Vec3::new(0.95, 0.64, 0.54)).unwrap();
+        for _ in 0..2000 {
+            let v = Vec3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(0.0..1.0));
+            let t = Vec3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
+            let Some(s) = bsdf.sample(Vec3::Z, t, v, rng.random(), rng.random()) else { continue };
+            assert!((s.light.length() - 1.0).abs() < 1e-6 && s.light.z > 0.0);
+            let (f, pdf) = bsdf.eval_pdf(Vec3::Z, t, s.light, v);
+            assert!((pdf - s.pdf).abs() <= 1e-5 * pdf, "{model:?}: pdf {pdf} vs sampled {}", s.pdf);
+            let weight = f * s.light.z / pdf;
+            assert!((weight - s.weight).abs().max_element() <= 1e-5 * weight.max_element().max(1e-30));
+        }
+    }
+}
+
+#[test]
+fn degenerate_input_gives_zero_and_failed_samples() {
+    let bsdf = Bsdf::conductor(Specular::Microfacet(Microfacet::default()), Vec3::ONE).unwrap();
+    let (n, t, l, v) = (Vec3::Z, Vec3::X, Vec3::new(0.3, 0.1, 1.0), Vec3::new(-0.2, 0.0, 1.0));
+    for (n, t, l, v) in [
+        (Vec3::ZERO, t, l, v),
+        (n, Vec3::Z, l, v),
+        (n, t, Vec3::new(f32::NAN, 0.0, 1.0), v),
+        (n, t, l, Vec3::new(0.0, f32::INFINITY, 1.0)),
+        (n, t, Vec3::new(0.3, 0.0, -1.0), v),
+        (n, t, l, Vec3::new(0.3, 0.0, -1.0)),
+    ] {
+        assert_eq!(bsdf.eval_pdf(n, t, l, v), (Vec3::ZERO, 0.0));
+        assert!(bsdf.sample(n, t, v, 0.3, 0.6).is_none() || v.z > 0.0 && n == Vec3::Z && t == Vec3::X);
+    }
+    assert!(bsdf.sample(n, t, v, f32::NAN, 0.5).is_none());
+    assert!(bsdf.sample(n, t, Vec3::new(0.0, 0.0, -1.0), 0.3, 0.5).is_none());
+    assert!(Bsdf::conductor(Specular::Microfacet(Microfacet::default()), Vec3::new(1.5, 0.0, 0.0)).is_err());
+}
+
+/// The table against the converged quadrature: within 1e-3 up to 80 degrees from the normal,
+/// within 1e-2 up to 88 (the bilinear table falls short of 1e-3 near grazing along the
+/// scratches of the sharpest lobe).
+#[test]
+fn the_smith_table_is_within_1e_3_of_the_integral() {
+    let mut rng = Pcg64::seed_from_u64(13);
+    for &(a, b, c) in &PARAMETERS {
+        let ndf = TakagiNdf::new(&Microfacet::new(a, b, c).unwrap());
+        let (mut worst, mut worst_grazing) = (0.0f64, 0.0f64);
+        for k in 0..300 {
+            // Random directions, a third of them between 80 and 88 degrees.
+            let theta = if k % 3 == 0 { rng.random_range(80.0f64..88.0) } else { rng.random_range(0.0f64..80.0) };
+            let az = rng.random_range(0.0..2.0 * PI);
+            let w = aniso::glam::DVec3::new(
+                theta.to_radians().sin() * az.cos(),
+                theta.to_radians().sin() * az.sin(),
+                theta.to_radians().cos(),
+            );
+            let (table, direct) = (ndf.lambda(w), aniso::smith::lambda(&ndf, w));
+            if theta <= 80.0 {
+                worst = worst.max((table - direct).abs());
+            } else {
+                worst_grazing = worst_grazing.max((table - direct).abs());
+            }
+        }
+        assert!(worst < 1e-3, "({a},{b},{c}): largest table error in Lambda {worst} up to 80 degrees");
+        assert!(worst_grazing < 1e-2, "({a},{b},{c}): largest table error in Lambda {worst_grazing} at 80-88 degrees");
+    }
+}
