@@ -4,7 +4,7 @@ CARGO ?= cargo
 PREFIX ?= $(CURDIR)/build/prefix
 BASE ?= main
 
-.PHONY: all setup demo fresh-check figures fuzz test test-rust test-ffi test-cpp-host test-figures test-valgrind cpp-host lint doc header install bench bench-compare clean
+.PHONY: all setup demo fresh-check python python-test figures fuzz test test-rust test-ffi test-cpp-host test-figures test-valgrind cpp-host lint doc header install bench bench-compare clean
 
 all: test
 
@@ -23,12 +23,13 @@ demo: setup
 fresh-check:
 	bash ../shared/tools/fresh-machine-check
 
-test: setup lint test-rust doc test-ffi test-cpp-host test-figures test-valgrind
+test: setup lint test-rust doc test-ffi test-cpp-host test-figures test-valgrind python-test
 	@echo "make test: all checks passed"
 
 lint:
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --workspace --all-targets -- -D warnings
+	cd python && $(CARGO) fmt -- --check && $(CARGO) clippy --release -q -- -D warnings
 
 test-rust:
 	$(CARGO) test --workspace
@@ -66,6 +67,19 @@ cpp-host: setup
 # `aniso render`'s (tolerances in ffi_tests/cpp_host/check.sh).
 test-cpp-host: setup
 	ffi_tests/cpp_host/check.sh
+
+# The Python package (PyO3, numpy, maturin) installed into a project-local virtual environment.
+VENV := $(CURDIR)/build/venv
+python: setup
+	test -x $(VENV)/bin/python || python3 -m venv $(VENV)
+	$(VENV)/bin/python -m pip install -q --upgrade pip maturin numpy pytest
+	$(VENV)/bin/python -m pip install -q ./python
+
+# pytest in that environment, from outside the source tree (so the installed package is
+# imported); ANISO_LIB lets it compare with the C ABI.
+python-test: python
+	$(CARGO) build --release -q -p aniso-capi
+	cd build && ANISO_LIB=$(CURDIR)/target/release/libaniso.so $(VENV)/bin/python -m pytest -q $(CURDIR)/python/tests
 
 # Regenerates include/aniso.h with the pinned cbindgen; `make test` fails while it is stale.
 header:

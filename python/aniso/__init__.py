@@ -1,0 +1,218 @@
+"""aniso: anisotropic reflection of brushed surfaces.
+
+The two models of Takagi, Yokoi, Tsuruoka, Kimura and Miyake, "A study on anisotropic
+reflection models": the paper's microfacet model (eq. 6-9, :class:`Microfacet`) and Ohira's
+model (eq. 1-5, :class:`Ohira`), the colour equation (eq. 7, :class:`Material`), brush
+tangent fields (:class:`Spun`, :class:`Spiral`, :class:`Linear`) and both models as
+physically based BSDFs (:class:`Bsdf`).
+
+Every function takes arrays of shape ``(..., 3)`` of float32 or float64 (broadcast against
+each other, so a single vector may stand for all points) and returns ``(...)`` or
+``(..., 3)`` float32 arrays. The work runs in the compiled core, on its SIMD kernels, with
+the GIL released. Vectors need not be unit length; degenerate input gives 0, never NaN.
+"""
+
+from __future__ import annotations
+
+from typing import Tuple
+
+import numpy as np
+
+from . import _aniso
+
+__all__ = ["Microfacet", "Ohira", "Material", "Spun", "Spiral", "Linear", "Bsdf", "METALS", "__version__"]
+__version__: str = _aniso.__version__
+
+
+def _checked(array, name: str, last: int) -> np.ndarray:
+    """A float32 or float64 array of shape ``(..., last)``; a plain sequence (not an array)
+    of numbers is read as float64."""
+    if isinstance(array, np.ndarray):
+        a = array
+    else:
+        try:
+            a = np.asarray(array, dtype=np.float64)
+        except (TypeError, ValueError) as error:
+            raise TypeError(f"`{name}` must be an array of numbers: {error}") from error
+    if a.dtype not in (np.float32, np.float64):
+        raise TypeError(f"`{name}` must be float32 or float64, got {a.dtype}")
+    if a.ndim == 0 or a.shape[-1] != last:
+        raise TypeError(f"`{name}` must have shape (..., {last}), got {a.shape}")
+    return a
+
+
+def _rows(*arrays, names, extra=()):
+    """Broadcast ``(..., 3)`` arrays (and the leading shapes in ``extra``) together; return the
+    common leading shape and each array as a C-contiguous float32 ``(n, 3)`` array. Float32
+    input that is already contiguous and of the full shape is not copied here."""
+    checked = [_checked(array, name, 3) for array, name in zip(arrays, names)]
+    try:
+        lead = np.broadcast_shapes(*(a.shape[:-1] for a in checked), *extra)
+    except ValueError as error:
+        raise TypeError(f"shapes do not broadcast: {[a.shape for a in checked]} {list(extra)}") from error
+    full = lead + (3,)
+    flat = [np.ascontiguousarray(np.broadcast_to(a, full).reshape(-1, 3), dtype=np.float32) for a in checked]
+    return lead, flat
+
+
+def _scalars(a: np.ndarray, shape, name: str) -> np.ndarray:
+    """``a`` broadcast to ``shape``, flat, C-contiguous float32."""
+    return np.ascontiguousarray(np.broadcast_to(a, shape).reshape(-1), dtype=np.float32)
+
+
+class _Model:
+    _model: "_aniso.Model"
+
+    def eval(self, normal, tangent, light, view) -> np.ndarray:
+        """The specular factor at each point: shape ``(...)``."""
+        shape, (n, t, l, v) = _rows(normal, tangent, light, view, names=("normal", "tangent", "light", "view"))
+        return self._model._eval(n, t, l, v).reshape(shape)
+
+    @property
+    def parameters(self) -> Tuple[float, float, float]:
+        """The three semi-axes."""
+        return self._model.parameters
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}{self.parameters}"
+
+
+class Microfacet(_Model):
+    """The paper's microfacet model (section 3, eq. 6-9).
+
+    The share of facets facing the half vector ``H = normalize(L + E)`` is ``phi(H)``, the
+    chord along ``H`` of the ellipsoid ``u^2/a^2 + v^2/b^2 + (w - c)^2/c^2 = 1`` tangent to the
+    surface: ``a`` along the scratches, ``b`` across them, ``c`` along the normal (eq. 6);
+    ``phi = 0`` where ``h_w <= 0`` (appendix eq. 32-33). The paper's regime is
+    ``0 < a <= b <= c``; its figures use ``a = 1, b = 4, c = 40`` (figure 26).
+
+    Raises ``ValueError`` naming the parameter when one is not finite and > 0.
+    """
+
+    def __init__(self, a: float, b: float, c: float) -> None:
+        self._model = _aniso.Model.microfacet(float(a), float(b), float(c))
+
+    def eval(self, normal, tangent, light, view) -> np.ndarray:
+        """``phi(H)`` of eq. 9 at each point, shape ``(...)``; no hemisphere masking."""
+        return super().eval(normal, tangent, light, view)
+
+
+class Ohira(_Model):
+    """Ohira's model (section 2, eq. 1-5): an ellipsoid lobe about the mirror direction.
+
+    ``R = 2(N.L)N - L`` (eq. 1); in the frame ``W = R``, ``V = W x M``, ``U = V x W`` (eq.
+    3-4) the intensity towards the eye is the chord along ``E`` of
+    ``u^2/p^2 + v^2/q^2 + (w - r)^2/r^2 = 1`` (eq. 5).
+    """
+
+    def __init__(self, p: float, q: float, r: float) -> None:
+        self._model = _aniso.Model.ohira(float(p), float(q), float(r))
+
+    @classmethod
+    def matched_to(cls, microfacet: Microfacet) -> "Ohira":
+        """The lobe with the microfacet model's angular widths: ``(p, q, r) = (a, b, c/2)``."""
+        self = cls.__new__(cls)
+        self._model = _aniso.Model.ohira_matched_to(microfacet._model)
+        return self
+
+
+class Material:
+    """The colour equation, eq. 7: ``C = (d + k_d cos(theta)) (C_d + k phi(H) C_s)``.
+
+    Build with :meth:`metal` or :meth:`plastic`; the specular term counts only where the light
+    and the eye are above the surface.
+    """
+
+    def __init__(self, inner: "_aniso.Material") -> None:
+        self._material = inner
+
+    @classmethod
+    def metal(cls, colour, model: _Model) -> "Material":
+        """The paper's metal: no diffuse colour, ``C_s = colour``."""
+        return cls(_aniso.Material.metal(tuple(float(c) for c in colour), model._model))
+
+    @classmethod
+    def plastic(cls, colour, model: _Model) -> "Material":
+        """The paper's plastic: ``C_d = colour``, ``C_s`` white."""
+        return cls(_aniso.Material.plastic(tuple(float(c) for c in colour), model._model))
+
+    def shade(self, normal, tangent, light, view) -> np.ndarray:
+        """Linear RGB at each point, shape ``(..., 3)``."""
+        shape, (n, t, l, v) = _rows(normal, tangent, light, view, names=("normal", "tangent", "light", "view"))
+        return self._material._shade(n, t, l, v).reshape(shape + (3,))
+
+
+class _Field:
+    _field: "_aniso.Field"
+
+    def tangents(self, positions, normals) -> np.ndarray:
+        """Unit tangents along the scratches in each point's tangent plane, ``(..., 3)``
+        (zero where the field has no direction, as on a spin axis)."""
+        shape, (p, n) = _rows(positions, normals, names=("positions", "normals"))
+        return self._field._tangents(p, n).reshape(shape + (3,))
+
+
+class Spun(_Field):
+    """Scratches in circles about the line through ``centre`` along ``axis`` (stereo knobs)."""
+
+    def __init__(self, centre, axis) -> None:
+        self._field = _aniso.Field.spun(tuple(map(float, centre)), tuple(map(float, axis)))
+
+
+class Spiral(_Field):
+    """Record grooves: an Archimedean spiral about an axis gaining ``pitch`` per turn."""
+
+    def __init__(self, centre, axis, pitch: float) -> None:
+        self._field = _aniso.Field.spiral(tuple(map(float, centre)), tuple(map(float, axis)), float(pitch))
+
+
+class Linear(_Field):
+    """Straight scratches along ``direction``."""
+
+    def __init__(self, direction) -> None:
+        self._field = _aniso.Field.linear(tuple(map(float, direction)))
+
+
+METALS = dict(_aniso.Bsdf.metals())
+"""``F0`` (linear RGB) of the metal presets, from measured complex indices of refraction."""
+
+
+class Bsdf:
+    """Either model as a physically based conductor BSDF (beyond the paper).
+
+    Takagi: ``f = F(E.h) D(h) G2(L, E) / (4 |n.L| |n.E|)`` with ``D = phi / Z`` (eq. 9
+    normalized) and Smith's height-correlated ``G2``. Ohira: ``f = F psi(L) / Z_psi`` about the
+    eye's mirror direction. ``F`` is Schlick's with RGB ``F0``. ``f = 0`` and ``pdf = 0`` where
+    ``L`` or ``E`` is below the surface; ``pdf`` is exactly the density ``sample`` draws from.
+    """
+
+    def __init__(self, inner: "_aniso.Bsdf") -> None:
+        self._bsdf = inner
+
+    @classmethod
+    def conductor(cls, model: _Model, f0) -> "Bsdf":
+        """A conductor with Fresnel ``F0`` (three components in [0, 1]) or a metal's name."""
+        if isinstance(f0, str):
+            return cls(_aniso.Bsdf.metal(model._model, f0))
+        return cls(_aniso.Bsdf.conductor(model._model, tuple(float(c) for c in f0)))
+
+    def eval(self, normal, tangent, light, view) -> np.ndarray:
+        """``f(L, E)``, RGB per steradian without the cosine, shape ``(..., 3)``."""
+        shape, (n, t, l, v) = _rows(normal, tangent, light, view, names=("normal", "tangent", "light", "view"))
+        return self._bsdf._eval(n, t, l, v).reshape(shape + (3,))
+
+    def pdf(self, normal, tangent, light, view) -> np.ndarray:
+        """The solid-angle density of ``light`` under :meth:`sample`, shape ``(...)``."""
+        shape, (n, t, l, v) = _rows(normal, tangent, light, view, names=("normal", "tangent", "light", "view"))
+        return self._bsdf._pdf(n, t, l, v).reshape(shape)
+
+    def sample(self, normal, tangent, view, u):
+        """Draws light directions for uniform ``u`` of shape ``(..., 2)``: returns
+        ``(light (..., 3), pdf (...), weight (..., 3))`` with ``weight = f |n.L| / pdf``; a
+        failed sample gives zeros."""
+        u = _checked(u, "u", 2)
+        lead, (n, t, v) = _rows(normal, tangent, view, names=("normal", "tangent", "view"), extra=(u.shape[:-1],))
+        u1 = _scalars(u[..., 0], lead, "u")
+        u2 = _scalars(u[..., 1], lead, "u")
+        light, pdf, weight = self._bsdf._sample(n, t, v, u1, u2)
+        return light.reshape(lead + (3,)), pdf.reshape(lead), weight.reshape(lead + (3,))

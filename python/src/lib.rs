@@ -1,0 +1,316 @@
+//! The compiled part of the `aniso` Python package: the core crate's batch functions over
+//! numpy arrays of shape `(n, 3)` (`float32`, C-contiguous; the Python layer broadcasts and
+//! converts). Each call copies its inputs once into structure-of-arrays columns, then runs
+//! the batch with the GIL released.
+
+use aniso::bsdf::{SampleBatch, SampleOut};
+use aniso::glam::Vec3;
+use aniso::{ShadingBuf, Soa3Buf};
+use numpy::ndarray::ArrayView2;
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
+use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::prelude::*;
+
+fn value_error(error: impl std::fmt::Display) -> PyErr {
+    PyValueError::new_err(error.to_string())
+}
+
+/// The rows of an `(n, 3)` array as owned columns.
+fn columns(array: ArrayView2<'_, f32>, name: &str) -> PyResult<Soa3Buf> {
+    if array.ncols() != 3 {
+        return Err(PyTypeError::new_err(format!("`{name}` must have shape (..., 3), got {:?}", array.shape())));
+    }
+    Ok(array.rows().into_iter().map(|row| Vec3::new(row[0], row[1], row[2])).collect())
+}
+
+fn shading(
+    normal: &PyReadonlyArray2<'_, f32>,
+    tangent: &PyReadonlyArray2<'_, f32>,
+    light: &PyReadonlyArray2<'_, f32>,
+    view: &PyReadonlyArray2<'_, f32>,
+) -> PyResult<ShadingBuf> {
+    let buf = ShadingBuf {
+        normal: columns(normal.as_array(), "normal")?,
+        tangent: columns(tangent.as_array(), "tangent")?,
+        light: columns(light.as_array(), "light")?,
+        view: columns(view.as_array(), "view")?,
+    };
+    let n = buf.normal.len();
+    if [buf.tangent.len(), buf.light.len(), buf.view.len()].iter().any(|&m| m != n) {
+        return Err(PyValueError::new_err("normal, tangent, light and view must have the same length"));
+    }
+    Ok(buf)
+}
+
+/// Interleaves columns back into an `(n, 3)` array.
+fn rows<'py>(py: Python<'py>, columns: &Soa3Buf) -> PyResult<Bound<'py, PyArray2<f32>>> {
+    let flat: Vec<f32> = (0..columns.len()).flat_map(|i| columns.get(i).to_array()).collect();
+    Ok(numpy::ndarray::Array2::from_shape_vec((columns.len(), 3), flat).map_err(value_error)?.into_pyarray(py))
+}
+
+/// A specular model of either kind, as the Python classes hold it.
+#[pyclass(module = "aniso._aniso", frozen, subclass)]
+#[derive(Clone)]
+pub struct Model {
+    inner: aniso::Specular,
+}
+
+#[pymethods]
+impl Model {
+    /// The microfacet model of eq. 6-9 with semi-axes `a` (along the scratches), `b`, `c`.
+    #[staticmethod]
+    fn microfacet(a: f32, b: f32, c: f32) -> PyResult<Self> {
+        Ok(Self { inner: aniso::Specular::Microfacet(aniso::Microfacet::new(a, b, c).map_err(value_error)?) })
+    }
+
+    /// Ohira's model of eq. 1-5 with semi-axes `p`, `q`, `r`.
+    #[staticmethod]
+    fn ohira(p: f32, q: f32, r: f32) -> PyResult<Self> {
+        Ok(Self { inner: aniso::Specular::Ohira(aniso::Ohira::new(p, q, r).map_err(value_error)?) })
+    }
+
+    /// Ohira's lobe with the microfacet model's angular widths: `(p, q, r) = (a, b, c/2)`.
+    #[staticmethod]
+    fn ohira_matched_to(microfacet: &Model) -> PyResult<Self> {
+        match microfacet.inner {
+            aniso::Specular::Microfacet(m) => {
+                Ok(Self { inner: aniso::Specular::Ohira(aniso::Ohira::matched_to(&m).map_err(value_error)?) })
+            }
+            aniso::Specular::Ohira(_) => Err(PyTypeError::new_err("matched_to takes a Microfacet model")),
+        }
+    }
+
+    /// `"microfacet"` or `"ohira"`.
+    #[getter]
+    fn kind(&self) -> &'static str {
+        self.inner.kind().name()
+    }
+
+    /// The three parameters, `(a, b, c)` or `(p, q, r)`.
+    #[getter]
+    fn parameters(&self) -> (f32, f32, f32) {
+        let [x, y, z] = self.inner.parameters();
+        (x, y, z)
+    }
+
+    /// The specular factor (eq. 9 or eq. 5) of `n` points.
+    fn _eval<'py>(
+        &self,
+        py: Python<'py>,
+        normal: PyReadonlyArray2<'py, f32>,
+        tangent: PyReadonlyArray2<'py, f32>,
+        light: PyReadonlyArray2<'py, f32>,
+        view: PyReadonlyArray2<'py, f32>,
+    ) -> PyResult<Bound<'py, PyArray1<f32>>> {
+        let buf = shading(&normal, &tangent, &light, &view)?;
+        let model = self.inner;
+        let out = py.detach(move || {
+            let mut out = vec![0.0f32; buf.len()];
+            model.eval_batch(&buf.batch(), &mut out).map(|()| out)
+        });
+        Ok(out.map_err(value_error)?.into_pyarray(py))
+    }
+}
+
+/// The colour equation, eq. 7.
+#[pyclass(module = "aniso._aniso", frozen, subclass)]
+pub struct Material {
+    inner: aniso::Material,
+}
+
+fn vec3(value: (f32, f32, f32)) -> Vec3 {
+    Vec3::new(value.0, value.1, value.2)
+}
+
+#[pymethods]
+impl Material {
+    /// The paper's metal: no diffuse colour, `C_s = colour`.
+    #[staticmethod]
+    fn metal(colour: (f32, f32, f32), model: &Model) -> PyResult<Self> {
+        Ok(Self { inner: aniso::Material::metal(vec3(colour), model.inner).map_err(value_error)? })
+    }
+
+    /// The paper's plastic: `C_d = colour`, `C_s` white.
+    #[staticmethod]
+    fn plastic(colour: (f32, f32, f32), model: &Model) -> PyResult<Self> {
+        Ok(Self { inner: aniso::Material::plastic(vec3(colour), model.inner).map_err(value_error)? })
+    }
+
+    /// Eq. 7 of `n` points into linear RGB, shape `(n, 3)`.
+    fn _shade<'py>(
+        &self,
+        py: Python<'py>,
+        normal: PyReadonlyArray2<'py, f32>,
+        tangent: PyReadonlyArray2<'py, f32>,
+        light: PyReadonlyArray2<'py, f32>,
+        view: PyReadonlyArray2<'py, f32>,
+    ) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        let buf = shading(&normal, &tangent, &light, &view)?;
+        let material = self.inner;
+        let rgb = py.detach(move || {
+            let mut rgb = Soa3Buf::zeros(buf.len());
+            material.shade_batch(&buf.batch(), rgb.as_soa_mut()).map(|()| rgb)
+        });
+        rows(py, &rgb.map_err(value_error)?)
+    }
+}
+
+/// A brush tangent field.
+#[pyclass(module = "aniso._aniso", frozen, subclass)]
+pub struct Field {
+    inner: aniso::Brush,
+}
+
+#[pymethods]
+impl Field {
+    /// Scratches in circles about the line through `centre` along `axis`.
+    #[staticmethod]
+    fn spun(centre: (f32, f32, f32), axis: (f32, f32, f32)) -> PyResult<Self> {
+        Ok(Self { inner: aniso::Brush::Spun(aniso::Spun::new(vec3(centre), vec3(axis)).map_err(value_error)?) })
+    }
+
+    /// Record grooves: an Archimedean spiral gaining `pitch` radius per turn.
+    #[staticmethod]
+    fn spiral(centre: (f32, f32, f32), axis: (f32, f32, f32), pitch: f32) -> PyResult<Self> {
+        let spiral = aniso::Spiral::new(vec3(centre), vec3(axis), pitch).map_err(value_error)?;
+        Ok(Self { inner: aniso::Brush::Spiral(spiral) })
+    }
+
+    /// Straight scratches along `direction`.
+    #[staticmethod]
+    fn linear(direction: (f32, f32, f32)) -> PyResult<Self> {
+        Ok(Self { inner: aniso::Brush::Linear(aniso::Linear::new(vec3(direction)).map_err(value_error)?) })
+    }
+
+    /// The field's unit tangents in the tangent plane of each point, shape `(n, 3)`.
+    fn _tangents<'py>(
+        &self,
+        py: Python<'py>,
+        positions: PyReadonlyArray2<'py, f32>,
+        normals: PyReadonlyArray2<'py, f32>,
+    ) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        let (p, n) = (columns(positions.as_array(), "positions")?, columns(normals.as_array(), "normals")?);
+        if p.len() != n.len() {
+            return Err(PyValueError::new_err("positions and normals must have the same length"));
+        }
+        let field = self.inner;
+        let out = py.detach(move || {
+            let mut out = Soa3Buf::zeros(p.len());
+            aniso::tangents_batch(&field, p.as_soa(), n.as_soa(), out.as_soa_mut()).map(|()| {
+                // Unit tangents in the tangent plane, as the C ABI gives them.
+                let unit: Soa3Buf = (0..out.len())
+                    .map(|i| aniso::Frame::new(n.get(i), out.get(i)).map_or(Vec3::ZERO, |frame| frame.u))
+                    .collect();
+                unit
+            })
+        });
+        rows(py, &out.map_err(value_error)?)
+    }
+}
+
+/// A conductor BSDF of either model (beyond the paper).
+#[pyclass(module = "aniso._aniso", frozen, subclass)]
+pub struct Bsdf {
+    inner: aniso::Bsdf,
+}
+
+#[pymethods]
+impl Bsdf {
+    /// A conductor with Schlick's Fresnel of `f0` (each component in [0, 1]).
+    #[staticmethod]
+    fn conductor(model: &Model, f0: (f32, f32, f32)) -> PyResult<Self> {
+        Ok(Self { inner: aniso::Bsdf::conductor(model.inner, vec3(f0)).map_err(value_error)? })
+    }
+
+    /// A conductor of a measured metal: aluminium, steel, chrome, gold or copper.
+    #[staticmethod]
+    fn metal(model: &Model, name: &str) -> PyResult<Self> {
+        let metal = aniso::Metal::from_name(name).ok_or_else(|| {
+            let names: Vec<&str> = aniso::Metal::ALL.iter().map(|m| m.name()).collect();
+            PyValueError::new_err(format!("unknown metal `{name}` (expected one of {})", names.join(", ")))
+        })?;
+        Ok(Self { inner: aniso::Bsdf::metal(model.inner, metal).map_err(value_error)? })
+    }
+
+    /// `F0` of each preset metal, by name.
+    #[staticmethod]
+    fn metals() -> Vec<(&'static str, (f32, f32, f32))> {
+        aniso::Metal::ALL.iter().map(|m| (m.name(), m.f0().into())).collect()
+    }
+
+    /// `f(L, E)`, RGB, shape `(n, 3)`.
+    fn _eval<'py>(
+        &self,
+        py: Python<'py>,
+        normal: PyReadonlyArray2<'py, f32>,
+        tangent: PyReadonlyArray2<'py, f32>,
+        light: PyReadonlyArray2<'py, f32>,
+        view: PyReadonlyArray2<'py, f32>,
+    ) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        let buf = shading(&normal, &tangent, &light, &view)?;
+        let bsdf = &self.inner;
+        let out = py.detach(|| {
+            let mut out = Soa3Buf::zeros(buf.len());
+            bsdf.eval_batch(&buf.batch(), out.as_soa_mut()).map(|()| out)
+        });
+        rows(py, &out.map_err(value_error)?)
+    }
+
+    /// `pdf(L | E)`, shape `(n,)`.
+    fn _pdf<'py>(
+        &self,
+        py: Python<'py>,
+        normal: PyReadonlyArray2<'py, f32>,
+        tangent: PyReadonlyArray2<'py, f32>,
+        light: PyReadonlyArray2<'py, f32>,
+        view: PyReadonlyArray2<'py, f32>,
+    ) -> PyResult<Bound<'py, PyArray1<f32>>> {
+        let buf = shading(&normal, &tangent, &light, &view)?;
+        let bsdf = &self.inner;
+        let out = py.detach(|| {
+            let mut out = vec![0.0f32; buf.len()];
+            bsdf.pdf_batch(&buf.batch(), &mut out).map(|()| out)
+        });
+        Ok(out.map_err(value_error)?.into_pyarray(py))
+    }
+
+    /// One sample per point for uniform `u` of shape `(n, 2)`: `(light, pdf, weight)`.
+    #[allow(clippy::type_complexity)]
+    fn _sample<'py>(
+        &self,
+        py: Python<'py>,
+        normal: PyReadonlyArray2<'py, f32>,
+        tangent: PyReadonlyArray2<'py, f32>,
+        view: PyReadonlyArray2<'py, f32>,
+        u1: PyReadonlyArray1<'py, f32>,
+        u2: PyReadonlyArray1<'py, f32>,
+    ) -> PyResult<(Bound<'py, PyArray2<f32>>, Bound<'py, PyArray1<f32>>, Bound<'py, PyArray2<f32>>)> {
+        let (n, t, v) = (
+            columns(normal.as_array(), "normal")?,
+            columns(tangent.as_array(), "tangent")?,
+            columns(view.as_array(), "view")?,
+        );
+        let (u1, u2) = (u1.as_array().to_vec(), u2.as_array().to_vec());
+        let bsdf = &self.inner;
+        let result = py.detach(|| {
+            let count = n.len();
+            let (mut light, mut weight, mut pdf) = (Soa3Buf::zeros(count), Soa3Buf::zeros(count), vec![0.0f32; count]);
+            let input = SampleBatch { normal: n.as_soa(), tangent: t.as_soa(), view: v.as_soa(), u1: &u1, u2: &u2 };
+            let out = SampleOut { light: light.as_soa_mut(), pdf: &mut pdf, weight: weight.as_soa_mut() };
+            bsdf.sample_batch(&input, out).map(|()| (light, pdf, weight))
+        });
+        let (light, pdf, weight) = result.map_err(value_error)?;
+        Ok((rows(py, &light)?, pdf.into_pyarray(py), rows(py, &weight)?))
+    }
+}
+
+/// The compiled module.
+#[pymodule]
+fn _aniso(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Model>()?;
+    m.add_class::<Material>()?;
+    m.add_class::<Field>()?;
+    m.add_class::<Bsdf>()?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

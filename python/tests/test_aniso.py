@@ -1,0 +1,180 @@
+"""The Python package against independent values: the paper's textbook formulas in float64
+numpy, the C ABI called through ctypes, and the BSDF's own contract."""
+
+import concurrent.futures
+import ctypes
+import os
+
+import numpy as np
+import pytest
+
+import aniso
+
+RNG = np.random.default_rng(5)
+
+
+def unit(n):
+    v = RNG.normal(size=(n, 3))
+    return v / np.linalg.norm(v, axis=1, keepdims=True)
+
+
+def frame(normal, tangent):
+    w = normal / np.linalg.norm(normal, axis=-1, keepdims=True)
+    u = tangent - w * np.sum(tangent * w, axis=-1, keepdims=True)
+    u /= np.linalg.norm(u, axis=-1, keepdims=True)
+    return u, np.cross(w, u), w
+
+
+def chord(x, p, q, r):
+    """2 (x_w/r) / ((x_u/p)^2 + (x_v/q)^2 + (x_w/r)^2), 0 where x_w <= 0 (eq. 5, eq. 9)."""
+    xu, xv, xw = x
+    value = 2 * (xw / r) / ((xu / p) ** 2 + (xv / q) ** 2 + (xw / r) ** 2)
+    return np.where(xw > 0, value, 0.0)
+
+
+def textbook_phi(a, b, c, n, t, l, e):
+    u, v, w = frame(n, t)
+    h = l / np.linalg.norm(l, axis=-1, keepdims=True) + e / np.linalg.norm(e, axis=-1, keepdims=True)
+    h /= np.linalg.norm(h, axis=-1, keepdims=True)
+    return chord([np.sum(h * u, -1), np.sum(h * v, -1), np.sum(h * w, -1)], a, b, c)
+
+
+def textbook_rho(p, q, r, n, t, l, e):
+    m, _, w = frame(n, t)
+    l = l / np.linalg.norm(l, axis=-1, keepdims=True)
+    e = e / np.linalg.norm(e, axis=-1, keepdims=True)
+    big_w = 2 * np.sum(w * l, -1, keepdims=True) * w - l
+    big_w /= np.linalg.norm(big_w, axis=-1, keepdims=True)
+    big_v = np.cross(big_w, m)
+    big_v /= np.linalg.norm(big_v, axis=-1, keepdims=True)
+    big_u = np.cross(big_v, big_w)
+    return chord([np.sum(e * big_u, -1), np.sum(e * big_v, -1), np.sum(e * big_w, -1)], p, q, r)
+
+
+@pytest.fixture(scope="module")
+def points():
+    n = unit(4000)
+    return n, unit(4000), unit(4000), unit(4000)
+
+
+def test_models_match_the_textbook_formulas_in_float64(points):
+    n, t, l, e = points
+    for (a, b, c) in [(1, 4, 40), (0.5, 8, 60), (1, 1, 1)]:
+        got = aniso.Microfacet(a, b, c).eval(n, t, l, e)
+        want = textbook_phi(a, b, c, n, t, l, e)
+        assert got.dtype == np.float32 and got.shape == (4000,)
+        assert np.max(np.abs(got - want)) <= 1e-5 * 2 * c * (c / a) / 10
+        rho = aniso.Ohira(a, b, c / 2).eval(n, t, l, e)
+        assert np.max(np.abs(rho - textbook_rho(a, b, c / 2, n, t, l, e))) <= 1e-5 * c * (c / a) / 10
+    assert aniso.Ohira.matched_to(aniso.Microfacet(1, 4, 40)).parameters == (1.0, 4.0, 20.0)
+
+
+def test_values_equal_the_c_abi_where_the_same_kernel_runs(points):
+    library = os.environ.get("ANISO_LIB")
+    if not library:
+        pytest.skip("ANISO_LIB (the path of libaniso.so) is set by `make python-test`")
+    lib = ctypes.CDLL(library)
+    n, t, l, e = (np.ascontiguousarray(x, dtype=np.float32) for x in points)
+    count = n.shape[0]
+    cols = [np.ascontiguousarray(x[:, k]) for x in (n, t, l, e) for k in range(3)]
+    pointer = ctypes.POINTER(ctypes.c_float)
+
+    class Soa3(ctypes.Structure):
+        _fields_ = [("x", pointer), ("y", pointer), ("z", pointer)]
+
+    class Shading(ctypes.Structure):
+        _fields_ = [("normal", Soa3), ("tangent", Soa3), ("light", Soa3), ("view", Soa3)]
+
+    soa = [Soa3(*(c.ctypes.data_as(pointer) for c in cols[3 * i : 3 * i + 3])) for i in range(4)]
+    shading = Shading(*soa)
+    params = (ctypes.c_float * 3)(1.0, 4.0, 40.0)
+    out = np.zeros(count, dtype=np.float32)
+    status = lib.aniso_microfacet_eval(params, ctypes.byref(shading), ctypes.c_size_t(count), out.ctypes.data_as(pointer))
+    assert status == 0
+    assert np.array_equal(out, aniso.Microfacet(1, 4, 40).eval(n, t, l, e))
+
+
+def test_shapes_broadcasting_and_dtypes():
+    m = aniso.Microfacet(1, 4, 40)
+    normals = unit(20).reshape(4, 5, 3)
+    got = m.eval(normals, [1.0, 0.0, 0.0], np.array([0.3, 1.0, 0.2]), np.array([[0.0, 1.0, 1.0]], dtype=np.float32))
+    assert got.shape == (4, 5)
+    single = m.eval(normals[1, 2], [1.0, 0.0, 0.0], [0.3, 1.0, 0.2], [0.0, 1.0, 1.0])
+    assert single.shape == () and np.isclose(single, got[1, 2])
+    assert np.array_equal(m.eval(normals.astype(np.float64), [1, 0, 0], [0.3, 1, 0.2], [0, 1, 1]), got)
+    material = aniso.Material.metal((0.9, 0.9, 0.95), m)
+    assert material.shade(normals, [1, 0, 0], [0.3, 1, 0.2], [0, 1, 1]).shape == (4, 5, 3)
+    with pytest.raises(TypeError, match="float32 or float64"):
+        m.eval(np.ones((3, 3), dtype=np.int32), [1, 0, 0], [0, 1, 0], [0, 1, 0])
+    with pytest.raises(TypeError, match=r"shape \(\.\.\., 3\)"):
+        m.eval(np.ones((3, 2)), [1, 0, 0], [0, 1, 0], [0, 1, 0])
+    with pytest.raises(TypeError, match="broadcast"):
+        m.eval(np.ones((3, 3)), np.ones((4, 3)), [0, 1, 0], [0, 1, 0])
+    with pytest.raises(TypeError):
+        m.eval("up", [1, 0, 0], [0, 1, 0], [0, 1, 0])
+
+
+def test_bad_parameters_are_value_errors_naming_them():
+    for make, name in [
+        (lambda: aniso.Microfacet(0, 4, 40), "`a`"),
+        (lambda: aniso.Microfacet(1, float("nan"), 40), "`b`"),
+        (lambda: aniso.Ohira(1, 4, -1), "`r`"),
+        (lambda: aniso.Spun([0, 0, 0], [0, 0, 0]), "axis"),
+        (lambda: aniso.Bsdf.conductor(aniso.Microfacet(1, 4, 40), (1.5, 0, 0)), "F0"),
+        (lambda: aniso.Bsdf.conductor(aniso.Microfacet(1, 4, 40), "tin"), "tin"),
+    ]:
+        with pytest.raises(ValueError, match=name):
+            make()
+
+
+def test_awkward_vectors_give_zero_never_nan():
+    m = aniso.Microfacet(1, 4, 40)
+    awkward = np.array([[0, 0, 0], [np.nan, 1, 0], [np.inf, 0, 0], [0, 1, 0]], dtype=np.float32)
+    got = m.eval([0, 1, 0], awkward, [0.3, 1, 0.2], [0, 1, 1])
+    assert np.all(np.isfinite(got)) and np.all(got[:3] == 0)
+
+
+def test_tangent_fields_follow_the_papers_frames():
+    theta = np.linspace(0.1, 6.0, 50)
+    positions = np.stack([0.5 * np.cos(theta), np.zeros_like(theta), 0.5 * np.sin(theta)], -1)
+    got = aniso.Spun([0, 0, 0], [0, 1, 0]).tangents(positions, [0, 1, 0])
+    want = np.stack([-np.sin(theta), np.zeros_like(theta), np.cos(theta)], -1)  # eq. 15's u
+    assert np.max(np.abs(got - want)) < 1e-5
+    assert np.allclose(aniso.Linear([2, 0, 0]).tangents(positions, [0, 1, 0]), [1, 0, 0])
+    spiral = aniso.Spiral([0, 0, 0], [0, 1, 0], 0.01).tangents(positions, [0, 1, 0])
+    assert np.allclose(np.linalg.norm(spiral, axis=-1), 1, atol=1e-5)
+
+
+def test_bsdf_sampling_is_consistent_and_conserves_energy():
+    for model in [aniso.Microfacet(1, 4, 40), aniso.Ohira(1, 4, 20)]:
+        bsdf = aniso.Bsdf.conductor(model, (1.0, 1.0, 1.0))
+        view = np.array([np.sin(0.6), 0.0, np.cos(0.6)])
+        u = RNG.random((20000, 2))
+        light, pdf, weight = bsdf.sample([0, 0, 1], [1, 0, 0], view, u)
+        ok = pdf > 0
+        assert light.shape == (20000, 3) and np.all(light[~ok] == 0) and np.all(weight[~ok] == 0)
+        again = bsdf.pdf([0, 0, 1], [1, 0, 0], light[ok], view)
+        assert np.allclose(again, pdf[ok], rtol=1e-5)
+        f = bsdf.eval([0, 0, 1], [1, 0, 0], light[ok], view)
+        assert np.allclose(weight[ok], f * light[ok, 2:3] / pdf[ok, None], rtol=1e-5)
+        w = np.where(ok, weight[:, 0], 0.0)
+        assert w.mean() <= 1.0 + 3 * w.std() / np.sqrt(len(w))
+        below = bsdf.eval([0, 0, 1], [1, 0, 0], [0.3, 0, -1], view)
+        assert np.all(below == 0)
+    assert set(aniso.METALS) == {"aluminium", "steel", "chrome", "gold", "copper"}
+
+
+def test_many_threads_at_once_give_the_single_threaded_results(points):
+    n, t, l, e = points
+    m = aniso.Microfacet(1, 4, 40)
+    bsdf = aniso.Bsdf.conductor(m, "copper")
+    want = m.eval(n, t, l, e), bsdf.eval(n, t, l, e)
+    with concurrent.futures.ThreadPoolExecutor(max_workers=8) as pool:
+        results = list(pool.map(lambda _: (m.eval(n, t, l, e), bsdf.eval(n, t, l, e)), range(32)))
+    for got in results:
+        assert np.array_equal(got[0], want[0]) and np.array_equal(got[1], want[1])
+
+
+def test_docstrings_cite_the_paper():
+    assert "eq. 6-9" in aniso.Microfacet.__doc__ and "eq. 1-5" in aniso.Ohira.__doc__
+    assert "eq. 7" in aniso.Material.__doc__
