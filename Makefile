@@ -69,17 +69,20 @@ test-cpp-host: setup
 	ffi_tests/cpp_host/check.sh
 
 # The Python package (PyO3, numpy, maturin) installed into a project-local virtual environment.
+# Mitsuba 3.9.1 comes along for the plugin's tests; its LLVM backend uses Debian's libllvm19.
 VENV := $(CURDIR)/build/venv
 python: setup
 	test -x $(VENV)/bin/python || python3 -m venv $(VENV)
-	$(VENV)/bin/python -m pip install -q --upgrade pip maturin numpy pytest
+	$(VENV)/bin/python -m pip install -q --upgrade pip maturin numpy pytest mitsuba==3.9.1
 	$(VENV)/bin/python -m pip install -q ./python
 
 # pytest in that environment, from outside the source tree (so the installed package is
 # imported); ANISO_LIB lets it compare with the C ABI.
 python-test: python
 	$(CARGO) build --release -q -p aniso-capi
-	cd build && ANISO_LIB=$(CURDIR)/target/release/libaniso.so $(VENV)/bin/python -m pytest -q $(CURDIR)/python/tests
+	cd build && ANISO_LIB=$(CURDIR)/target/release/libaniso.so \
+	  DRJIT_LIBLLVM_PATH=$${DRJIT_LIBLLVM_PATH:-/usr/lib/x86_64-linux-gnu/libLLVM-19.so} \
+	  $(VENV)/bin/python -m pytest -q $(CURDIR)/python/tests
 
 # Regenerates include/aniso.h with the pinned cbindgen; `make test` fails while it is stale.
 header:

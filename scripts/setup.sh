@@ -37,6 +37,9 @@ fi
 command -v python3 >/dev/null || need_apt+=(python3)
 python3 -m pip --version >/dev/null 2>&1 || need_apt+=(python3-pip)
 python3 -c 'import ensurepip, venv' >/dev/null 2>&1 || need_apt+=(python3-venv)
+# Mitsuba 3's LLVM backend (the Python plugin's tests): Debian 12's libllvm15 miscompiles
+# some of its kernels, libllvm19 works.
+[ -e "/usr/lib/$arch-linux-gnu/libLLVM-19.so" ] || [ -e "/usr/lib/$arch-linux-gnu/libLLVM.so.19.1" ] || need_apt+=(libllvm19)
 # The figures page is checked in headless Chromium.
 command -v chromium >/dev/null || need_apt+=(chromium)
 

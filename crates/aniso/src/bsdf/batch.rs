@@ -51,6 +51,7 @@ impl Bsdf {
     pub fn eval_batch(&self, input: &ShadingBatch<'_>, mut out: Soa3Mut<'_>) -> Result<(), BatchError> {
         let n = input.checked_len()?;
         out.check(["out.r", "out.g", "out.b"], n)?;
+        crate::simd::clear_upper_state();
         for i in 0..n {
             let value = self.eval(input.normal.get(i), input.tangent.get(i), input.light.get(i), input.view.get(i));
             out.set(i, value);
@@ -62,6 +63,7 @@ impl Bsdf {
     pub fn pdf_batch(&self, input: &ShadingBatch<'_>, out: &mut [f32]) -> Result<(), BatchError> {
         let n = input.checked_len()?;
         check_length("pdf", out.len(), n)?;
+        crate::simd::clear_upper_state();
         for (i, slot) in out.iter_mut().enumerate() {
             *slot = self.pdf(input.normal.get(i), input.tangent.get(i), input.light.get(i), input.view.get(i));
         }
@@ -75,6 +77,7 @@ impl Bsdf {
         light.check(["light.x", "light.y", "light.z"], n)?;
         check_length("pdf", pdf.len(), n)?;
         weight.check(["weight.r", "weight.g", "weight.b"], n)?;
+        crate::simd::clear_upper_state();
         for (i, slot) in pdf.iter_mut().enumerate() {
             let drawn =
                 self.sample(input.normal.get(i), input.tangent.get(i), input.view.get(i), input.u1[i], input.u2[i]);

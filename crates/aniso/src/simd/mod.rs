@@ -165,6 +165,21 @@ pub fn level_from_variable(text: &str) -> Result<Level, SimdError> {
     )
 }
 
+/// Clears the upper halves of the vector registers (`vzeroupper`) when the CPU has AVX.
+///
+/// A caller that just ran 256- or 512-bit code without clearing them (a JIT such as Dr.Jit,
+/// hand-written assembly) leaves the "dirty upper" state, in which every SSE instruction of
+/// the baseline (non-VEX) code that follows pays a merge penalty. The non-VEX paths (the
+/// scalar and SSE2 levels, the BSDF batches) call this on entry, once per batch.
+#[inline]
+pub fn clear_upper_state() {
+    #[cfg(target_arch = "x86_64")]
+    if is_x86_feature_detected!("avx") {
+        // SAFETY: AVX was detected at run time.
+        unsafe { x86::zero_upper() }
+    }
+}
+
 /// Runs a kernel over a length-checked batch at `level`, which is checked here.
 pub(crate) fn run<const K: usize, F: Kernel<K>>(
     level: Level,
@@ -173,6 +188,9 @@ pub(crate) fn run<const K: usize, F: Kernel<K>>(
     out: [&mut [f32]; K],
 ) -> Result<(), BatchError> {
     let level = level.checked()?;
+    if matches!(level, Level::Scalar | Level::Sse2) {
+        clear_upper_state();
+    }
     match level {
         Level::Scalar => run_scalar(kernel, input, out),
         #[cfg(target_arch = "x86_64")]

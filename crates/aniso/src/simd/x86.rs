@@ -342,3 +342,12 @@ pub(super) unsafe fn run_avx512<const K: usize, F: Kernel<K>>(
 ) {
     drive::<Avx512, K, F>(kernel, input, out)
 }
+
+/// `vzeroupper` (see [`super::clear_upper_state`]).
+///
+/// # Safety
+/// The CPU must have AVX.
+#[target_feature(enable = "avx")]
+pub(super) unsafe fn zero_upper() {
+    _mm256_zeroupper();
+}

@@ -1,0 +1,73 @@
+"""The Mitsuba 3 plugins: Mitsuba's own chi-square test, a white furnace through its
+BSDFContext, and the example render."""
+
+import os
+import pathlib
+
+import numpy as np
+import pytest
+
+os.environ.setdefault("DRJIT_LIBLLVM_PATH", "/usr/lib/x86_64-linux-gnu/libLLVM-19.so")
+mi = pytest.importorskip("mitsuba")  # `make python` installs it
+mi.set_variant("llvm_ad_rgb")
+import drjit as dr  # noqa: E402
+
+import aniso.mitsuba  # noqa: E402
+from mitsuba.chi2 import BSDFAdapter, ChiSquareTest, SphericalDomain  # noqa: E402
+
+aniso.mitsuba.register()
+
+# Mitsuba's stock cell integration (a 4x4 rule per cell) is accurate for broad lobes only.
+CASES = [
+    ("aniso_takagi", dict(a=10, b=20, c=40)),
+    ("aniso_takagi", dict(a=20, b=20, c=40)),
+    ("aniso_takagi", dict(a=20, b=30, c=40)),
+    ("aniso_ohira", dict(p=10, q=20, r=20)),
+    ("aniso_ohira", dict(p=20, q=20, r=20)),
+    ("aniso_ohira", dict(p=20, q=30, r=20)),
+]
+
+
+def xml(params):
+    return "".join(f'<float name="{k}" value="{v}"/>' for k, v in params.items())
+
+
+@pytest.mark.parametrize("name,params", CASES)
+def test_mitsuba_chi_square(name, params):
+    for wi in ([0.0, 0.0, 1.0], [0.6, 0.2, float(np.sqrt(1 - 0.4))]):
+        sample_func, pdf_func = BSDFAdapter(name, xml(params), wi=wi)
+        test = ChiSquareTest(domain=SphericalDomain(), sample_func=sample_func, pdf_func=pdf_func, sample_dim=3)
+        assert test.run(), test.messages
+
+
+@pytest.mark.parametrize("name,params", CASES[:1] + CASES[3:4])
+def test_white_furnace_through_the_bsdf_context(name, params):
+    bsdf = mi.load_dict({"type": name, **params, "f0": 1.0})
+    n = 200_000
+    rng = np.random.default_rng(3)
+    for theta in (0.0, 45.0, 80.0):
+        t = np.radians(theta)
+        si = dr.zeros(mi.SurfaceInteraction3f, n)
+        si.wi = mi.Vector3f(float(np.sin(t)), 0.0, float(np.cos(t)))
+        si.sh_frame = mi.Frame3f(mi.Vector3f(0, 0, 1))
+        u = rng.random((3, n)).astype(np.float32)
+        _, weight = bsdf.sample(mi.BSDFContext(), si, mi.Float(u[0]), mi.Point2f(u[1], u[2]))
+        w = np.array(weight)[0]
+        assert np.all(np.isfinite(w)) and np.all(w >= 0)
+        assert w.mean() <= 1.0 + 3.0 * w.std() / np.sqrt(n), (theta, w.mean())
+
+
+def test_the_example_renders_a_brushed_cylinder(tmp_path):
+    import importlib.util
+
+    path = pathlib.Path(__file__).parents[1] / "examples" / "mitsuba_cylinder.py"
+    spec = importlib.util.spec_from_file_location("mitsuba_cylinder", path)
+    example = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(example)
+    image = np.array(example.render(str(tmp_path / "cylinder.png"), size=64, spp=8))
+    assert (tmp_path / "cylinder.png").stat().st_size > 0
+    luminance = image[..., :3].mean(-1)
+    centre = luminance[16:48, 16:48]
+    # The object covers the middle of the frame and shows a highlight well above its body.
+    assert np.all(np.isfinite(luminance)) and centre.mean() > 0.02
+    assert np.percentile(centre, 99) > 3 * np.median(centre)
