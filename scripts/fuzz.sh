@@ -13,13 +13,13 @@ command -v cargo-fuzz >/dev/null || cargo install cargo-fuzz --locked --version 
 export RUSTC_BOOTSTRAP=1
 targets=${FUZZ_TARGETS:-"capi_models capi_shade capi_tangents capi_bsdf core_levels scene_file cli_args"}
 for target in $targets; do
-  mkdir -p "corpus/$target" "regressions/$target"
   # A target that does not build is a build failure, never a crash: nothing is saved.
   if ! cargo fuzz build "$target" >"build-$target.log" 2>&1; then
     grep -E -A12 '^error' "build-$target.log" | head -60 >&2 || tail -40 "build-$target.log" >&2
     echo "fuzz: $target did not build (full log: fuzz/build-$target.log)" >&2
     exit 1
   fi
+  mkdir -p "corpus/$target" "regressions/$target"
   echo "== fuzz $target for ${seconds}s"
   artifacts="artifacts/$target"
   rm -rf "$artifacts"
