@@ -93,8 +93,12 @@ fn invert_cdf(k2: f64, u: f64) -> f64 {
     let w = (k2 - 1.0) / k2;
     let mut x = if w.abs() < 1e-12 { u.sqrt() } else { (-(u * (-w).ln_1p()).exp_m1() / w).max(0.0).sqrt() };
     let (mut lo, mut hi) = (0.0f64, 1.0f64);
-    for _ in 0..60 {
+    for _ in 0..100 {
         let residual = microfacet_partial(k2, x) - target;
+        // Converged to 1e-13 of the CDF (Newton gets there in about six steps).
+        if residual.abs() <= 1e-13 * total {
+            return x;
+        }
         if residual > 0.0 {
             hi = x;
         } else {
@@ -106,7 +110,8 @@ fn invert_cdf(k2: f64, u: f64) -> f64 {
         if !(next > lo && next < hi) {
             next = 0.5 * (lo + hi);
         }
-        if (next - x).abs() <= 1e-15 || hi - lo <= 1e-15 {
+        // At the rounding floor of x or of the bracket.
+        if (next - x).abs() <= 2e-16 * x || hi - lo <= 2e-16 {
             return next.clamp(0.0, 1.0);
         }
         x = next;
