@@ -42,6 +42,16 @@ fn shading(
     Ok(buf)
 }
 
+/// The four shading arrays as one batch, `run` over it with the GIL released.
+fn with_batch<'py, T: Send>(
+    py: Python<'py>,
+    [normal, tangent, light, view]: [PyReadonlyArray2<'py, f32>; 4],
+    run: impl FnOnce(&aniso::ShadingBatch<'_>) -> Result<T, aniso::BatchError> + Send,
+) -> PyResult<T> {
+    let buf = shading(&normal, &tangent, &light, &view)?;
+    py.detach(move || run(&buf.batch())).map_err(value_error)
+}
+
 /// Interleaves columns back into an `(n, 3)` array.
 fn rows<'py>(py: Python<'py>, columns: &Soa3Buf) -> PyResult<Bound<'py, PyArray2<f32>>> {
     let flat: Vec<f32> = (0..columns.len()).flat_map(|i| columns.get(i).to_array()).collect();
@@ -102,13 +112,12 @@ impl Model {
         light: PyReadonlyArray2<'py, f32>,
         view: PyReadonlyArray2<'py, f32>,
     ) -> PyResult<Bound<'py, PyArray1<f32>>> {
-        let buf = shading(&normal, &tangent, &light, &view)?;
         let model = self.inner;
-        let out = py.detach(move || {
-            let mut out = vec![0.0f32; buf.len()];
-            model.eval_batch(&buf.batch(), &mut out).map(|()| out)
-        });
-        Ok(out.map_err(value_error)?.into_pyarray(py))
+        let out = with_batch(py, [normal, tangent, light, view], |batch| {
+            let mut out = vec![0.0f32; batch.normal.x.len()];
+            model.eval_batch(batch, &mut out).map(|()| out)
+        })?;
+        Ok(out.into_pyarray(py))
     }
 }
 
@@ -145,13 +154,12 @@ impl Material {
         light: PyReadonlyArray2<'py, f32>,
         view: PyReadonlyArray2<'py, f32>,
     ) -> PyResult<Bound<'py, PyArray2<f32>>> {
-        let buf = shading(&normal, &tangent, &light, &view)?;
         let material = self.inner;
-        let rgb = py.detach(move || {
-            let mut rgb = Soa3Buf::zeros(buf.len());
-            material.shade_batch(&buf.batch(), rgb.as_soa_mut()).map(|()| rgb)
-        });
-        rows(py, &rgb.map_err(value_error)?)
+        let rgb = with_batch(py, [normal, tangent, light, view], |batch| {
+            let mut rgb = Soa3Buf::zeros(batch.normal.x.len());
+            material.shade_batch(batch, rgb.as_soa_mut()).map(|()| rgb)
+        })?;
+        rows(py, &rgb)
     }
 }
 
@@ -247,13 +255,12 @@ impl Bsdf {
         light: PyReadonlyArray2<'py, f32>,
         view: PyReadonlyArray2<'py, f32>,
     ) -> PyResult<Bound<'py, PyArray2<f32>>> {
-        let buf = shading(&normal, &tangent, &light, &view)?;
         let bsdf = &self.inner;
-        let out = py.detach(|| {
-            let mut out = Soa3Buf::zeros(buf.len());
-            bsdf.eval_batch(&buf.batch(), out.as_soa_mut()).map(|()| out)
-        });
-        rows(py, &out.map_err(value_error)?)
+        let out = with_batch(py, [normal, tangent, light, view], |batch| {
+            let mut out = Soa3Buf::zeros(batch.normal.x.len());
+            bsdf.eval_batch(batch, out.as_soa_mut()).map(|()| out)
+        })?;
+        rows(py, &out)
     }
 
     /// `pdf(L | E)`, shape `(n,)`.
@@ -265,13 +272,12 @@ impl Bsdf {
         light: PyReadonlyArray2<'py, f32>,
         view: PyReadonlyArray2<'py, f32>,
     ) -> PyResult<Bound<'py, PyArray1<f32>>> {
-        let buf = shading(&normal, &tangent, &light, &view)?;
         let bsdf = &self.inner;
-        let out = py.detach(|| {
-            let mut out = vec![0.0f32; buf.len()];
-            bsdf.pdf_batch(&buf.batch(), &mut out).map(|()| out)
-        });
-        Ok(out.map_err(value_error)?.into_pyarray(py))
+        let out = with_batch(py, [normal, tangent, light, view], |batch| {
+            let mut out = vec![0.0f32; batch.normal.x.len()];
+            bsdf.pdf_batch(batch, &mut out).map(|()| out)
+        })?;
+        Ok(out.into_pyarray(py))
     }
 
     /// One sample per point for uniform `u` of shape `(n, 2)`: `(light, pdf, weight)`.
