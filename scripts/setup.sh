@@ -8,6 +8,9 @@ trap 'fail "failed at line $LINENO: $BASH_COMMAND"' ERR
 
 arch=$(uname -m)
 have_glob() { compgen -G "$1" >/dev/null; }
+# bindgen (embree4-sys) loads libclang.so itself: the -dev package's unversioned link, or a
+# versioned libclang-N.so.* (not libclang-cppN).
+has_libclang() { have_glob '/usr/lib/llvm-*/lib/libclang.so' || have_glob "/usr/lib/$arch-linux-gnu/libclang-[0-9]*.so*"; }
 
 need_apt=()
 command -v cc >/dev/null || need_apt+=(gcc)
@@ -21,10 +24,7 @@ command -v unzip >/dev/null || need_apt+=(unzip)
 command -v sha256sum >/dev/null || need_apt+=(coreutils)
 command -v dpkg >/dev/null || need_apt+=(dpkg)
 [ -f /usr/share/keyrings/debian-archive-keyring.gpg ] || need_apt+=(debian-archive-keyring)
-# bindgen (embree4-sys) loads libclang.so itself: the -dev package's unversioned link, or a
-# versioned libclang-N.so.* (not libclang-cppN).
-have_glob '/usr/lib/llvm-*/lib/libclang.so' || have_glob "/usr/lib/$arch-linux-gnu/libclang-[0-9]*.so*" ||
-  need_apt+=(libclang-dev)
+has_libclang || need_apt+=(libclang-dev)
 # gcc's sanitizer runtimes are separate packages on Debian.
 if [ "$arch" = x86_64 ]; then
   have_glob '/usr/lib/gcc/x86_64-linux-gnu/*/libtsan.so' || need_apt+=(libtsan2)
@@ -54,8 +54,7 @@ if ((${#need_apt[@]})); then
 fi
 
 # Check that what was installed is really there (a package can be renamed between releases).
-have_glob '/usr/lib/llvm-*/lib/libclang.so' || have_glob "/usr/lib/$arch-linux-gnu/libclang-[0-9]*.so*" ||
-  fail "libclang.so is still missing after installing libclang-dev (bindgen needs it)"
+has_libclang || fail "libclang.so is still missing after installing libclang-dev (bindgen needs it)"
 python3 -m pip --version >/dev/null 2>&1 || fail "python3 -m pip still fails after installing python3-pip"
 
 command -v cargo >/dev/null || fail "cargo is required (install Rust with rustup)"

@@ -66,7 +66,7 @@ class _Model:
     def eval(self, normal, tangent, light, view) -> np.ndarray:
         """The specular factor at each point: shape ``(...)``."""
         shape, (n, t, l, v) = _rows(normal, tangent, light, view, names=("normal", "tangent", "light", "view"))
-        return self._model._eval(n, t, l, v).reshape(shape)
+        return self._model._eval((n, t, l, v)).reshape(shape)
 
     @property
     def parameters(self) -> Tuple[float, float, float]:
@@ -139,7 +139,7 @@ class Material:
     def shade(self, normal, tangent, light, view) -> np.ndarray:
         """Linear RGB at each point, shape ``(..., 3)``."""
         shape, (n, t, l, v) = _rows(normal, tangent, light, view, names=("normal", "tangent", "light", "view"))
-        return self._material._shade(n, t, l, v).reshape(shape + (3,))
+        return self._material._shade((n, t, l, v)).reshape(shape + (3,))
 
 
 class _Field:
@@ -199,12 +199,12 @@ class Bsdf:
     def eval(self, normal, tangent, light, view) -> np.ndarray:
         """``f(L, E)``, RGB per steradian without the cosine, shape ``(..., 3)``."""
         shape, (n, t, l, v) = _rows(normal, tangent, light, view, names=("normal", "tangent", "light", "view"))
-        return self._bsdf._eval(n, t, l, v).reshape(shape + (3,))
+        return self._bsdf._eval((n, t, l, v)).reshape(shape + (3,))
 
     def pdf(self, normal, tangent, light, view) -> np.ndarray:
         """The solid-angle density of ``light`` under :meth:`sample`, shape ``(...)``."""
         shape, (n, t, l, v) = _rows(normal, tangent, light, view, names=("normal", "tangent", "light", "view"))
-        return self._bsdf._pdf(n, t, l, v).reshape(shape)
+        return self._bsdf._pdf((n, t, l, v)).reshape(shape)
 
     def sample(self, normal, tangent, view, u):
         """Draws light directions for uniform ``u`` of shape ``(..., 2)``: returns

@@ -42,7 +42,7 @@ fn shading(
     Ok(buf)
 }
 
-/// The four shading arrays as one batch, `run` over it with the GIL released.
+/// The four shading arrays (normal, tangent, light, view) as one batch, `run` over it with the GIL released.
 fn with_batch<'py, T: Send>(
     py: Python<'py>,
     [normal, tangent, light, view]: [PyReadonlyArray2<'py, f32>; 4],
@@ -107,13 +107,10 @@ impl Model {
     fn _eval<'py>(
         &self,
         py: Python<'py>,
-        normal: PyReadonlyArray2<'py, f32>,
-        tangent: PyReadonlyArray2<'py, f32>,
-        light: PyReadonlyArray2<'py, f32>,
-        view: PyReadonlyArray2<'py, f32>,
+        points: [PyReadonlyArray2<'py, f32>; 4],
     ) -> PyResult<Bound<'py, PyArray1<f32>>> {
         let model = self.inner;
-        let out = with_batch(py, [normal, tangent, light, view], |batch| {
+        let out = with_batch(py, points, |batch| {
             let mut out = vec![0.0f32; batch.normal.x.len()];
             model.eval_batch(batch, &mut out).map(|()| out)
         })?;
@@ -149,13 +146,10 @@ impl Material {
     fn _shade<'py>(
         &self,
         py: Python<'py>,
-        normal: PyReadonlyArray2<'py, f32>,
-        tangent: PyReadonlyArray2<'py, f32>,
-        light: PyReadonlyArray2<'py, f32>,
-        view: PyReadonlyArray2<'py, f32>,
+        points: [PyReadonlyArray2<'py, f32>; 4],
     ) -> PyResult<Bound<'py, PyArray2<f32>>> {
         let material = self.inner;
-        let rgb = with_batch(py, [normal, tangent, light, view], |batch| {
+        let rgb = with_batch(py, points, |batch| {
             let mut rgb = Soa3Buf::zeros(batch.normal.x.len());
             material.shade_batch(batch, rgb.as_soa_mut()).map(|()| rgb)
         })?;
@@ -250,13 +244,10 @@ impl Bsdf {
     fn _eval<'py>(
         &self,
         py: Python<'py>,
-        normal: PyReadonlyArray2<'py, f32>,
-        tangent: PyReadonlyArray2<'py, f32>,
-        light: PyReadonlyArray2<'py, f32>,
-        view: PyReadonlyArray2<'py, f32>,
+        points: [PyReadonlyArray2<'py, f32>; 4],
     ) -> PyResult<Bound<'py, PyArray2<f32>>> {
         let bsdf = &self.inner;
-        let out = with_batch(py, [normal, tangent, light, view], |batch| {
+        let out = with_batch(py, points, |batch| {
             let mut out = Soa3Buf::zeros(batch.normal.x.len());
             bsdf.eval_batch(batch, out.as_soa_mut()).map(|()| out)
         })?;
@@ -267,13 +258,10 @@ impl Bsdf {
     fn _pdf<'py>(
         &self,
         py: Python<'py>,
-        normal: PyReadonlyArray2<'py, f32>,
-        tangent: PyReadonlyArray2<'py, f32>,
-        light: PyReadonlyArray2<'py, f32>,
-        view: PyReadonlyArray2<'py, f32>,
+        points: [PyReadonlyArray2<'py, f32>; 4],
     ) -> PyResult<Bound<'py, PyArray1<f32>>> {
         let bsdf = &self.inner;
-        let out = with_batch(py, [normal, tangent, light, view], |batch| {
+        let out = with_batch(py, points, |batch| {
             let mut out = vec![0.0f32; batch.normal.x.len()];
             bsdf.pdf_batch(batch, &mut out).map(|()| out)
         })?;

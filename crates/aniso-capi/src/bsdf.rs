@@ -69,6 +69,24 @@ fn publish(out: *mut *mut AnisoBsdf, bsdf: Bsdf) -> Result<(), AnisoStatus> {
     write_one(out, Box::into_raw(Box::new(AnisoBsdf { bsdf })))
 }
 
+/// The body of both constructors: NULL pointers first, then the model kind and parameters,
+/// then what `make` checks; `*out` is written only on success.
+///
+/// # Safety
+/// As for [`aniso_bsdf_new_conductor`].
+unsafe fn construct(
+    model: *const AnisoSpecular,
+    out: *mut *mut AnisoBsdf,
+    make: impl FnOnce(aniso_core::Specular) -> Result<Bsdf, AnisoStatus> + std::panic::UnwindSafe,
+) -> AnisoStatus {
+    guard::status(|| {
+        // SAFETY: the caller's contract.
+        let model = unsafe { read(model)? };
+        writable(out)?;
+        publish(out, make(model.model()?)?)
+    })
+}
+
 /// # Safety
 /// `bsdf` must be NULL or live.
 unsafe fn bsdf_ref<'a>(bsdf: *const AnisoBsdf) -> Result<&'a Bsdf, AnisoStatus> {
@@ -90,12 +108,9 @@ pub unsafe extern "C" fn aniso_bsdf_new_conductor(
     f0: AnisoVec3,
     out: *mut *mut AnisoBsdf,
 ) -> AnisoStatus {
-    guard::status(|| {
-        // SAFETY: the caller's contract.
-        let model = unsafe { read(model)? };
-        writable(out)?;
-        publish(out, Bsdf::conductor(model.model()?, f0.into()).map_err(status::from_param)?)
-    })
+    let make = |specular| Bsdf::conductor(specular, f0.into()).map_err(status::from_param);
+    // SAFETY: the caller's contract.
+    unsafe { construct(model, out, make) }
 }
 
 /// A conductor BSDF of a measured metal (`ANISO_METAL_*`); as `aniso_bsdf_new_conductor`, an
@@ -109,11 +124,7 @@ pub unsafe extern "C" fn aniso_bsdf_new_metal(
     metal: AnisoMetal,
     out: *mut *mut AnisoBsdf,
 ) -> AnisoStatus {
-    guard::status(|| {
-        // SAFETY: the caller's contract.
-        let model = unsafe { read(model)? };
-        writable(out)?;
-        let specular = model.model()?;
+    let make = |specular| {
         let metal = match metal {
             ANISO_METAL_ALUMINIUM => Metal::Aluminium,
             ANISO_METAL_STEEL => Metal::Steel,
@@ -122,8 +133,10 @@ pub unsafe extern "C" fn aniso_bsdf_new_metal(
             ANISO_METAL_COPPER => Metal::Copper,
             _ => return Err(ANISO_STATUS_INVALID_ARGUMENT),
         };
-        publish(out, Bsdf::metal(specular, metal).map_err(status::from_param)?)
-    })
+        Bsdf::metal(specular, metal).map_err(status::from_param)
+    };
+    // SAFETY: the caller's contract.
+    unsafe { construct(model, out, make) }
 }
 
 /// Releases a BSDF. NULL is accepted and ignored. Not concurrently with its use.
