@@ -1,12 +1,18 @@
 //! Throughput of the BSDFs: `eval`, `pdf` and `sample` over batches of 1024 points, and the
-//! cost of creating one (its tables included). The batches run at the scalar level (no SIMD
-//! backend yet), so there is one function per operation.
+//! cost of creating one (its tables included). Each operation runs as `reference` (the `f64`
+//! single-point functions in a loop, the plain alternative), `scalar` (the lane form at one
+//! lane) and `simd` (the lane form at the best level of this CPU).
 
 use aniso::bsdf::{SampleBatch, SampleOut};
 use aniso::glam::Vec3;
-use aniso::{Bsdf, Microfacet, Ohira, Soa3Buf, Specular};
+use aniso::{Bsdf, Level, Microfacet, Ohira, Soa3Buf, Specular};
 use aniso_benches::Points;
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+
+/// The batch levels measured, by the name the README uses.
+fn levels() -> [(&'static str, Level); 2] {
+    [("scalar", Level::Scalar), ("simd", Level::best())]
+}
 
 fn bsdf(c: &mut Criterion) {
     let microfacet = Microfacet::default();
@@ -19,6 +25,7 @@ fn bsdf(c: &mut Criterion) {
     let batch = points.batch();
     let u1: Vec<f32> = (0..length).map(|i| (i as f32 * 0.618_034) % 1.0).collect();
     let u2: Vec<f32> = (0..length).map(|i| (i as f32 * 0.754_877_7) % 1.0).collect();
+    let input = SampleBatch { normal: batch.normal, tangent: batch.tangent, view: batch.view, u1: &u1, u2: &u2 };
     let mut group = c.benchmark_group("bsdf");
     for (name, model) in models {
         group.throughput(Throughput::Elements(1));
@@ -27,22 +34,47 @@ fn bsdf(c: &mut Criterion) {
         });
         let bsdf = Bsdf::conductor(model, Vec3::new(0.95, 0.64, 0.54)).expect("valid");
         group.throughput(Throughput::Elements(length as u64));
-        let mut value = Soa3Buf::zeros(length);
-        group.bench_function(BenchmarkId::new(format!("{name}_eval"), length), |b| {
-            b.iter(|| bsdf.eval_batch(std::hint::black_box(&batch), value.as_soa_mut()).expect("well formed"))
-        });
-        let mut pdf = vec![0.0f32; length];
-        group.bench_function(BenchmarkId::new(format!("{name}_pdf"), length), |b| {
-            b.iter(|| bsdf.pdf_batch(std::hint::black_box(&batch), &mut pdf).expect("well formed"))
-        });
+        let (mut value, mut pdf) = (Soa3Buf::zeros(length), vec![0.0f32; length]);
         let (mut light, mut weight) = (Soa3Buf::zeros(length), Soa3Buf::zeros(length));
-        let input = SampleBatch { normal: batch.normal, tangent: batch.tangent, view: batch.view, u1: &u1, u2: &u2 };
-        group.bench_function(BenchmarkId::new(format!("{name}_sample"), length), |b| {
+        let at = |i: usize| (batch.normal.get(i), batch.tangent.get(i), batch.light.get(i), batch.view.get(i));
+        group.bench_function(BenchmarkId::new(format!("{name}_eval"), "reference"), |b| {
             b.iter(|| {
-                let out = SampleOut { light: light.as_soa_mut(), pdf: &mut pdf, weight: weight.as_soa_mut() };
-                bsdf.sample_batch(std::hint::black_box(&input), out).expect("well formed")
+                for i in 0..length {
+                    let (n, t, l, e) = at(i);
+                    value.as_soa_mut().set(i, bsdf.eval(n, t, l, e));
+                }
             })
         });
+        group.bench_function(BenchmarkId::new(format!("{name}_pdf"), "reference"), |b| {
+            b.iter(|| {
+                for (i, slot) in pdf.iter_mut().enumerate() {
+                    let (n, t, l, e) = at(i);
+                    *slot = bsdf.pdf(n, t, l, e);
+                }
+            })
+        });
+        group.bench_function(BenchmarkId::new(format!("{name}_sample"), "reference"), |b| {
+            b.iter(|| {
+                for (i, slot) in pdf.iter_mut().enumerate() {
+                    let (n, t, _, e) = at(i);
+                    *slot = bsdf.sample(n, t, e, u1[i], u2[i]).map_or(0.0, |s| s.pdf);
+                }
+            })
+        });
+        for (level_name, level) in levels() {
+            group.bench_function(BenchmarkId::new(format!("{name}_eval"), level_name), |b| {
+                b.iter(|| bsdf.eval_batch_at(level, std::hint::black_box(&batch), value.as_soa_mut()).expect("ok"))
+            });
+            group.bench_function(BenchmarkId::new(format!("{name}_pdf"), level_name), |b| {
+                b.iter(|| bsdf.pdf_batch_at(level, std::hint::black_box(&batch), &mut pdf).expect("ok"))
+            });
+            group.bench_function(BenchmarkId::new(format!("{name}_sample"), level_name), |b| {
+                b.iter(|| {
+                    let out = SampleOut { light: light.as_soa_mut(), pdf: &mut pdf, weight: weight.as_soa_mut() };
+                    bsdf.sample_batch_at(level, std::hint::black_box(&input), out).expect("ok")
+                })
+            });
+        }
     }
     group.finish();
 }

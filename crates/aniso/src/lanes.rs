@@ -1,7 +1,7 @@
 //! The vector abstraction the kernels are written in, its scalar implementation (the scalar
 //! reference is the kernel at one lane), and a 3-vector of lanes.
 
-use std::ops::{Add, BitAnd, Div, Mul, Sub};
+use std::ops::{Add, BitAnd, BitOr, Div, Mul, Sub};
 
 /// A vector of `f32` lanes.
 ///
@@ -17,7 +17,7 @@ pub(crate) trait Lanes:
     /// Number of lanes.
     const WIDTH: usize;
     /// A per-lane boolean.
-    type Mask: Copy + BitAnd<Output = Self::Mask>;
+    type Mask: Copy + BitAnd<Output = Self::Mask> + BitOr<Output = Self::Mask>;
 
     fn splat(value: f32) -> Self;
     /// Loads the first `WIDTH` values; panics if `values` is shorter.
@@ -43,6 +43,21 @@ pub(crate) trait Lanes:
     fn select(mask: Self::Mask, yes: Self, no: Self) -> Self;
     /// Whether every lane of `mask` is true.
     fn all(mask: Self::Mask) -> bool;
+    /// Rounded toward zero to an integer value, for `|self| < 2^31` (other lanes, NaN
+    /// included, are unspecified and must be masked out).
+    fn truncate(self) -> Self;
+    /// The lanes' bits read as `i32` and converted to `f32` (exact below `2^24`).
+    fn bits_to_float(self) -> Self;
+    /// Integer-valued lanes converted to `i32`, returned as the bits of the lanes.
+    fn float_to_bits(self) -> Self;
+    /// `table[index]` per lane for integer-valued `index`, clamped into the table (NaN to
+    /// 0); 0 for an empty table.
+    fn gather(table: &[f32], index: Self) -> Self;
+
+    #[inline(always)]
+    fn lt(self, other: Self) -> Self::Mask {
+        other.gt(self)
+    }
 
     #[inline(always)]
     fn abs(self) -> Self {
@@ -117,6 +132,41 @@ impl Lanes for f32 {
     fn all(mask: bool) -> bool {
         mask
     }
+    #[inline(always)]
+    fn truncate(self) -> Self {
+        self.trunc()
+    }
+    #[inline(always)]
+    fn bits_to_float(self) -> Self {
+        self.to_bits() as i32 as f32
+    }
+    #[inline(always)]
+    fn float_to_bits(self) -> Self {
+        f32::from_bits(self as i32 as u32)
+    }
+    #[inline(always)]
+    fn gather(table: &[f32], index: Self) -> Self {
+        gather_one(table, index)
+    }
+}
+
+/// One lane of [`Lanes::gather`], for the backends without a gather instruction.
+#[inline(always)]
+pub(crate) fn gather_one(table: &[f32], index: f32) -> f32 {
+    // `as` saturates and sends NaN to 0.
+    let last = table.len().saturating_sub(1);
+    table.get((index as usize).min(last)).copied().unwrap_or(0.0)
+}
+
+/// [`Lanes::gather`] one lane at a time, through memory.
+#[inline(always)]
+pub(crate) fn gather_by_lane<S: Lanes>(table: &[f32], index: S) -> S {
+    let mut lanes = [0.0f32; 16];
+    index.store(&mut lanes);
+    for lane in &mut lanes[..S::WIDTH] {
+        *lane = gather_one(table, *lane);
+    }
+    S::load(&lanes)
 }
 
 /// Three lane vectors: `WIDTH` 3-vectors in structure-of-arrays form.

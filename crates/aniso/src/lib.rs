@@ -49,6 +49,7 @@ pub mod bsdf;
 pub mod cylinder;
 pub mod error;
 pub mod frame;
+mod lane_math;
 mod lanes;
 pub mod limits;
 mod lobe;

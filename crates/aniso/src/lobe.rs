@@ -94,7 +94,7 @@ pub(crate) struct AzimuthTable {
 }
 
 /// Bins of the azimuth table over a quadrant of `psi`.
-const BINS: usize = 256;
+pub(crate) const BINS: usize = 256;
 
 impl AzimuthTable {
     /// The table for a lobe with stretch `A`, `B` and azimuthal marginal `marginal(k^2)`
@@ -120,6 +120,16 @@ impl AzimuthTable {
             cdf.push(total);
         }
         Self { a, b, cdf }
+    }
+
+    /// The stretch `(A, B)`.
+    pub(crate) fn stretch(&self) -> (f64, f64) {
+        (self.a, self.b)
+    }
+
+    /// The cumulative bin masses, `BINS + 1` of them, from 0.
+    pub(crate) fn cdf(&self) -> &[f64] {
+        &self.cdf
     }
 
     /// `int_0^{2 pi} marginal(k^2(az)) d az` (= `4 total / (A B)`).

@@ -104,8 +104,8 @@ pub struct SmithTable {
     values: Vec<f64>,
 }
 
-const COS_STEPS: usize = 40;
-const SIN_STEPS: usize = 16;
+pub(crate) const COS_STEPS: usize = 40;
+pub(crate) const SIN_STEPS: usize = 16;
 
 impl SmithTable {
     /// A table with no entries, to be replaced by [`Self::new`] (for an NDF that holds its
@@ -129,6 +129,11 @@ impl SmithTable {
             }
         }
         Self { values }
+    }
+
+    /// The tabulated `V`, row by row of `cos(theta_w)`, `SIN_STEPS + 1` per row.
+    pub(crate) fn values(&self) -> &[f64] {
+        &self.values
     }
 
     /// `Lambda(w)` for a unit local `w` with `w.z > 0`.

@@ -1,13 +1,16 @@
 //! The BSDFs against independent values: Pearson's chi-square test of the sampling against
 //! the pdf integrated over each cell by adaptive cubature, a white furnace by quadrature (and
 //! against the Monte Carlo mean of the sample weights), normalization, reciprocity and the
-//! consistency of `sample` with `eval` and `pdf`.
+//! consistency of `sample` with `eval` and `pdf`. The sampling and energy tests run on both
+//! forms of the BSDF: the `f64` reference (`Bsdf::sample`, `Bsdf::pdf`) and the `f32` lane form
+//! of the batches at the best SIMD level of this CPU.
 
 use std::f64::consts::PI;
 
+use aniso::bsdf::{SampleBatch, SampleOut};
 use aniso::glam::Vec3;
 use aniso::microfacet::TakagiNdf;
-use aniso::{Bsdf, Microfacet, Ohira, Specular};
+use aniso::{Bsdf, Level, Microfacet, Ohira, ShadingBatch, Soa3, Soa3Buf, Soa3Mut, Specular};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use statrs::distribution::{ChiSquared, ContinuousCDF};
@@ -95,6 +98,70 @@ fn below_noise(samples: f64) -> impl Fn(f64) -> f64 {
 const COS_CELLS: usize = 16;
 const AZ_CELLS: usize = 32;
 
+/// The form of the BSDF a test runs on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Form {
+    /// The `f64` single-point functions.
+    Reference,
+    /// The batches at a SIMD level.
+    Batch(Level),
+}
+
+/// A drawn direction: `(light, pdf, weight)`, `None` for a failed sample.
+type Drawn = Option<(Vec3, f32, Vec3)>;
+
+impl Form {
+    /// `(f, pdf)` of one point.
+    fn eval_pdf(self, bsdf: &Bsdf, tangent: Vec3, light: Vec3, view: Vec3) -> (Vec3, f32) {
+        let Form::Batch(level) = self else { return bsdf.eval_pdf(Vec3::Z, tangent, light, view) };
+        let column = |v: Vec3| [[v.x], [v.y], [v.z]];
+        let (n, t, l, e) = (column(Vec3::Z), column(tangent), column(light), column(view));
+        fn soa(c: &[[f32; 1]; 3]) -> Soa3<'_> {
+            Soa3::new(&c[0], &c[1], &c[2])
+        }
+        let batch = ShadingBatch { normal: soa(&n), tangent: soa(&t), light: soa(&l), view: soa(&e) };
+        let (mut r, mut g, mut b, mut pdf) = ([0.0f32], [0.0f32], [0.0f32], [0.0f32]);
+        bsdf.eval_batch_at(level, &batch, Soa3Mut::new(&mut r, &mut g, &mut b)).unwrap();
+        bsdf.pdf_batch_at(level, &batch, &mut pdf).unwrap();
+        (Vec3::new(r[0], g[0], b[0]), pdf[0])
+    }
+
+    /// `count` samples with uniform numbers from `rng`.
+    fn sample(self, bsdf: &Bsdf, case: &Case, count: usize, rng: &mut Pcg64) -> Vec<Drawn> {
+        let Form::Batch(level) = self else {
+            return (0..count)
+                .map(|_| {
+                    bsdf.sample(Vec3::Z, case.tangent, case.view, rng.random(), rng.random())
+                        .map(|s| (s.light, s.pdf, s.weight))
+                })
+                .collect();
+        };
+        let mut drawn = Vec::with_capacity(count);
+        let chunk = 4096;
+        let repeat = |v: f32| vec![v; chunk];
+        let column = |v: Vec3| [repeat(v.x), repeat(v.y), repeat(v.z)];
+        let (n, t, e) = (column(Vec3::Z), column(case.tangent), column(case.view));
+        fn soa(c: &[Vec<f32>; 3]) -> Soa3<'_> {
+            Soa3::new(&c[0], &c[1], &c[2])
+        }
+        let (mut light, mut weight, mut pdf) = (Soa3Buf::zeros(chunk), Soa3Buf::zeros(chunk), vec![0.0f32; chunk]);
+        while drawn.len() < count {
+            let (u1, u2): (Vec<f32>, Vec<f32>) = (0..chunk).map(|_| (rng.random::<f32>(), rng.random::<f32>())).unzip();
+            let input = SampleBatch { normal: soa(&n), tangent: soa(&t), view: soa(&e), u1: &u1, u2: &u2 };
+            let out = SampleOut { light: light.as_soa_mut(), pdf: &mut pdf, weight: weight.as_soa_mut() };
+            bsdf.sample_batch_at(level, &input, out).unwrap();
+            let take = chunk.min(count - drawn.len());
+            drawn.extend((0..take).map(|i| (pdf[i] > 0.0).then(|| (light.get(i), pdf[i], weight.get(i)))));
+        }
+        drawn
+    }
+}
+
+/// Both forms: the reference and the batches at the best level.
+fn forms() -> [Form; 2] {
+    [Form::Reference, Form::Batch(Level::best())]
+}
+
 struct Case {
     model: Specular,
     view: Vec3,
@@ -165,40 +232,50 @@ fn each_case(check: impl Fn(&Case) -> Result<(), String> + Sync) {
 
 #[test]
 fn sampling_matches_the_pdf_by_chi_square() {
-    let significance = 1.0 - (1.0 - 0.01f64).powf(1.0 / cases().len() as f64);
-    each_case(|case| {
+    let significance = 1.0 - (1.0 - 0.01f64).powf(1.0 / (forms().len() * cases().len()) as f64);
+    each_case(|case| forms().into_iter().try_for_each(|form| chi_square(form, case, significance)));
+}
+
+fn chi_square(form: Form, case: &Case, significance: f64) -> Result<(), String> {
+    {
         let bsdf = Bsdf::conductor(case.model, Vec3::ONE).unwrap();
         let mut rng = Pcg64::seed_from_u64(7);
         let mut observed = vec![0.0; COS_CELLS * AZ_CELLS];
-        for _ in 0..SAMPLES {
-            let Some(s) = bsdf.sample(Vec3::Z, case.tangent, case.view, rng.random(), rng.random()) else { continue };
-            let cos = f64::from(s.light.z).clamp(0.0, 1.0 - 1e-12);
-            let az = f64::from(s.light.y).atan2(f64::from(s.light.x)).rem_euclid(2.0 * PI);
+        for (light, _, _) in form.sample(&bsdf, case, SAMPLES, &mut rng).into_iter().flatten() {
+            let cos = f64::from(light.z).clamp(0.0, 1.0 - 1e-12);
+            let az = f64::from(light.y).atan2(f64::from(light.x)).rem_euclid(2.0 * PI);
             let (i, j) =
                 ((cos * COS_CELLS as f64) as usize, ((az / (2.0 * PI) * AZ_CELLS as f64) as usize).min(AZ_CELLS - 1));
             observed[i * AZ_CELLS + j] += 1.0;
         }
-        let pdf = |cos: f64, az: f64| f64::from(bsdf.pdf(Vec3::Z, case.tangent, direction(cos, az), case.view));
+        let pdf = |cos: f64, az: f64| f64::from(form.eval_pdf(&bsdf, case.tangent, direction(cos, az), case.view).1);
         let expected: Vec<f64> = over_cells(&pdf, COS_CELLS, AZ_CELLS, &below_noise(SAMPLES as f64))
             .into_iter()
             .map(|p| p * SAMPLES as f64)
             .collect();
         let (chi2, p_value, dof) = pearson(&observed, &expected);
         if p_value < significance {
-            Err(format!("{}: chi2 {chi2:.1} with {dof} dof, p = {p_value:.2e} < {significance:.2e}", case.label))
+            Err(format!(
+                "{} ({form:?}): chi2 {chi2:.1} with {dof} dof, p = {p_value:.2e} < {significance:.2e}",
+                case.label
+            ))
         } else {
             Ok(())
         }
-    });
+    }
 }
 
 #[test]
 fn white_furnace_and_normalization() {
-    each_case(|case| {
+    each_case(|case| forms().into_iter().try_for_each(|form| furnace(form, case)));
+}
+
+fn furnace(form: Form, case: &Case) -> Result<(), String> {
+    {
         let bsdf = Bsdf::conductor(case.model, Vec3::ONE).unwrap();
         let integrand = |cos: f64, az: f64| {
             let light = direction(cos, az);
-            let (f, pdf) = bsdf.eval_pdf(Vec3::Z, case.tangent, light, case.view);
+            let (f, pdf) = form.eval_pdf(&bsdf, case.tangent, light, case.view);
             (f64::from(f.x) * f64::from(light.z), f64::from(pdf))
         };
         let accept = |value: f64| 1e-6f64.max(1e-5 * value.abs());
@@ -208,10 +285,10 @@ fn white_furnace_and_normalization() {
         let mut rng = Pcg64::seed_from_u64(11);
         let (mut sum, mut sum2, mut failed) = (0.0, 0.0, 0usize);
         let n = 200_000;
-        for _ in 0..n {
-            match bsdf.sample(Vec3::Z, case.tangent, case.view, rng.random(), rng.random()) {
-                Some(s) => {
-                    let w = f64::from(s.weight.x);
+        for drawn in form.sample(&bsdf, case, n, &mut rng) {
+            match drawn {
+                Some((_, _, weight)) => {
+                    let w = f64::from(weight.x);
                     (sum, sum2) = (sum + w, sum2 + w * w);
                 }
                 None => failed += 1,
@@ -231,8 +308,8 @@ fn white_furnace_and_normalization() {
         if (pdf_mass - success).abs() > 1e-3 + 3.0 * success_error {
             problems.push(format!("int pdf = {pdf_mass} vs share of successful samples {success}"));
         }
-        if problems.is_empty() { Ok(()) } else { Err(format!("{}: {}", case.label, problems.join("; "))) }
-    });
+        if problems.is_empty() { Ok(()) } else { Err(format!("{} ({form:?}): {}", case.label, problems.join("; "))) }
+    }
 }
 
 #[test]

@@ -1,8 +1,10 @@
-//! The BSDF over structure-of-arrays batches. Every length is checked before anything is
-//! written; the points run one after another at the scalar level.
+//! The BSDF over structure-of-arrays batches, at every SIMD level (the lane form of
+//! `super::lanes`). Every length is checked before anything is written.
 
 use super::Bsdf;
+use super::lanes::{EvalKernel, PdfKernel, SampleKernel};
 use crate::error::BatchError;
+use crate::simd::{self, Level};
 use crate::soa::{ShadingBatch, Soa3, Soa3Mut, check_length};
 
 /// The inputs of a batch of samples: normal, tangent, view, and two uniform numbers in
@@ -47,45 +49,54 @@ impl SampleBatch<'_> {
 }
 
 impl Bsdf {
-    /// `out[i] = f(L_i, E_i)`, RGB (`out.x` red).
-    pub fn eval_batch(&self, input: &ShadingBatch<'_>, mut out: Soa3Mut<'_>) -> Result<(), BatchError> {
+    /// `out[i] = f(L_i, E_i)`, RGB (`out.x` red), at [`simd::active_level`].
+    pub fn eval_batch(&self, input: &ShadingBatch<'_>, out: Soa3Mut<'_>) -> Result<(), BatchError> {
+        self.eval_batch_at(simd::active_level()?, input, out)
+    }
+
+    /// [`Self::eval_batch`] at a chosen level; an unsupported level is an error.
+    pub fn eval_batch_at(&self, level: Level, input: &ShadingBatch<'_>, out: Soa3Mut<'_>) -> Result<(), BatchError> {
         let n = input.checked_len()?;
         out.check(["out.r", "out.g", "out.b"], n)?;
-        crate::simd::clear_upper_state();
-        for i in 0..n {
-            let value = self.eval(input.normal.get(i), input.tangent.get(i), input.light.get(i), input.view.get(i));
-            out.set(i, value);
-        }
-        Ok(())
+        simd::run(level, &EvalKernel(&self.lanes), input, [out.x, out.y, out.z])
     }
 
-    /// `out[i] = pdf(L_i | E_i)`.
+    /// `out[i] = pdf(L_i | E_i)`, at [`simd::active_level`].
     pub fn pdf_batch(&self, input: &ShadingBatch<'_>, out: &mut [f32]) -> Result<(), BatchError> {
+        self.pdf_batch_at(simd::active_level()?, input, out)
+    }
+
+    /// [`Self::pdf_batch`] at a chosen level.
+    pub fn pdf_batch_at(&self, level: Level, input: &ShadingBatch<'_>, out: &mut [f32]) -> Result<(), BatchError> {
         let n = input.checked_len()?;
         check_length("pdf", out.len(), n)?;
-        crate::simd::clear_upper_state();
-        for (i, slot) in out.iter_mut().enumerate() {
-            *slot = self.pdf(input.normal.get(i), input.tangent.get(i), input.light.get(i), input.view.get(i));
-        }
-        Ok(())
+        simd::run(level, &PdfKernel(&self.lanes), input, [out])
     }
 
-    /// One sample per point.
+    /// One sample per point, at [`simd::active_level`].
     pub fn sample_batch(&self, input: &SampleBatch<'_>, out: SampleOut<'_>) -> Result<(), BatchError> {
+        self.sample_batch_at(simd::active_level()?, input, out)
+    }
+
+    /// [`Self::sample_batch`] at a chosen level.
+    pub fn sample_batch_at(&self, level: Level, input: &SampleBatch<'_>, out: SampleOut<'_>) -> Result<(), BatchError> {
         let n = input.checked_len()?;
-        let SampleOut { mut light, pdf, mut weight } = out;
+        let SampleOut { light, pdf, weight } = out;
         light.check(["light.x", "light.y", "light.z"], n)?;
         check_length("pdf", pdf.len(), n)?;
         weight.check(["weight.r", "weight.g", "weight.b"], n)?;
-        crate::simd::clear_upper_state();
-        for (i, slot) in pdf.iter_mut().enumerate() {
-            let drawn =
-                self.sample(input.normal.get(i), input.tangent.get(i), input.view.get(i), input.u1[i], input.u2[i]);
-            let (l, p, w) = drawn.map_or(Default::default(), |s| (s.light, s.pdf, s.weight));
-            light.set(i, l);
-            *slot = p;
-            weight.set(i, w);
-        }
-        Ok(())
+        // The driver's light slot carries the uniform numbers (see `SampleKernel`).
+        let driven = ShadingBatch {
+            normal: input.normal,
+            tangent: input.tangent,
+            light: Soa3::new(input.u1, input.u2, input.u1),
+            view: input.view,
+        };
+        simd::run(
+            level,
+            &SampleKernel(&self.lanes),
+            &driven,
+            [light.x, light.y, light.z, pdf, weight.x, weight.y, weight.z],
+        )
     }
 }

@@ -20,7 +20,12 @@
 //! The azimuth of either lobe is sampled from a table (piecewise constant in a stretched
 //! angle), so the sampling density differs slightly from `D cos` or `psi / Z`: `pdf` returns
 //! exactly the density sampled (the estimator stays unbiased), while `f` keeps the exact
-//! lobe. Evaluation runs in `f64`; the batches loop over points at the scalar level.
+//! lobe.
+//!
+//! Two forms: the single-point functions ([`Bsdf::eval`], [`Bsdf::pdf`], [`Bsdf::sample`])
+//! run in `f64` and are the reference; the batches ([`Bsdf::eval_batch`], ...) run the same
+//! formulas in `f32` over SIMD lanes at every level (`lanes`), within [`TOLERANCE`] of the
+//! reference. Each form's `sample` draws exactly the density its own `pdf` returns.
 
 use glam::{DVec3, Vec3};
 
@@ -32,8 +37,19 @@ use crate::ohira::OhiraLobe;
 
 mod batch;
 pub mod fresnel;
+mod lanes;
 
 pub use batch::{SampleBatch, SampleOut};
+
+/// The agreement of the batches (every SIMD level) with the `f64` reference, for `f` and
+/// `pdf` alike: `|batch - reference| <= TOLERANCE (|reference| + 1e-4 peak)`, `peak` the
+/// largest value over the lobe; for `pdf`, where the half vector lies at an edge of the
+/// piecewise-constant azimuth density, against the reference at a direction within 1e-4 (the
+/// two roundings may pick neighbouring bins, whose densities differ by up to 2% for the
+/// sharpest lobe). Measured worst cases away from bin edges: `f` 2.5e-4 relative (the sharpest
+/// lobe, `(0.1, 4, 40)`, where `f32` rounding moves the half vector), `pdf` 1.8e-3 (a half
+/// vector next to the normal, or from `L` nearly opposite `E` at grazing).
+pub const TOLERANCE: f32 = 5e-3;
 pub use fresnel::{Metal, Schlick};
 
 /// A model's normalized lobe, made from the one list of models ([`Specular`]).
@@ -49,6 +65,8 @@ pub struct Bsdf {
     model: Specular,
     lobe: Lobe,
     fresnel: Schlick,
+    /// The same in `f32`, for the batches.
+    lanes: lanes::BsdfLanes,
 }
 
 /// A drawn direction: `light` unit, `pdf` as [`Bsdf::pdf`] gives it, `weight = f |n.L| / pdf`.
@@ -106,7 +124,8 @@ impl Bsdf {
             Specular::Microfacet(m) => Lobe::Takagi(Box::new(TakagiNdf::new(m))),
             Specular::Ohira(m) => Lobe::Ohira(OhiraLobe::new(m)),
         };
-        Ok(Self { model, lobe, fresnel })
+        let lanes = lanes::BsdfLanes::new(&lobe, &fresnel);
+        Ok(Self { model, lobe, fresnel, lanes })
     }
 
     /// A conductor of a measured metal ([`Metal::f0`]).

@@ -47,6 +47,21 @@ impl TakagiNdf {
         if h.z <= 0.0 { 0.0 } else { self.two_c * h.z / (h.z * h.z + self.a2 * h.x * h.x + self.b2 * h.y * h.y) }
     }
 
+    /// `2c`, the peak of `phi`.
+    pub(crate) fn two_c(&self) -> f64 {
+        self.two_c
+    }
+
+    /// The azimuth table the sampler draws from.
+    pub(crate) fn azimuth(&self) -> &AzimuthTable {
+        &self.azimuth
+    }
+
+    /// Smith's `Lambda` table.
+    pub(crate) fn smith_table(&self) -> &SmithTable {
+        &self.smith
+    }
+
     /// Smith's `Lambda(w)` from the table, for a unit local `w` above the surface.
     #[inline]
     pub fn lambda(&self, w: DVec3) -> f64 {

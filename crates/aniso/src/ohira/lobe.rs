@@ -33,6 +33,16 @@ impl OhiraLobe {
         self.z
     }
 
+    /// `2r`, the peak of `psi`.
+    pub(crate) fn two_r(&self) -> f64 {
+        self.two_r
+    }
+
+    /// The azimuth table the sampler draws from.
+    pub(crate) fn azimuth(&self) -> &AzimuthTable {
+        &self.azimuth
+    }
+
     /// `psi(d)` of eq. 5 for a unit `d` in the lobe frame: `2r d_z / (d_z^2 + A^2 d_x^2 + B^2 d_y^2)`,
     /// 0 where `d_z <= 0`.
     #[inline]

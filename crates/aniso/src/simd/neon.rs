@@ -1,10 +1,10 @@
 //! aarch64 backend: NEON, 4 lanes. NEON is part of aarch64, so it needs no detection.
 
 use std::arch::aarch64::*;
-use std::ops::{Add, BitAnd, Div, Mul, Sub};
+use std::ops::{Add, BitAnd, BitOr, Div, Mul, Sub};
 
 use super::drive;
-use crate::lanes::Lanes;
+use crate::lanes::{Lanes, gather_by_lane};
 use crate::point::Kernel;
 use crate::soa::ShadingBatch;
 
@@ -52,6 +52,14 @@ impl BitAnd for NeonMask {
     #[inline(always)]
     fn bitand(self, o: Self) -> Self {
         Self(vandq_u32(self.0, o.0))
+    }
+}
+
+impl BitOr for NeonMask {
+    type Output = Self;
+    #[inline(always)]
+    fn bitor(self, o: Self) -> Self {
+        Self(vorrq_u32(self.0, o.0))
     }
 }
 
@@ -114,6 +122,22 @@ impl Lanes for Neon {
     #[inline(always)]
     fn all(mask: Self::Mask) -> bool {
         vminvq_u32(mask.0) != 0
+    }
+    #[inline(always)]
+    fn truncate(self) -> Self {
+        Self(vcvtq_f32_s32(vcvtq_s32_f32(self.0)))
+    }
+    #[inline(always)]
+    fn bits_to_float(self) -> Self {
+        Self(vcvtq_f32_s32(vreinterpretq_s32_f32(self.0)))
+    }
+    #[inline(always)]
+    fn float_to_bits(self) -> Self {
+        Self(vreinterpretq_f32_s32(vcvtq_s32_f32(self.0)))
+    }
+    #[inline(always)]
+    fn gather(table: &[f32], index: Self) -> Self {
+        gather_by_lane(table, index)
     }
 }
 

@@ -1,10 +1,10 @@
 //! x86-64 backends: SSE2 (4 lanes), AVX2 (8 lanes) and AVX-512F (16 lanes).
 
 use std::arch::x86_64::*;
-use std::ops::{Add, BitAnd, Div, Mul, Sub};
+use std::ops::{Add, BitAnd, BitOr, Div, Mul, Sub};
 
 use super::drive;
-use crate::lanes::Lanes;
+use crate::lanes::{Lanes, gather_by_lane};
 use crate::point::Kernel;
 use crate::soa::ShadingBatch;
 
@@ -60,6 +60,15 @@ impl BitAnd for VectorMask<__m128> {
     fn bitand(self, o: Self) -> Self {
         // SAFETY: SSE2 is part of x86-64.
         Self(unsafe { _mm_and_ps(self.0, o.0) })
+    }
+}
+
+impl BitOr for VectorMask<__m128> {
+    type Output = Self;
+    #[inline(always)]
+    fn bitor(self, o: Self) -> Self {
+        // SAFETY: SSE2 is part of x86-64.
+        Self(unsafe { _mm_or_ps(self.0, o.0) })
     }
 }
 
@@ -134,6 +143,25 @@ impl Lanes for Sse2 {
         // SAFETY: SSE2 is part of x86-64.
         unsafe { _mm_movemask_ps(mask.0) == 0xf }
     }
+    #[inline(always)]
+    fn truncate(self) -> Self {
+        // SAFETY: SSE2 is part of x86-64.
+        Self(unsafe { _mm_cvtepi32_ps(_mm_cvttps_epi32(self.0)) })
+    }
+    #[inline(always)]
+    fn bits_to_float(self) -> Self {
+        // SAFETY: SSE2 is part of x86-64.
+        Self(unsafe { _mm_cvtepi32_ps(_mm_castps_si128(self.0)) })
+    }
+    #[inline(always)]
+    fn float_to_bits(self) -> Self {
+        // SAFETY: SSE2 is part of x86-64.
+        Self(unsafe { _mm_castsi128_ps(_mm_cvttps_epi32(self.0)) })
+    }
+    #[inline(always)]
+    fn gather(table: &[f32], index: Self) -> Self {
+        gather_by_lane(table, index)
+    }
 }
 
 #[derive(Clone, Copy)]
@@ -147,6 +175,22 @@ impl BitAnd for VectorMask<__m256> {
         // SAFETY: as for `Avx2`'s operators.
         Self(unsafe { _mm256_and_ps(self.0, o.0) })
     }
+}
+
+impl BitOr for VectorMask<__m256> {
+    type Output = Self;
+    #[inline(always)]
+    fn bitor(self, o: Self) -> Self {
+        // SAFETY: as for `Avx2`'s operators.
+        Self(unsafe { _mm256_or_ps(self.0, o.0) })
+    }
+}
+
+/// The lanes' integer table indices, clamped into `[0, len - 1]` (`len >= 1`).
+macro_rules! clamped_indices {
+    ($index:expr, $len:expr, $cvtt:ident, $max:ident, $min:ident, $set1:ident) => {
+        $min($max($cvtt($index), $set1(0)), $set1(($len - 1) as i32))
+    };
 }
 
 impl Lanes for Avx2 {
@@ -222,6 +266,39 @@ impl Lanes for Avx2 {
         // SAFETY: AVX detected (see `Lanes`).
         unsafe { _mm256_movemask_ps(mask.0) == 0xff }
     }
+    #[inline(always)]
+    fn truncate(self) -> Self {
+        // SAFETY: AVX detected (see `Lanes`).
+        Self(unsafe { _mm256_cvtepi32_ps(_mm256_cvttps_epi32(self.0)) })
+    }
+    #[inline(always)]
+    fn bits_to_float(self) -> Self {
+        // SAFETY: AVX detected (see `Lanes`).
+        Self(unsafe { _mm256_cvtepi32_ps(_mm256_castps_si256(self.0)) })
+    }
+    #[inline(always)]
+    fn float_to_bits(self) -> Self {
+        // SAFETY: AVX detected (see `Lanes`).
+        Self(unsafe { _mm256_castsi256_ps(_mm256_cvttps_epi32(self.0)) })
+    }
+    #[inline(always)]
+    fn gather(table: &[f32], index: Self) -> Self {
+        if table.is_empty() || table.len() > i32::MAX as usize {
+            return gather_by_lane(table, index);
+        }
+        // SAFETY: AVX2 detected (see `Lanes`); every index is clamped into `table`.
+        Self(unsafe {
+            let index = clamped_indices!(
+                index.0,
+                table.len(),
+                _mm256_cvttps_epi32,
+                _mm256_max_epi32,
+                _mm256_min_epi32,
+                _mm256_set1_epi32
+            );
+            _mm256_i32gather_ps::<4>(table.as_ptr(), index)
+        })
+    }
 }
 
 #[derive(Clone, Copy)]
@@ -237,6 +314,14 @@ impl BitAnd for OpMask {
     #[inline(always)]
     fn bitand(self, o: Self) -> Self {
         Self(self.0 & o.0)
+    }
+}
+
+impl BitOr for OpMask {
+    type Output = Self;
+    #[inline(always)]
+    fn bitor(self, o: Self) -> Self {
+        Self(self.0 | o.0)
     }
 }
 
@@ -313,6 +398,39 @@ impl Lanes for Avx512 {
     #[inline(always)]
     fn all(mask: Self::Mask) -> bool {
         mask.0 == 0xffff
+    }
+    #[inline(always)]
+    fn truncate(self) -> Self {
+        // SAFETY: AVX-512F detected (see `Lanes`).
+        Self(unsafe { _mm512_cvtepi32_ps(_mm512_cvttps_epi32(self.0)) })
+    }
+    #[inline(always)]
+    fn bits_to_float(self) -> Self {
+        // SAFETY: AVX-512F detected (see `Lanes`).
+        Self(unsafe { _mm512_cvtepi32_ps(_mm512_castps_si512(self.0)) })
+    }
+    #[inline(always)]
+    fn float_to_bits(self) -> Self {
+        // SAFETY: AVX-512F detected (see `Lanes`).
+        Self(unsafe { _mm512_castsi512_ps(_mm512_cvttps_epi32(self.0)) })
+    }
+    #[inline(always)]
+    fn gather(table: &[f32], index: Self) -> Self {
+        if table.is_empty() || table.len() > i32::MAX as usize {
+            return gather_by_lane(table, index);
+        }
+        // SAFETY: AVX-512F detected (see `Lanes`); every index is clamped into `table`.
+        Self(unsafe {
+            let index = clamped_indices!(
+                index.0,
+                table.len(),
+                _mm512_cvttps_epi32,
+                _mm512_max_epi32,
+                _mm512_min_epi32,
+                _mm512_set1_epi32
+            );
+            _mm512_i32gather_ps::<4>(index, table.as_ptr())
+        })
     }
 }
 

@@ -1,0 +1,528 @@
+//! The BSDF in lane form: `f`, `pdf` and sampling in `f32`, written once over [`Lanes`] and
+//! run by the batch functions at every SIMD level (the scalar level is this code at one lane).
+//! The `f64` functions of [`super::Bsdf`] are the reference it is tested against
+//! ([`super::TOLERANCE`]).
+//!
+//! Same formulas as the reference, with the tables in `f32`: Smith's `V` (bilinear), the
+//! azimuth CDF normalized to 1 (binary search by gathers) and its per-bin density; `I(k)`,
+//! `J(k)` and the conditional CDFs in closed form through `ln`, `exp` and `atan` polynomials
+//! (`crate::lane_math`). The sampler returns `f` and `pdf` of the very light direction it
+//! stores, by the same operations as the `eval` and `pdf` batches, so `pdf` from the sample
+//! equals the `pdf` batch at that direction bit for bit at the same level.
+
+use std::f64::consts::FRAC_PI_2;
+
+use super::{Lobe, Schlick};
+use crate::lane_math::{atan2_positive, exp_m1, floor, ln, ln_1p};
+use crate::lanes::{Lanes, V3};
+use crate::limits::PARALLEL_SINE_SQUARED;
+use crate::lobe::{AzimuthTable, BINS};
+use crate::point::{Kernel, usable, zero};
+use crate::smith::{COS_STEPS, SIN_STEPS, SmithTable};
+
+#[inline(always)]
+fn splat<S: Lanes>(value: f32) -> S {
+    S::splat(value)
+}
+
+#[inline(always)]
+fn negate<S: Lanes>(x: S) -> S {
+    zero::<S>() - x
+}
+
+#[inline(always)]
+fn polynomial<S: Lanes>(x: S, highest_first: &[f32]) -> S {
+    highest_first.iter().skip(1).fold(splat(highest_first[0]), |acc, &c| acc * x + splat(c))
+}
+
+/// The azimuth table of `crate::lobe` in `f32`: the CDF normalized to 1, each bin's mass, its
+/// density factor (`mass A B / (4 width)`: the density per radian of azimuth is that over
+/// `k^2`) and the cosine and sine of the stretched angle where it starts.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct AzimuthLanes {
+    a: f32,
+    b: f32,
+    cdf: Vec<f32>,
+    mass: Vec<f32>,
+    density: Vec<f32>,
+    start_cos: Vec<f32>,
+    start_sin: Vec<f32>,
+}
+
+const BIN_WIDTH: f64 = FRAC_PI_2 / BINS as f64;
+
+impl AzimuthLanes {
+    fn new(table: &AzimuthTable) -> Self {
+        let (a, b) = table.stretch();
+        let total = table.cdf()[BINS];
+        let mut cdf: Vec<f32> = table.cdf().iter().map(|&c| (c / total) as f32).collect();
+        cdf[BINS] = 1.0;
+        let mass: Vec<f32> = cdf.windows(2).map(|pair| pair[1] - pair[0]).collect();
+        let density = mass.iter().map(|&m| (0.25 * f64::from(m) / BIN_WIDTH * a * b) as f32).collect();
+        let start = |i: usize| i as f64 * BIN_WIDTH;
+        Self {
+            a: a as f32,
+            b: b as f32,
+            cdf,
+            mass,
+            density,
+            start_cos: (0..BINS).map(|i| start(i).cos() as f32).collect(),
+            start_sin: (0..BINS).map(|i| start(i).sin() as f32).collect(),
+        }
+    }
+
+    /// `(cos, sin)` of an azimuth drawn with `u` in `[0, 1)`, as the reference draws it: the
+    /// quadrant from `4u`, the bin by binary search, the stretched angle uniform in it.
+    #[inline(always)]
+    fn sample<S: Lanes>(&self, u: S) -> (S, S) {
+        const BELOW_ONE: f32 = 1.0 - f32::EPSILON / 2.0;
+        let scaled = u.max(zero()).min(splat(BELOW_ONE)) * splat(4.0);
+        let quadrant = floor(scaled);
+        let target = scaled - quadrant;
+        let mut bin = zero::<S>();
+        let mut step = BINS / 2;
+        while step > 0 {
+            let candidate = bin + splat(step as f32);
+            bin = S::select(S::gather(&self.cdf, candidate).le(target), candidate, bin);
+            step /= 2;
+        }
+        let (start, mass) = (S::gather(&self.cdf, bin), S::gather(&self.mass, bin));
+        let within = S::select(mass.gt(zero()), ((target - start) / mass).max(zero()).min(splat(1.0)), splat(0.5));
+        // psi = start + delta, delta < 6.2e-3: its cosine and sine to f32 precision by Taylor.
+        let delta = within * splat(BIN_WIDTH as f32);
+        let d2 = delta * delta;
+        let cos_delta = splat::<S>(1.0) - d2 * (splat::<S>(0.5) - d2 * splat(1.0 / 24.0));
+        let sin_delta = delta * (splat::<S>(1.0) - d2 * (splat::<S>(1.0 / 6.0) - d2 * splat(1.0 / 120.0)));
+        let (c0, s0) = (S::gather(&self.start_cos, bin), S::gather(&self.start_sin, bin));
+        let (cos_psi, sin_psi) = (c0 * cos_delta - s0 * sin_delta, s0 * cos_delta + c0 * sin_delta);
+        // tan(az) = (A/B) tan(psi).
+        let (x, y) = (splat::<S>(self.b) * cos_psi, splat::<S>(self.a) * sin_psi);
+        let scale = splat::<S>(1.0) / (x * x + y * y).sqrt();
+        let (cos, sin) = (x * scale, y * scale);
+        // Quadrants 1 and 2 negate the cosine, 2 and 3 the sine.
+        let negative_cos = quadrant.gt(splat(0.5)) & quadrant.lt(splat(2.5));
+        let negative_sin = quadrant.gt(splat(1.5));
+        (S::select(negative_cos, negate(cos), cos), S::select(negative_sin, negate(sin), sin))
+    }
+
+    /// The density per radian with which [`Self::sample`] draws the azimuth of a direction
+    /// with tangent components `along`, `across` and that direction's `k^2`.
+    #[inline(always)]
+    fn density<S: Lanes>(&self, along: S, across: S, k2: S) -> S {
+        let psi = atan2_positive(splat::<S>(self.b) * across.abs(), splat::<S>(self.a) * along.abs());
+        let bin = floor(psi * splat((1.0 / BIN_WIDTH) as f32)).min(splat((BINS - 1) as f32));
+        S::gather(&self.density, bin) / k2
+    }
+}
+
+/// Smith's table in `f32`.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct SmithLanes {
+    values: Vec<f32>,
+}
+
+impl SmithLanes {
+    fn new(table: &SmithTable) -> Self {
+        Self { values: table.values().iter().map(|&v| v as f32).collect() }
+    }
+
+    /// `Lambda(w)` for a unit local `w` with `w.z > 0` (bilinear in `V`, as the reference).
+    #[inline(always)]
+    fn lambda<S: Lanes>(&self, w: V3<S>) -> S {
+        let tangent2 = w.x * w.x + w.y * w.y;
+        let sin_az = S::select(tangent2.gt(zero()), w.y.abs() / tangent2.sqrt(), zero());
+        let x = w.z.max(zero()).min(splat(1.0)) * splat(COS_STEPS as f32);
+        let y = sin_az.min(splat(1.0)) * splat(SIN_STEPS as f32);
+        let i = floor(x).min(splat((COS_STEPS - 1) as f32));
+        let j = floor(y).min(splat((SIN_STEPS - 1) as f32));
+        let (fx, fy) = (x - i, y - j);
+        let row = splat::<S>((SIN_STEPS + 1) as f32);
+        let base = i * row + j;
+        let at = |offset: S| S::gather(&self.values, base + offset);
+        let (v00, v01, v10, v11) = (at(zero()), at(splat(1.0)), at(row), at(row + splat(1.0)));
+        let one = splat::<S>(1.0);
+        let value = (one - fx) * ((one - fy) * v00 + fy * v01) + fx * ((one - fy) * v10 + fy * v11);
+        splat::<S>(0.5) * ((one + value / (w.z * w.z)).sqrt() - one)
+    }
+}
+
+/// `S(w) = sum w^n / (2n + 3)` of `crate::lobe` (its closed forms away from 0), with
+/// `one_minus_w = 1 - w` passed in exactly.
+#[inline(always)]
+fn s_series<S: Lanes>(w: S, one_minus_w: S) -> S {
+    const SERIES: [f32; 10] = [
+        1.0 / 21.0,
+        1.0 / 19.0,
+        1.0 / 17.0,
+        1.0 / 15.0,
+        1.0 / 13.0,
+        1.0 / 11.0,
+        1.0 / 9.0,
+        1.0 / 7.0,
+        1.0 / 5.0,
+        1.0 / 3.0,
+    ];
+    let series = polynomial(w, &SERIES);
+    let r = w.abs().sqrt();
+    // atanh(r) = (ln(1 + r) - ln(1 - w) / 2) for w > 0; atan(r) for w < 0.
+    let atanh = ln_1p(r) - splat::<S>(0.5) * ln(one_minus_w);
+    let positive = (atanh - r) / (w * r);
+    let negative = (r - atan2_positive(r, splat(1.0))) / (negate(w) * r);
+    S::select(w.abs().lt(splat(0.1)), series, S::select(w.gt(zero()), positive, negative))
+}
+
+/// `G(x) = int_0^x t^2 / (k^2 - m t^2) dt`, `m = k^2 - 1`.
+#[inline(always)]
+fn microfacet_partial<S: Lanes>(k2: S, x: S) -> S {
+    let x2 = x * x;
+    let q = x2 + k2 * (splat::<S>(1.0) - x2);
+    x2 * x / k2 * s_series((k2 - splat(1.0)) * x2 / k2, q / k2)
+}
+
+/// `ln(k^2)` given `k^2` and `m = k^2 - 1`, accurate both near `k^2 = 1` and far from it.
+#[inline(always)]
+fn ln_k2<S: Lanes>(k2: S, m: S) -> S {
+    S::select(m.abs().lt(splat(0.5)), ln_1p(m), ln(k2))
+}
+
+/// `J(k) = ln(k^2) / (2 (k^2 - 1))`, `1/2` at `k = 1`.
+#[inline(always)]
+fn j_integral<S: Lanes>(k2: S) -> S {
+    let m = k2 - splat(1.0);
+    splat::<S>(0.5) * S::select(m.abs().gt(zero()), ln_k2(k2, m) / m, splat(1.0))
+}
+
+/// `k^2` of a direction from its tangent components (`min(A^2, B^2)` along the axis).
+#[inline(always)]
+fn k_squared<S: Lanes>(a2: f32, b2: f32, along: S, across: S) -> S {
+    let s2 = along * along + across * across;
+    let value = (splat::<S>(a2) * along * along + splat::<S>(b2) * across * across) / s2;
+    S::select(s2.gt(zero()), value, splat(a2.min(b2)))
+}
+
+/// The unit vector along `v` and whether `v` has a direction.
+#[inline(always)]
+fn unit<S: Lanes>(v: V3<S>) -> (V3<S>, S::Mask) {
+    let v = v.prescaled();
+    let length_squared = v.dot(v);
+    (v.scale(splat::<S>(1.0) / length_squared.sqrt()), usable(length_squared))
+}
+
+/// The frame of section 3 (`u` along the scratches, `w` the normal), as `crate::Frame`.
+#[derive(Clone, Copy)]
+struct LocalFrame<S: Lanes> {
+    u: V3<S>,
+    v: V3<S>,
+    w: V3<S>,
+    ok: S::Mask,
+}
+
+impl<S: Lanes> LocalFrame<S> {
+    #[inline(always)]
+    fn new(normal: V3<S>, tangent: V3<S>) -> Self {
+        let (w, normal_ok) = unit(normal);
+        let tangent = tangent.prescaled();
+        let tangent2 = tangent.dot(tangent);
+        let across = tangent - w.scale(tangent.dot(w));
+        let across2 = across.dot(across);
+        let ok =
+            normal_ok & usable(tangent2) & usable(across2) & across2.gt(splat::<S>(PARALLEL_SINE_SQUARED) * tangent2);
+        let u = across.scale(splat::<S>(1.0) / across2.sqrt());
+        Self { u, v: w.cross(u), w, ok }
+    }
+
+    #[inline(always)]
+    fn to_local(self, d: V3<S>) -> V3<S> {
+        V3 { x: d.dot(self.u), y: d.dot(self.v), z: d.dot(self.w) }
+    }
+
+    #[inline(always)]
+    fn to_world(self, d: V3<S>) -> V3<S> {
+        self.u.scale(d.x) + self.v.scale(d.y) + self.w.scale(d.z)
+    }
+}
+
+/// The lobe's constants in `f32`.
+#[derive(Debug, Clone, PartialEq)]
+enum LobeLanes {
+    /// `D = d_scale h_z / q`, `d_scale = 2c / Z`.
+    Takagi { a2: f32, b2: f32, d_scale: f32, smith: SmithLanes },
+    /// `psi / Z_psi = psi_scale d_z / q`, `psi_scale = 2r / Z_psi`.
+    Ohira { a2: f32, b2: f32, psi_scale: f32 },
+}
+
+/// The lane form of a [`Bsdf`]: its lobe, azimuth table and `F0` in `f32`.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct BsdfLanes {
+    lobe: LobeLanes,
+    azimuth: AzimuthLanes,
+    f0: [f32; 3],
+}
+
+/// What one evaluation gives: `f` (RGB), `pdf`, and `cos(theta_L)`, all 0 where invalid.
+struct Evaluated<S: Lanes> {
+    f: [S; 3],
+    pdf: S,
+    cos_light: S,
+}
+
+impl BsdfLanes {
+    pub(crate) fn new(lobe: &Lobe, fresnel: &Schlick) -> Self {
+        let f0 = fresnel.f0().to_array();
+        let (lobe, azimuth) = match lobe {
+            Lobe::Takagi(ndf) => {
+                let (a, b) = ndf.azimuth().stretch();
+                let lobe = LobeLanes::Takagi {
+                    a2: (a * a) as f32,
+                    b2: (b * b) as f32,
+                    d_scale: (ndf.two_c() / ndf.normalization()) as f32,
+                    smith: SmithLanes::new(ndf.smith_table()),
+                };
+                (lobe, AzimuthLanes::new(ndf.azimuth()))
+            }
+            Lobe::Ohira(lobe) => {
+                let (a, b) = lobe.azimuth().stretch();
+                let psi_scale = (lobe.two_r() / lobe.normalization()) as f32;
+                (
+                    LobeLanes::Ohira { a2: (a * a) as f32, b2: (b * b) as f32, psi_scale },
+                    AzimuthLanes::new(lobe.azimuth()),
+                )
+            }
+        };
+        Self { lobe, azimuth, f0 }
+    }
+
+    /// Schlick's `F` for `cos = E.h`, per channel.
+    #[inline(always)]
+    fn fresnel<S: Lanes>(&self, cos: S) -> [S; 3] {
+        let m = (splat::<S>(1.0) - cos).max(zero()).min(splat(1.0));
+        let m2 = m * m;
+        let m5 = m2 * m2 * m;
+        self.f0.map(|f0| splat::<S>(f0) + splat::<S>(1.0 - f0) * m5)
+    }
+
+    /// `f`, and `pdf` when `PDF`, for unit local `l`, `e` where `ok`.
+    #[inline(always)]
+    fn eval_local<S: Lanes, const PDF: bool>(&self, l: V3<S>, e: V3<S>, ok: S::Mask) -> Evaluated<S> {
+        let ok = ok & l.z.gt(zero()) & e.z.gt(zero());
+        let sum = l + e;
+        let h = sum.scale(splat::<S>(1.0) / sum.dot(sum).sqrt());
+        let eh = e.dot(h);
+        let fresnel = self.fresnel(eh);
+        let (value, pdf) = match &self.lobe {
+            LobeLanes::Takagi { a2, b2, d_scale, smith } => {
+                let tangential = splat::<S>(*a2) * h.x * h.x + splat::<S>(*b2) * h.y * h.y;
+                let q = h.z * h.z + tangential;
+                let d = splat::<S>(*d_scale) * h.z / q;
+                let g2 = splat::<S>(1.0) / (splat::<S>(1.0) + smith.lambda(l) + smith.lambda(e));
+                let value = d * g2 / (splat::<S>(4.0) * l.z * e.z);
+                let pdf = if PDF {
+                    let k2 = k_squared(*a2, *b2, h.x, h.y);
+                    let i = s_series((k2 - splat(1.0)) / k2, splat::<S>(1.0) / k2) / k2;
+                    self.azimuth.density(h.x, h.y, k2) * h.z * h.z / (q * i) / (splat::<S>(4.0) * eh)
+                } else {
+                    zero()
+                };
+                (value, pdf)
+            }
+            LobeLanes::Ohira { a2, b2, psi_scale } => {
+                let frame = ohira_frame(e);
+                let d = frame.to_local(l);
+                let lobe_ok = d.z.gt(zero());
+                let q = d.z * d.z + splat::<S>(*a2) * d.x * d.x + splat::<S>(*b2) * d.y * d.y;
+                let value = S::select(lobe_ok, splat::<S>(*psi_scale) * d.z / q, zero());
+                let pdf = if PDF {
+                    let k2 = k_squared(*a2, *b2, d.x, d.y);
+                    S::select(lobe_ok, self.azimuth.density(d.x, d.y, k2) * d.z / (q * j_integral(k2)), zero())
+                } else {
+                    zero()
+                };
+                (value, pdf)
+            }
+        };
+        let f = fresnel.map(|channel| channel * value);
+        let finite = |x: S| x.ge(zero()) & x.le(splat(f32::MAX));
+        let valid = ok & finite(f[0]) & finite(f[1]) & finite(f[2]) & finite(pdf);
+        Evaluated {
+            f: f.map(|channel| S::select(valid, channel, zero())),
+            pdf: S::select(valid, pdf, zero()),
+            cos_light: S::select(valid, l.z, zero()),
+        }
+    }
+
+    /// The evaluation of world-space inputs, as every batch performs it.
+    #[inline(always)]
+    fn evaluate<S: Lanes, const PDF: bool>(
+        &self,
+        normal: V3<S>,
+        tangent: V3<S>,
+        light: V3<S>,
+        view: V3<S>,
+    ) -> Evaluated<S> {
+        let frame = LocalFrame::new(normal, tangent);
+        let (l, light_ok) = unit(light);
+        let (e, view_ok) = unit(view);
+        self.eval_local::<S, PDF>(frame.to_local(l), frame.to_local(e), frame.ok & light_ok & view_ok)
+    }
+
+    /// A light direction in the local frame for `u1`, `u2` and the unit local eye `e`, and
+    /// whether it is above the surface.
+    #[inline(always)]
+    fn sample_local<S: Lanes>(&self, e: V3<S>, u1: S, u2: S, ok: S::Mask) -> (V3<S>, S::Mask) {
+        let (cos_az, sin_az) = self.azimuth.sample(u1);
+        let u = u2.max(zero()).min(splat(1.0));
+        match &self.lobe {
+            LobeLanes::Takagi { a2, b2, .. } => {
+                let k2 = splat::<S>(*a2) * cos_az * cos_az + splat::<S>(*b2) * sin_az * sin_az;
+                let x = invert_microfacet_cdf(k2, u, ok);
+                let sin = ((splat::<S>(1.0) - x) * (splat::<S>(1.0) + x)).max(zero()).sqrt();
+                let h = V3 { x: sin * cos_az, y: sin * sin_az, z: x };
+                let eh = e.dot(h);
+                let l = h.scale(eh + eh) - e;
+                (l, ok & eh.gt(zero()) & l.z.gt(zero()))
+            }
+            LobeLanes::Ohira { a2, b2, .. } => {
+                let k2 = splat::<S>(*a2) * cos_az * cos_az + splat::<S>(*b2) * sin_az * sin_az;
+                // The conditional CDF ln(1 - w x^2) / ln(1 - w), w = m / k^2, inverted for
+                // x^2 and for 1 - x^2 (each accurate where it is small).
+                let m = k2 - splat(1.0);
+                let log_k2 = ln_k2(k2, m);
+                let exact = m.abs().gt(zero());
+                let x2 = S::select(exact, negate(exp_m1(negate(u) * log_k2)) * k2 / m, u);
+                let y2 = S::select(exact, exp_m1((splat::<S>(1.0) - u) * log_k2) / m, splat::<S>(1.0) - u);
+                let (x, sin) = (x2.max(zero()).min(splat(1.0)).sqrt(), y2.max(zero()).min(splat(1.0)).sqrt());
+                let frame = ohira_frame(e);
+                let l = frame.u.scale(sin * cos_az) + frame.v.scale(sin * sin_az) + frame.w.scale(x);
+                (l, ok & l.z.gt(zero()))
+            }
+        }
+    }
+}
+
+/// Ohira's lobe frame about the eye's mirror direction (`super::lobe_frame`): `W = R`,
+/// `V = normalize(W x u)` (`W x n` where `R` is along the scratches), `U = V x W`.
+#[inline(always)]
+fn ohira_frame<S: Lanes>(e: V3<S>) -> LocalFrame<S> {
+    let w = V3 { x: negate(e.x), y: negate(e.y), z: e.z };
+    // W x (1, 0, 0) = (0, W_z, -W_y); W x (0, 0, 1) = (W_y, -W_x, 0).
+    let across2 = w.z * w.z + w.y * w.y;
+    let along = across2.gt(splat(1e-20));
+    let v = V3::select(along, V3 { x: zero(), y: w.z, z: negate(w.y) }, V3 { x: w.y, y: negate(w.x), z: zero() });
+    let v = v.scale(splat::<S>(1.0) / v.dot(v).sqrt());
+    LocalFrame { u: v.cross(w), v, w, ok: w.z.ge(w.z) }
+}
+
+/// The `x` in `[0, 1]` with `G(x) = u G(1)` (safeguarded Newton, as the reference, to `2e-6`
+/// of `G(1)` or eight steps); lanes not `ok` are left alone.
+#[inline(always)]
+fn invert_microfacet_cdf<S: Lanes>(k2: S, u: S, ok: S::Mask) -> S {
+    let one = splat::<S>(1.0);
+    let total = microfacet_partial(k2, one);
+    let target = u * total;
+    // Start from the inverse of the neighbouring density x / (k^2 - m x^2).
+    let m = k2 - one;
+    let exact = m.abs().gt(zero());
+    let start = S::select(exact, negate(exp_m1(negate(u) * ln_k2(k2, m))) * k2 / m, u);
+    let mut x = start.max(zero()).min(one).sqrt();
+    let (mut low, mut high) = (zero::<S>(), one);
+    let idle = S::select(ok, zero(), one).gt(splat(0.5));
+    for _ in 0..8 {
+        let residual = microfacet_partial(k2, x) - target;
+        let done = residual.abs().le(splat::<S>(2e-6) * total) | idle;
+        if S::all(done) {
+            break;
+        }
+        high = S::select(residual.gt(zero()), x, high);
+        low = S::select(residual.lt(zero()), x, low);
+        let x2 = x * x;
+        let slope = x2 / (x2 + k2 * (one - x2));
+        let newton = x - residual / slope;
+        let inside = newton.gt(low) & newton.lt(high);
+        let next = S::select(inside, newton, splat::<S>(0.5) * (low + high));
+        x = S::select(done, x, next);
+    }
+    x.max(zero()).min(one)
+}
+
+/// `f` (RGB) per point.
+pub(crate) struct EvalKernel<'a>(pub(crate) &'a BsdfLanes);
+
+impl Kernel<3> for EvalKernel<'_> {
+    #[inline(always)]
+    fn lanes<S: Lanes>(&self, normal: V3<S>, tangent: V3<S>, light: V3<S>, view: V3<S>) -> [S; 3] {
+        self.0.evaluate::<S, false>(normal, tangent, light, view).f
+    }
+}
+
+/// `pdf` per point.
+pub(crate) struct PdfKernel<'a>(pub(crate) &'a BsdfLanes);
+
+impl Kernel<1> for PdfKernel<'_> {
+    #[inline(always)]
+    fn lanes<S: Lanes>(&self, normal: V3<S>, tangent: V3<S>, light: V3<S>, view: V3<S>) -> [S; 1] {
+        [self.0.evaluate::<S, true>(normal, tangent, light, view).pdf]
+    }
+}
+
+/// One sample per point: `(light, pdf, weight)` as seven outputs. The batch driver's light
+/// slot carries the uniform numbers: `light.x = u1`, `light.y = u2`.
+pub(crate) struct SampleKernel<'a>(pub(crate) &'a BsdfLanes);
+
+impl Kernel<7> for SampleKernel<'_> {
+    #[inline(always)]
+    fn lanes<S: Lanes>(&self, normal: V3<S>, tangent: V3<S>, uniforms: V3<S>, view: V3<S>) -> [S; 7] {
+        let bsdf = self.0;
+        let frame = LocalFrame::new(normal, tangent);
+        let (e_world, view_ok) = unit(view);
+        let e = frame.to_local(e_world);
+        let ok = frame.ok & view_ok & e.z.gt(zero());
+        let (l, drawn) = bsdf.sample_local(e, uniforms.x, uniforms.y, ok);
+        let (light, light_ok) = unit(frame.to_world(l));
+        // f and pdf of the stored direction, exactly as the eval and pdf batches compute them.
+        let value = bsdf.evaluate::<S, true>(normal, tangent, light, view);
+        let weight = value.f.map(|f| f * value.cos_light / value.pdf);
+        let finite = |x: S| x.ge(zero()) & x.le(splat(f32::MAX));
+        let success = drawn
+            & light_ok
+            & value.pdf.gt(zero())
+            & value.cos_light.gt(zero())
+            & finite(weight[0])
+            & finite(weight[1])
+            & finite(weight[2]);
+        let keep = |x: S| S::select(success, x, zero());
+        [
+            keep(light.x),
+            keep(light.y),
+            keep(light.z),
+            keep(value.pdf),
+            keep(weight[0]),
+            keep(weight[1]),
+            keep(weight[2]),
+        ]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn closed_forms_match_the_f64_reference() {
+        let mut worst = (0.0f64, 0.0f64, 0.0);
+        for i in 0..=4000 {
+            let k2 = 10f64.powf(-3.0 + 9.0 * f64::from(i) / 4000.0);
+            for x in [0.01f64, 0.2, 0.7, 0.95, 0.999, 1.0] {
+                let want = crate::lobe::microfacet_partial(k2, x);
+                let got = f64::from(microfacet_partial(k2 as f32, x as f32));
+                let e = (got - want).abs() / want;
+                if e > worst.0 {
+                    worst = (e, k2, x);
+                }
+            }
+            let want = crate::lobe::j_integral(k2);
+            let got = f64::from(j_integral(k2 as f32));
+            assert!((got - want).abs() <= 1e-6 * want, "J({k2}) = {got} vs {want}");
+        }
+        assert!(worst.0 < 1e-5, "G: worst relative error {worst:?}");
+    }
+}
