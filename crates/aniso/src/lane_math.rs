@@ -7,10 +7,18 @@ use std::f32::consts::{FRAC_PI_2, FRAC_PI_4};
 
 use crate::lanes::Lanes;
 
-/// Evaluates the polynomial with coefficients `c` (highest degree first) at `x` (Horner).
+/// Evaluates the polynomial with coefficients `c` (highest degree first) at `x` (Horner). A
+/// plain loop: iterator adaptors are functions of their own, which would keep the lane
+/// operations from inlining into the SIMD entry functions.
 #[inline(always)]
-fn horner<S: Lanes>(x: S, c: &[f32]) -> S {
-    c.iter().skip(1).fold(S::splat(c[0]), |acc, &k| acc * x + S::splat(k))
+pub(crate) fn horner<S: Lanes, const N: usize>(x: S, c: &[f32; N]) -> S {
+    let mut acc = S::splat(c[0]);
+    let mut i = 1;
+    while i < N {
+        acc = acc * x + S::splat(c[i]);
+        i += 1;
+    }
+    acc
 }
 
 /// `floor(x)` for `|x| < 2^31`.

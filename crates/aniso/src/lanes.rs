@@ -54,6 +54,18 @@ pub(crate) trait Lanes:
     /// 0); 0 for an empty table.
     fn gather(table: &[f32], index: Self) -> Self;
 
+    /// `1 / sqrt(self)` within 1e-6 relative for positive normal lanes (a hardware estimate
+    /// and one Newton step; exact at one lane). Not for the bit-identical kernels.
+    #[inline(always)]
+    fn fast_rsqrt(self) -> Self {
+        Self::splat(1.0) / self.sqrt()
+    }
+    /// `1 / self` within 1e-6 relative for normal lanes (as [`Self::fast_rsqrt`]).
+    #[inline(always)]
+    fn fast_recip(self) -> Self {
+        Self::splat(1.0) / self
+    }
+
     #[inline(always)]
     fn lt(self, other: Self) -> Self::Mask {
         other.gt(self)

@@ -10,25 +10,14 @@ use std::f64::consts::PI;
 use aniso::bsdf::{SampleBatch, SampleOut};
 use aniso::glam::Vec3;
 use aniso::microfacet::TakagiNdf;
-use aniso::{Bsdf, Level, Microfacet, Ohira, ShadingBatch, Soa3, Soa3Buf, Soa3Mut, Specular};
+use aniso::{Bsdf, Level, Microfacet, ShadingBatch, Soa3, Soa3Buf, Soa3Mut, Specular};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use statrs::distribution::{ChiSquared, ContinuousCDF};
 
-/// The parameter sets of the issue: Takagi `(a, b, c)`, and Ohira `(a, b, c/2)` of each.
-const PARAMETERS: [(f32, f32, f32); 5] =
-    [(1.0, 4.0, 40.0), (0.1, 4.0, 40.0), (4.0, 4.0, 40.0), (1.0, 1.0, 1.0), (20.0, 30.0, 40.0)];
+mod bsdf_cases;
+use bsdf_cases::{PARAMETERS, models};
 const VIEW_DEGREES: [f64; 5] = [0.0, 30.0, 60.0, 80.0, 89.0];
-
-fn models() -> Vec<Specular> {
-    PARAMETERS
-        .iter()
-        .flat_map(|&(a, b, c)| {
-            let m = Microfacet::new(a, b, c).unwrap();
-            [Specular::Microfacet(m), Specular::Ohira(Ohira::matched_to(&m).unwrap())]
-        })
-        .collect()
-}
 
 /// The local frame of every case: normal `z`, and the tangent along (`x`) or across (`y`) the
 /// view's azimuth, which lies in the `x z` plane.

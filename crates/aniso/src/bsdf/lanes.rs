@@ -13,9 +13,9 @@
 use std::f64::consts::FRAC_PI_2;
 
 use super::{Lobe, Schlick};
-use crate::lane_math::{atan2_positive, exp_m1, floor, ln, ln_1p};
+use crate::lane_math::{atan2_positive, exp_m1, floor, horner, ln, ln_1p};
 use crate::lanes::{Lanes, V3};
-use crate::limits::PARALLEL_SINE_SQUARED;
+use crate::limits::{IN_RANGE_MAX, IN_RANGE_MIN, PARALLEL_SINE_SQUARED};
 use crate::lobe::{AzimuthTable, BINS};
 use crate::point::{Kernel, usable, zero};
 use crate::smith::{COS_STEPS, SIN_STEPS, SmithTable};
@@ -28,11 +28,6 @@ fn splat<S: Lanes>(value: f32) -> S {
 #[inline(always)]
 fn negate<S: Lanes>(x: S) -> S {
     zero::<S>() - x
-}
-
-#[inline(always)]
-fn polynomial<S: Lanes>(x: S, highest_first: &[f32]) -> S {
-    highest_first.iter().skip(1).fold(splat(highest_first[0]), |acc, &c| acc * x + splat(c))
 }
 
 /// The azimuth table of `crate::lobe` in `f32`: the CDF normalized to 1, each bin's mass, its
@@ -97,7 +92,7 @@ impl AzimuthLanes {
         let (cos_psi, sin_psi) = (c0 * cos_delta - s0 * sin_delta, s0 * cos_delta + c0 * sin_delta);
         // tan(az) = (A/B) tan(psi).
         let (x, y) = (splat::<S>(self.b) * cos_psi, splat::<S>(self.a) * sin_psi);
-        let scale = splat::<S>(1.0) / (x * x + y * y).sqrt();
+        let scale = (x * x + y * y).fast_rsqrt();
         let (cos, sin) = (x * scale, y * scale);
         // Quadrants 1 and 2 negate the cosine, 2 and 3 the sine.
         let negative_cos = quadrant.gt(splat(0.5)) & quadrant.lt(splat(2.5));
@@ -130,7 +125,7 @@ impl SmithLanes {
     #[inline(always)]
     fn lambda<S: Lanes>(&self, w: V3<S>) -> S {
         let tangent2 = w.x * w.x + w.y * w.y;
-        let sin_az = S::select(tangent2.gt(zero()), w.y.abs() / tangent2.sqrt(), zero());
+        let sin_az = S::select(tangent2.gt(zero()), w.y.abs() * tangent2.fast_rsqrt(), zero());
         let x = w.z.max(zero()).min(splat(1.0)) * splat(COS_STEPS as f32);
         let y = sin_az.min(splat(1.0)) * splat(SIN_STEPS as f32);
         let i = floor(x).min(splat((COS_STEPS - 1) as f32));
@@ -142,7 +137,7 @@ impl SmithLanes {
         let (v00, v01, v10, v11) = (at(zero()), at(splat(1.0)), at(row), at(row + splat(1.0)));
         let one = splat::<S>(1.0);
         let value = (one - fx) * ((one - fy) * v00 + fy * v01) + fx * ((one - fy) * v10 + fy * v11);
-        splat::<S>(0.5) * ((one + value / (w.z * w.z)).sqrt() - one)
+        splat::<S>(0.5) * ((one + value * (w.z * w.z).fast_recip()).sqrt() - one)
     }
 }
 
@@ -162,21 +157,51 @@ fn s_series<S: Lanes>(w: S, one_minus_w: S) -> S {
         1.0 / 5.0,
         1.0 / 3.0,
     ];
-    let series = polynomial(w, &SERIES);
+    let small = w.abs().lt(splat(0.1));
+    if S::all(small) {
+        return horner(w, &SERIES);
+    }
     let r = w.abs().sqrt();
-    // atanh(r) = (ln(1 + r) - ln(1 - w) / 2) for w > 0; atan(r) for w < 0.
-    let atanh = ln_1p(r) - splat::<S>(0.5) * ln(one_minus_w);
-    let positive = (atanh - r) / (w * r);
-    let negative = (r - atan2_positive(r, splat(1.0))) / (negate(w) * r);
-    S::select(w.abs().lt(splat(0.1)), series, S::select(w.gt(zero()), positive, negative))
+    // atanh(r) = (ln(1 + r) - ln(1 - w) / 2) for w > 0; atan(r) for w < 0. Only the forms some
+    // lane needs are evaluated.
+    // (Functions, not closures: a closure is compiled without the SIMD features and would
+    // keep the lane operations from inlining.)
+    #[inline(always)]
+    fn positive<S: Lanes>(w: S, r: S, one_minus_w: S) -> S {
+        (ln_1p(r) - splat::<S>(0.5) * ln(one_minus_w) - r) / (w * r)
+    }
+    #[inline(always)]
+    fn negative<S: Lanes>(w: S, r: S) -> S {
+        (r - atan2_positive(r, splat(1.0))) / (negate(w) * r)
+    }
+    let closed = if S::all(w.gt(zero())) {
+        positive(w, r, one_minus_w)
+    } else if S::all(w.lt(zero())) {
+        negative(w, r)
+    } else {
+        S::select(w.gt(zero()), positive(w, r, one_minus_w), negative(w, r))
+    };
+    if S::all(w.abs().ge(splat(0.1))) { closed } else { S::select(small, horner(w, &SERIES), closed) }
 }
 
 /// `G(x) = int_0^x t^2 / (k^2 - m t^2) dt`, `m = k^2 - 1`.
-#[inline(always)]
+#[cfg(test)]
 fn microfacet_partial<S: Lanes>(k2: S, x: S) -> S {
+    microfacet_partial_with(k2, splat::<S>(1.0) / k2, x)
+}
+
+/// [`microfacet_partial`] with `1 / k^2` given.
+#[inline(always)]
+fn microfacet_partial_with<S: Lanes>(k2: S, inverse_k2: S, x: S) -> S {
     let x2 = x * x;
     let q = x2 + k2 * (splat::<S>(1.0) - x2);
-    x2 * x / k2 * s_series((k2 - splat(1.0)) * x2 / k2, q / k2)
+    x2 * x * inverse_k2 * s_series((k2 - splat(1.0)) * x2 * inverse_k2, q * inverse_k2)
+}
+
+/// Whether the lanes are finite and `>= 0`.
+#[inline(always)]
+fn finite<S: Lanes>(x: S) -> S::Mask {
+    x.ge(zero()) & x.le(splat(f32::MAX))
 }
 
 /// `ln(k^2)` given `k^2` and `m = k^2 - 1`, accurate both near `k^2 = 1` and far from it.
@@ -200,12 +225,23 @@ fn k_squared<S: Lanes>(a2: f32, b2: f32, along: S, across: S) -> S {
     S::select(s2.gt(zero()), value, splat(a2.min(b2)))
 }
 
+/// `v` prescaled into range (see `crate::point`) unless every lane already is, and its
+/// squared length.
+#[inline(always)]
+fn in_range<S: Lanes>(v: V3<S>) -> (V3<S>, S) {
+    let length_squared = v.dot(v);
+    if S::all(length_squared.ge(splat(IN_RANGE_MIN)) & length_squared.le(splat(IN_RANGE_MAX))) {
+        return (v, length_squared);
+    }
+    let v = v.prescaled();
+    (v, v.dot(v))
+}
+
 /// The unit vector along `v` and whether `v` has a direction.
 #[inline(always)]
 fn unit<S: Lanes>(v: V3<S>) -> (V3<S>, S::Mask) {
-    let v = v.prescaled();
-    let length_squared = v.dot(v);
-    (v.scale(splat::<S>(1.0) / length_squared.sqrt()), usable(length_squared))
+    let (v, length_squared) = in_range(v);
+    (v.scale(length_squared.fast_rsqrt()), usable(length_squared))
 }
 
 /// The frame of section 3 (`u` along the scratches, `w` the normal), as `crate::Frame`.
@@ -221,13 +257,12 @@ impl<S: Lanes> LocalFrame<S> {
     #[inline(always)]
     fn new(normal: V3<S>, tangent: V3<S>) -> Self {
         let (w, normal_ok) = unit(normal);
-        let tangent = tangent.prescaled();
-        let tangent2 = tangent.dot(tangent);
+        let (tangent, tangent2) = in_range(tangent);
         let across = tangent - w.scale(tangent.dot(w));
         let across2 = across.dot(across);
         let ok =
             normal_ok & usable(tangent2) & usable(across2) & across2.gt(splat::<S>(PARALLEL_SINE_SQUARED) * tangent2);
-        let u = across.scale(splat::<S>(1.0) / across2.sqrt());
+        let u = across.scale(across2.fast_rsqrt());
         Self { u, v: w.cross(u), w, ok }
     }
 
@@ -298,7 +333,11 @@ impl BsdfLanes {
         let m = (splat::<S>(1.0) - cos).max(zero()).min(splat(1.0));
         let m2 = m * m;
         let m5 = m2 * m2 * m;
-        self.f0.map(|f0| splat::<S>(f0) + splat::<S>(1.0 - f0) * m5)
+        // Written out: array `map` is a function of its own, compiled without the SIMD
+        // features, so the lane operations inside it would not inline.
+        let [r, g, b] = self.f0;
+        let channel = |f0: f32| splat::<S>(f0) + splat::<S>(1.0 - f0) * m5;
+        [channel(r), channel(g), channel(b)]
     }
 
     /// `f`, and `pdf` when `PDF`, for unit local `l`, `e` where `ok`.
@@ -306,16 +345,16 @@ impl BsdfLanes {
     fn eval_local<S: Lanes, const PDF: bool>(&self, l: V3<S>, e: V3<S>, ok: S::Mask) -> Evaluated<S> {
         let ok = ok & l.z.gt(zero()) & e.z.gt(zero());
         let sum = l + e;
-        let h = sum.scale(splat::<S>(1.0) / sum.dot(sum).sqrt());
+        let h = sum.scale(sum.dot(sum).fast_rsqrt());
         let eh = e.dot(h);
         let fresnel = self.fresnel(eh);
         let (value, pdf) = match &self.lobe {
             LobeLanes::Takagi { a2, b2, d_scale, smith } => {
                 let tangential = splat::<S>(*a2) * h.x * h.x + splat::<S>(*b2) * h.y * h.y;
                 let q = h.z * h.z + tangential;
-                let d = splat::<S>(*d_scale) * h.z / q;
-                let g2 = splat::<S>(1.0) / (splat::<S>(1.0) + smith.lambda(l) + smith.lambda(e));
-                let value = d * g2 / (splat::<S>(4.0) * l.z * e.z);
+                let d = splat::<S>(*d_scale) * h.z * q.fast_recip();
+                let g2 = (splat::<S>(1.0) + smith.lambda(l) + smith.lambda(e)).fast_recip();
+                let value = d * g2 * (splat::<S>(4.0) * l.z * e.z).fast_recip();
                 let pdf = if PDF {
                     let k2 = k_squared(*a2, *b2, h.x, h.y);
                     let i = s_series((k2 - splat(1.0)) / k2, splat::<S>(1.0) / k2) / k2;
@@ -330,7 +369,7 @@ impl BsdfLanes {
                 let d = frame.to_local(l);
                 let lobe_ok = d.z.gt(zero());
                 let q = d.z * d.z + splat::<S>(*a2) * d.x * d.x + splat::<S>(*b2) * d.y * d.y;
-                let value = S::select(lobe_ok, splat::<S>(*psi_scale) * d.z / q, zero());
+                let value = S::select(lobe_ok, splat::<S>(*psi_scale) * d.z * q.fast_recip(), zero());
                 let pdf = if PDF {
                     let k2 = k_squared(*a2, *b2, d.x, d.y);
                     S::select(lobe_ok, self.azimuth.density(d.x, d.y, k2) * d.z / (q * j_integral(k2)), zero())
@@ -340,11 +379,10 @@ impl BsdfLanes {
                 (value, pdf)
             }
         };
-        let f = fresnel.map(|channel| channel * value);
-        let finite = |x: S| x.ge(zero()) & x.le(splat(f32::MAX));
+        let f = [fresnel[0] * value, fresnel[1] * value, fresnel[2] * value];
         let valid = ok & finite(f[0]) & finite(f[1]) & finite(f[2]) & finite(pdf);
         Evaluated {
-            f: f.map(|channel| S::select(valid, channel, zero())),
+            f: [S::select(valid, f[0], zero()), S::select(valid, f[1], zero()), S::select(valid, f[2], zero())],
             pdf: S::select(valid, pdf, zero()),
             cos_light: S::select(valid, l.z, zero()),
         }
@@ -408,7 +446,7 @@ fn ohira_frame<S: Lanes>(e: V3<S>) -> LocalFrame<S> {
     let across2 = w.z * w.z + w.y * w.y;
     let along = across2.gt(splat(1e-20));
     let v = V3::select(along, V3 { x: zero(), y: w.z, z: negate(w.y) }, V3 { x: w.y, y: negate(w.x), z: zero() });
-    let v = v.scale(splat::<S>(1.0) / v.dot(v).sqrt());
+    let v = v.scale(v.dot(v).fast_rsqrt());
     LocalFrame { u: v.cross(w), v, w, ok: w.z.ge(w.z) }
 }
 
@@ -417,7 +455,8 @@ fn ohira_frame<S: Lanes>(e: V3<S>) -> LocalFrame<S> {
 #[inline(always)]
 fn invert_microfacet_cdf<S: Lanes>(k2: S, u: S, ok: S::Mask) -> S {
     let one = splat::<S>(1.0);
-    let total = microfacet_partial(k2, one);
+    let inverse_k2 = one / k2;
+    let total = microfacet_partial_with(k2, inverse_k2, one);
     let target = u * total;
     // Start from the inverse of the neighbouring density x / (k^2 - m x^2).
     let m = k2 - one;
@@ -427,16 +466,16 @@ fn invert_microfacet_cdf<S: Lanes>(k2: S, u: S, ok: S::Mask) -> S {
     let (mut low, mut high) = (zero::<S>(), one);
     let idle = S::select(ok, zero(), one).gt(splat(0.5));
     for _ in 0..8 {
-        let residual = microfacet_partial(k2, x) - target;
+        let residual = microfacet_partial_with(k2, inverse_k2, x) - target;
         let done = residual.abs().le(splat::<S>(2e-6) * total) | idle;
         if S::all(done) {
             break;
         }
         high = S::select(residual.gt(zero()), x, high);
         low = S::select(residual.lt(zero()), x, low);
+        // G'(x) = x^2 / q.
         let x2 = x * x;
-        let slope = x2 / (x2 + k2 * (one - x2));
-        let newton = x - residual / slope;
+        let newton = x - residual * (x2 + k2 * (one - x2)) / x2;
         let inside = newton.gt(low) & newton.lt(high);
         let next = S::select(inside, newton, splat::<S>(0.5) * (low + high));
         x = S::select(done, x, next);
@@ -480,9 +519,13 @@ impl Kernel<7> for SampleKernel<'_> {
         let (light, light_ok) = unit(frame.to_world(l));
         // f and pdf of the stored direction, exactly as the eval and pdf batches compute them.
         let value = bsdf.evaluate::<S, true>(normal, tangent, light, view);
-        let weight = value.f.map(|f| f * value.cos_light / value.pdf);
-        let finite = |x: S| x.ge(zero()) & x.le(splat(f32::MAX));
+        let scale = value.cos_light / value.pdf;
+        let weight = [value.f[0] * scale, value.f[1] * scale, value.f[2] * scale];
+        // Uniform numbers that are not finite fail, as in the reference.
+        let bounded = |u: S| u.ge(splat(-f32::MAX)) & u.le(splat(f32::MAX));
         let success = drawn
+            & bounded(uniforms.x)
+            & bounded(uniforms.y)
             & light_ok
             & value.pdf.gt(zero())
             & value.cos_light.gt(zero())

@@ -42,8 +42,10 @@ mod lanes;
 pub use batch::{SampleBatch, SampleOut};
 
 /// The agreement of the batches (every SIMD level) with the `f64` reference, for `f` and
-/// `pdf` alike: `|batch - reference| <= TOLERANCE (|reference| + 1e-4 peak)`, `peak` the
-/// largest value over the lobe; for `pdf`, where the half vector lies at an edge of the
+/// `pdf` alike, wherever `|L + E| >= 0.05` for the unit directions (nearly opposite
+/// directions have a half vector that `f32` cannot resolve; there the batches only promise
+/// finite values `>= 0`): `|batch - reference| <= TOLERANCE (|reference| + 1e-4 peak)`, `peak`
+/// the largest value over the lobe; for `pdf`, where the half vector lies at an edge of the
 /// piecewise-constant azimuth density, against the reference at a direction within 1e-4 (the
 /// two roundings may pick neighbouring bins, whose densities differ by up to 2% for the
 /// sharpest lobe). Measured worst cases away from bin edges: `f` 2.5e-4 relative (the sharpest

@@ -139,6 +139,20 @@ impl Lanes for Neon {
     fn gather(table: &[f32], index: Self) -> Self {
         gather_by_lane(table, index)
     }
+    #[inline(always)]
+    fn fast_rsqrt(self) -> Self {
+        // The estimate (8 bits) and two Newton steps of vrsqrts: (3 - x y^2) / 2.
+        let mut y = vrsqrteq_f32(self.0);
+        y = vmulq_f32(y, vrsqrtsq_f32(vmulq_f32(self.0, y), y));
+        Self(vmulq_f32(y, vrsqrtsq_f32(vmulq_f32(self.0, y), y)))
+    }
+    #[inline(always)]
+    fn fast_recip(self) -> Self {
+        // The estimate (8 bits) and two Newton steps of vrecps: 2 - x y.
+        let mut y = vrecpeq_f32(self.0);
+        y = vmulq_f32(y, vrecpsq_f32(self.0, y));
+        Self(vmulq_f32(y, vrecpsq_f32(self.0, y)))
+    }
 }
 
 pub(super) fn run_neon<const K: usize, F: Kernel<K>>(kernel: &F, input: &ShadingBatch<'_>, out: [&mut [f32]; K]) {
