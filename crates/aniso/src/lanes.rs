@@ -173,7 +173,7 @@ pub(crate) fn gather_one(table: &[f32], index: f32) -> f32 {
 /// [`Lanes::gather`] one lane at a time, through memory.
 #[inline(always)]
 pub(crate) fn gather_by_lane<S: Lanes>(table: &[f32], index: S) -> S {
-    let mut lanes = [0.0f32; 16];
+    let mut lanes = [0.0f32; 32];
     index.store(&mut lanes);
     for lane in &mut lanes[..S::WIDTH] {
         *lane = gather_one(table, *lane);
@@ -232,5 +232,131 @@ impl<S: Lanes> Sub for V3<S> {
     #[inline(always)]
     fn sub(self, o: Self) -> Self {
         Self { x: self.x - o.x, y: self.y - o.y, z: self.z - o.z }
+    }
+}
+
+/// Two vectors of `S` as one of twice the width: every operation runs on both halves, two
+/// independent dependency chains that the CPU overlaps. For long, latency-bound kernels (the
+/// BSDF sampler's Newton steps); the halves round exactly as `S` does.
+#[derive(Clone, Copy)]
+pub(crate) struct Pair<S>(pub S, pub S);
+
+/// The per-lane booleans of a [`Pair`].
+#[derive(Clone, Copy)]
+pub(crate) struct PairMask<M>(M, M);
+
+impl<M: BitAnd<Output = M>> BitAnd for PairMask<M> {
+    type Output = Self;
+    #[inline(always)]
+    fn bitand(self, o: Self) -> Self {
+        Self(self.0 & o.0, self.1 & o.1)
+    }
+}
+
+impl<M: BitOr<Output = M>> BitOr for PairMask<M> {
+    type Output = Self;
+    #[inline(always)]
+    fn bitor(self, o: Self) -> Self {
+        Self(self.0 | o.0, self.1 | o.1)
+    }
+}
+
+/// Implements a binary operator of [`Pair`] halfwise.
+macro_rules! pair_operator {
+    ($trait:ident, $method:ident) => {
+        impl<S: Lanes> $trait for Pair<S> {
+            type Output = Self;
+            #[inline(always)]
+            fn $method(self, o: Self) -> Self {
+                Self(self.0.$method(o.0), self.1.$method(o.1))
+            }
+        }
+    };
+}
+pair_operator!(Add, add);
+pair_operator!(Sub, sub);
+pair_operator!(Mul, mul);
+pair_operator!(Div, div);
+
+impl<S: Lanes> Lanes for Pair<S> {
+    const WIDTH: usize = 2 * S::WIDTH;
+    type Mask = PairMask<S::Mask>;
+
+    #[inline(always)]
+    fn splat(value: f32) -> Self {
+        Self(S::splat(value), S::splat(value))
+    }
+    #[inline(always)]
+    fn load(values: &[f32]) -> Self {
+        Self(S::load(values), S::load(&values[S::WIDTH..]))
+    }
+    #[inline(always)]
+    fn store(self, values: &mut [f32]) {
+        self.0.store(values);
+        self.1.store(&mut values[S::WIDTH..]);
+    }
+    #[inline(always)]
+    fn max(self, o: Self) -> Self {
+        Self(self.0.max(o.0), self.1.max(o.1))
+    }
+    #[inline(always)]
+    fn min(self, o: Self) -> Self {
+        Self(self.0.min(o.0), self.1.min(o.1))
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        Self(self.0.sqrt(), self.1.sqrt())
+    }
+    #[inline(always)]
+    fn and_bits(self, bits: u32) -> Self {
+        Self(self.0.and_bits(bits), self.1.and_bits(bits))
+    }
+    #[inline(always)]
+    fn bits_subtracted_from(self, bits: u32) -> Self {
+        Self(self.0.bits_subtracted_from(bits), self.1.bits_subtracted_from(bits))
+    }
+    #[inline(always)]
+    fn gt(self, o: Self) -> Self::Mask {
+        PairMask(self.0.gt(o.0), self.1.gt(o.1))
+    }
+    #[inline(always)]
+    fn ge(self, o: Self) -> Self::Mask {
+        PairMask(self.0.ge(o.0), self.1.ge(o.1))
+    }
+    #[inline(always)]
+    fn le(self, o: Self) -> Self::Mask {
+        PairMask(self.0.le(o.0), self.1.le(o.1))
+    }
+    #[inline(always)]
+    fn select(mask: Self::Mask, yes: Self, no: Self) -> Self {
+        Self(S::select(mask.0, yes.0, no.0), S::select(mask.1, yes.1, no.1))
+    }
+    #[inline(always)]
+    fn all(mask: Self::Mask) -> bool {
+        S::all(mask.0) && S::all(mask.1)
+    }
+    #[inline(always)]
+    fn truncate(self) -> Self {
+        Self(self.0.truncate(), self.1.truncate())
+    }
+    #[inline(always)]
+    fn bits_to_float(self) -> Self {
+        Self(self.0.bits_to_float(), self.1.bits_to_float())
+    }
+    #[inline(always)]
+    fn float_to_bits(self) -> Self {
+        Self(self.0.float_to_bits(), self.1.float_to_bits())
+    }
+    #[inline(always)]
+    fn gather(table: &[f32], index: Self) -> Self {
+        Self(S::gather(table, index.0), S::gather(table, index.1))
+    }
+    #[inline(always)]
+    fn fast_rsqrt(self) -> Self {
+        Self(self.0.fast_rsqrt(), self.1.fast_rsqrt())
+    }
+    #[inline(always)]
+    fn fast_recip(self) -> Self {
+        Self(self.0.fast_recip(), self.1.fast_recip())
     }
 }

@@ -464,10 +464,12 @@ fn invert_microfacet_cdf<S: Lanes>(k2: S, u: S, ok: S::Mask) -> S {
     let start = S::select(exact, negate(exp_m1(negate(u) * ln_k2(k2, m))) * k2 / m, u);
     let mut x = start.max(zero()).min(one).sqrt();
     let (mut low, mut high) = (zero::<S>(), one);
-    let idle = S::select(ok, zero(), one).gt(splat(0.5));
+    // Lanes stay settled once their residual is small or their step falls to the rounding of
+    // x (near x = 1 a sharp lobe's CDF moves by more than the tolerance per step of f32).
+    let mut settled = S::select(ok, zero(), one).gt(splat(0.5));
     for _ in 0..8 {
         let residual = microfacet_partial_with(k2, inverse_k2, x) - target;
-        let done = residual.abs().le(splat::<S>(2e-6) * total) | idle;
+        let done = residual.abs().le(splat::<S>(2e-6) * total) | settled;
         if S::all(done) {
             break;
         }
@@ -478,6 +480,7 @@ fn invert_microfacet_cdf<S: Lanes>(k2: S, u: S, ok: S::Mask) -> S {
         let newton = x - residual * (x2 + k2 * (one - x2)) / x2;
         let inside = newton.gt(low) & newton.lt(high);
         let next = S::select(inside, newton, splat::<S>(0.5) * (low + high));
+        settled = done | (next - x).abs().le(splat::<S>(1.2e-7) * x);
         x = S::select(done, x, next);
     }
     x.max(zero()).min(one)
@@ -487,6 +490,8 @@ fn invert_microfacet_cdf<S: Lanes>(k2: S, u: S, ok: S::Mask) -> S {
 pub(crate) struct EvalKernel<'a>(pub(crate) &'a BsdfLanes);
 
 impl Kernel<3> for EvalKernel<'_> {
+    const PAIRED: bool = true;
+
     #[inline(always)]
     fn lanes<S: Lanes>(&self, normal: V3<S>, tangent: V3<S>, light: V3<S>, view: V3<S>) -> [S; 3] {
         self.0.evaluate::<S, false>(normal, tangent, light, view).f
@@ -497,6 +502,8 @@ impl Kernel<3> for EvalKernel<'_> {
 pub(crate) struct PdfKernel<'a>(pub(crate) &'a BsdfLanes);
 
 impl Kernel<1> for PdfKernel<'_> {
+    const PAIRED: bool = true;
+
     #[inline(always)]
     fn lanes<S: Lanes>(&self, normal: V3<S>, tangent: V3<S>, light: V3<S>, view: V3<S>) -> [S; 1] {
         [self.0.evaluate::<S, true>(normal, tangent, light, view).pdf]
@@ -508,6 +515,8 @@ impl Kernel<1> for PdfKernel<'_> {
 pub(crate) struct SampleKernel<'a>(pub(crate) &'a BsdfLanes);
 
 impl Kernel<7> for SampleKernel<'_> {
+    const PAIRED: bool = true;
+
     #[inline(always)]
     fn lanes<S: Lanes>(&self, normal: V3<S>, tangent: V3<S>, uniforms: V3<S>, view: V3<S>) -> [S; 7] {
         let bsdf = self.0;

@@ -31,7 +31,7 @@ use std::str::FromStr;
 use std::sync::OnceLock;
 
 use crate::error::{BatchError, SimdError};
-use crate::lanes::{Lanes, V3};
+use crate::lanes::{Lanes, Pair, V3};
 use crate::point::Kernel;
 use crate::soa::{ShadingBatch, Soa3};
 
@@ -228,7 +228,7 @@ fn run_scalar<const K: usize, F: Kernel<K>>(kernel: &F, input: &ShadingBatch<'_>
 }
 
 /// The widest lane count of any backend.
-const MAX_WIDTH: usize = 16;
+const MAX_WIDTH: usize = 32;
 
 #[inline(always)]
 fn load3<S: Lanes>(soa: &Soa3<'_>, start: usize) -> V3<S> {
@@ -240,15 +240,22 @@ fn load_padded<S: Lanes>(padded: &[[f32; MAX_WIDTH]; 12], first: usize) -> V3<S>
     V3 { x: S::load(&padded[first]), y: S::load(&padded[first + 1]), z: S::load(&padded[first + 2]) }
 }
 
+/// [`drive`] with `S`, or with [`Pair`]s of `S` for a kernel that asks for them
+/// ([`Kernel::PAIRED`]).
+#[inline(always)]
+pub(super) fn drive_at<S: Lanes, const K: usize, F: Kernel<K>>(
+    kernel: &F,
+    input: &ShadingBatch<'_>,
+    out: [&mut [f32]; K],
+) {
+    if F::PAIRED { drive::<Pair<S>, K, F>(kernel, input, out) } else { drive::<S, K, F>(kernel, input, out) }
+}
+
 /// Runs `kernel` over a batch whose lengths were checked (`out[k].len()` = batch length).
 /// Full chunks are loaded in place; the tail is copied into zero-padded buffers (zero vectors
 /// are degenerate, so padding lanes compute 0) and only its real lanes are stored.
 #[inline(always)]
-pub(super) fn drive<S: Lanes, const K: usize, F: Kernel<K>>(
-    kernel: &F,
-    input: &ShadingBatch<'_>,
-    mut out: [&mut [f32]; K],
-) {
+fn drive<S: Lanes, const K: usize, F: Kernel<K>>(kernel: &F, input: &ShadingBatch<'_>, mut out: [&mut [f32]; K]) {
     let n = out[0].len();
     let full = n - n % S::WIDTH;
     let mut start = 0;

@@ -3,7 +3,7 @@
 use std::arch::x86_64::*;
 use std::ops::{Add, BitAnd, BitOr, Div, Mul, Sub};
 
-use super::drive;
+use super::drive_at;
 use crate::lanes::{Lanes, gather_by_lane};
 use crate::point::Kernel;
 use crate::soa::ShadingBatch;
@@ -482,7 +482,7 @@ impl Lanes for Avx512 {
 
 /// SSE2 is part of x86-64, so this level needs no detection.
 pub(super) fn run_sse2<const K: usize, F: Kernel<K>>(kernel: &F, input: &ShadingBatch<'_>, out: [&mut [f32]; K]) {
-    drive::<Sse2, K, F>(kernel, input, out)
+    drive_at::<Sse2, K, F>(kernel, input, out)
 }
 
 /// # Safety
@@ -493,7 +493,7 @@ pub(super) unsafe fn run_avx2<const K: usize, F: Kernel<K>>(
     input: &ShadingBatch<'_>,
     out: [&mut [f32]; K],
 ) {
-    drive::<Avx2, K, F>(kernel, input, out)
+    drive_at::<Avx2, K, F>(kernel, input, out)
 }
 
 /// # Safety
@@ -504,7 +504,7 @@ pub(super) unsafe fn run_avx512<const K: usize, F: Kernel<K>>(
     input: &ShadingBatch<'_>,
     out: [&mut [f32]; K],
 ) {
-    drive::<Avx512, K, F>(kernel, input, out)
+    drive_at::<Avx512, K, F>(kernel, input, out)
 }
 
 /// `vzeroupper` (see [`super::clear_upper_state`]).
