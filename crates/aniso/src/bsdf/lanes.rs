@@ -42,6 +42,10 @@ pub(crate) struct AzimuthLanes {
     density: Vec<f32>,
     start_cos: Vec<f32>,
     start_sin: Vec<f32>,
+    /// A guide table: `guide[j]` is the last bin starting at or below `j / BINS`, so the bin
+    /// of any `t` lies at most `guide_steps` bins after `guide[floor(t BINS)]`.
+    guide: Vec<f32>,
+    guide_steps: usize,
 }
 
 const BIN_WIDTH: f64 = FRAC_PI_2 / BINS as f64;
@@ -55,6 +59,15 @@ impl AzimuthLanes {
         let mass: Vec<f32> = cdf.windows(2).map(|pair| pair[1] - pair[0]).collect();
         let density = mass.iter().map(|&m| (0.25 * f64::from(m) / BIN_WIDTH * a * b) as f32).collect();
         let start = |i: usize| i as f64 * BIN_WIDTH;
+        // The last bin with cdf <= j / BINS, the first of those the CDF can reach in that cell.
+        let guide: Vec<usize> = (0..BINS)
+            .map(|j| cdf[..BINS].partition_point(|&c| c <= j as f32 / BINS as f32).saturating_sub(1))
+            .collect();
+        let last_in_cell = |j: usize| {
+            let end = (j + 1) as f32 / BINS as f32;
+            cdf[..BINS].partition_point(|&c| c < end).saturating_sub(1)
+        };
+        let guide_steps = (0..BINS).map(|j| last_in_cell(j) - guide[j]).max().unwrap_or(0);
         Self {
             a: a as f32,
             b: b as f32,
@@ -63,23 +76,25 @@ impl AzimuthLanes {
             density,
             start_cos: (0..BINS).map(|i| start(i).cos() as f32).collect(),
             start_sin: (0..BINS).map(|i| start(i).sin() as f32).collect(),
+            guide: guide.iter().map(|&g| g as f32).collect(),
+            guide_steps,
         }
     }
 
     /// `(cos, sin)` of an azimuth drawn with `u` in `[0, 1)`, as the reference draws it: the
-    /// quadrant from `4u`, the bin by binary search, the stretched angle uniform in it.
+    /// quadrant from `4u`, the bin (through a guide table), the stretched angle uniform in it.
     #[inline(always)]
     fn sample<S: Lanes>(&self, u: S) -> (S, S) {
         const BELOW_ONE: f32 = 1.0 - f32::EPSILON / 2.0;
         let scaled = u.max(zero()).min(splat(BELOW_ONE)) * splat(4.0);
         let quadrant = floor(scaled);
         let target = scaled - quadrant;
-        let mut bin = zero::<S>();
-        let mut step = BINS / 2;
-        while step > 0 {
-            let candidate = bin + splat(step as f32);
+        // The bin: from the guide table, then forward while the next bin starts at or below t.
+        let cell = floor(target * splat(BINS as f32)).min(splat((BINS - 1) as f32));
+        let mut bin = S::gather(&self.guide, cell);
+        for _ in 0..self.guide_steps {
+            let candidate = (bin + splat(1.0)).min(splat((BINS - 1) as f32));
             bin = S::select(S::gather(&self.cdf, candidate).le(target), candidate, bin);
-            step /= 2;
         }
         let (start, mass) = (S::gather(&self.cdf, bin), S::gather(&self.mass, bin));
         let within = S::select(mass.gt(zero()), ((target - start) / mass).max(zero()).min(splat(1.0)), splat(0.5));
@@ -557,6 +572,26 @@ impl Kernel<7> for SampleKernel<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_guide_table_finds_the_bin_of_every_target() {
+        for (a, b) in [(40.0, 10.0), (400.0, 10.0), (1.0, 1.0), (2.0, 1.333), (0.5, 3.0)] {
+            let table = AzimuthLanes::new(&AzimuthTable::new(a, b, crate::lobe::i_integral));
+            assert!(table.guide_steps <= 4, "({a}, {b}): {} steps", table.guide_steps);
+            for i in 0..20_000 {
+                let t = i as f32 / 20_000.0;
+                let want = table.cdf[..BINS].partition_point(|&c| c <= t) - 1;
+                let cell = ((t * BINS as f32) as usize).min(BINS - 1);
+                let mut bin = table.guide[cell] as usize;
+                for _ in 0..table.guide_steps {
+                    if table.cdf[(bin + 1).min(BINS - 1)] <= t {
+                        bin = (bin + 1).min(BINS - 1);
+                    }
+                }
+                assert_eq!(bin, want, "({a}, {b}) t = {t}");
+            }
+        }
+    }
 
     #[test]
     fn closed_forms_match_the_f64_reference() {
