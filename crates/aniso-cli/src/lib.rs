@@ -7,7 +7,9 @@ use std::process::ExitCode;
 
 use aniso::glam::Vec3;
 use aniso::{Microfacet, Ohira, Specular};
+use aniso_render::environment::Environment;
 use aniso_render::output::{write_exr, write_png, write_side_by_side};
+use aniso_render::path::PathSettings;
 use aniso_render::{Light, ModelKind, Renderer, SceneDescription, SceneKind, Settings, description};
 use clap::builder::TypedValueParser;
 use clap::{Parser, Subcommand};
@@ -37,7 +39,7 @@ pub enum Command {
   aniso render --scene knob --model microfacet --width 1024 --height 1024
   aniso render --a 0.5 --b 8 --c 60 --light 1,0.3,0.2 --eye 0.3,0.4,1 --exr
   aniso render --scene record --point-light 2,3,1 --fov 35 --distance 4 --out renders")]
-    Render(RenderArgs),
+    Render(Box<RenderArgs>),
     /// Regenerate every figure of the paper into a folder with an index.html.
     #[command(after_help = "Examples:
   aniso figures                       # figures/index.html and its images
@@ -215,6 +217,56 @@ pub struct RenderArgs {
     /// Worker threads [default: all cores].
     #[arg(long)]
     threads: Option<usize>,
+    /// `direct`: the paper's local shading (eq. 7) under the light; `path`: path tracing with
+    /// the BSDFs (beyond the paper).
+    #[arg(long, value_parser = ["direct", "path"], default_value = "direct")]
+    integrator: String,
+    /// Path tracing: samples per pixel.
+    #[arg(long, default_value_t = 64)]
+    spp: u32,
+    /// Path tracing: bounces at most (1: direct light only).
+    #[arg(long, default_value_t = 5)]
+    max_depth: u32,
+    /// Path tracing: the conductor's Schlick F0 as R,G,B [default: aluminium].
+    #[arg(long, value_parser = vector, conflicts_with = "metal")]
+    f0: Option<Vec3>,
+    /// Path tracing: a measured metal for F0.
+    #[arg(long, value_parser = ["aluminium", "steel", "chrome", "gold", "copper"])]
+    metal: Option<String>,
+    /// Path tracing: `studio` (built in) or a lat-long Radiance .hdr or OpenEXR file.
+    #[arg(long, default_value = "studio")]
+    env: String,
+    /// Path tracing: a diffuse ground under the object.
+    #[arg(long, value_parser = ["on", "off"], default_value = "on")]
+    ground: String,
+    /// Path tracing: radiance of the scene's distant or point light (0: the environment only).
+    #[arg(long, default_value_t = 0.0)]
+    light_intensity: f32,
+}
+
+/// The path tracer's settings and environment from `aniso render`'s options.
+pub fn path_settings(args: &RenderArgs) -> Result<(PathSettings, Environment), String> {
+    let mut path =
+        PathSettings { spp: args.spp, max_depth: args.max_depth, ground: args.ground == "on", ..Default::default() };
+    if path.spp == 0 || path.max_depth == 0 {
+        return Err(format!("--spp and --max-depth must be at least 1, got {} and {}", args.spp, args.max_depth));
+    }
+    if let Some(f0) = args.f0 {
+        path.f0 = f0;
+    }
+    if let Some(name) = &args.metal {
+        path.f0 = aniso::Metal::from_name(name).ok_or_else(|| format!("unknown metal {name}"))?.f0();
+    }
+    aniso::bsdf::Schlick::new(path.f0).map_err(|e| format!("--f0: {e}"))?;
+    if !(args.light_intensity.is_finite() && args.light_intensity >= 0.0) {
+        return Err(format!("--light-intensity must be finite and >= 0, got {}", args.light_intensity));
+    }
+    path.light_intensity = args.light_intensity;
+    let environment = match args.env.as_str() {
+        "studio" => Environment::studio(),
+        file => Environment::from_file(std::path::Path::new(file)).map_err(|e| e.to_string())?,
+    };
+    Ok((path, environment))
 }
 
 /// The scene and settings `aniso render` would use, after every check on the options.
@@ -273,6 +325,9 @@ pub fn render_settings(args: &RenderArgs) -> Result<(SceneKind, Settings), Strin
 }
 
 fn render(args: RenderArgs) -> Result<(), String> {
+    if args.integrator == "path" {
+        return render_path(args);
+    }
     let (kind, settings) = render_settings(&args)?;
     std::fs::create_dir_all(&args.out)
         .map_err(|e| format!("cannot create output folder {}: {e}", args.out.display()))?;
@@ -325,6 +380,62 @@ fn render(args: RenderArgs) -> Result<(), String> {
     Ok(())
 }
 
+fn render_path(args: RenderArgs) -> Result<(), String> {
+    let (kind, mut settings) = render_settings(&args)?;
+    if args.exposure.is_none() {
+        settings.exposure = 1.0;
+    }
+    let (path, environment) = path_settings(&args)?;
+    std::fs::create_dir_all(&args.out)
+        .map_err(|e| format!("cannot create output folder {}: {e}", args.out.display()))?;
+    let renderer = Renderer::new(SceneDescription::new(kind)).map_err(|e| e.to_string())?;
+    let mut images = Vec::new();
+    for &model in &args.model.0 {
+        // Drawn on standard error, and hidden when that is not a terminal.
+        let tiles =
+            settings.width.div_ceil(aniso_render::render::TILE) * settings.height.div_ceil(aniso_render::render::TILE);
+        let bar = indicatif::ProgressBar::new((tiles as u64) * u64::from(path.spp));
+        bar.set_style(
+            indicatif::ProgressStyle::with_template("{bar:32} {pos}/{len} samples of tiles, ETA {eta}")
+                .map_err(|e| e.to_string())?,
+        );
+        let output = renderer
+            .render_path(model, &settings, &path, &environment, &|| bar.inc(u64::from(path.spp)))
+            .map_err(|e| e.to_string())?;
+        bar.finish_and_clear();
+        let seconds = output.elapsed.as_secs_f64();
+        let share = 100.0 * output.embree.as_secs_f64() / output.busy.as_secs_f64().max(1e-9);
+        say!(
+            "rendered {}x{}, {} spp in {:.2} s ({:.2} Mrays/s, {:.0}% of the time in Embree)",
+            settings.width,
+            settings.height,
+            path.spp,
+            seconds,
+            output.rays as f64 / seconds / 1e6,
+            share
+        );
+        let stem = format!("{}_{}_path", kind.name(), model.name());
+        let png = args.out.join(format!("{stem}.png"));
+        let display = aniso_render::output::tone_mapped(&output.image, settings.exposure);
+        write_png(&display, &png).map_err(|e| e.to_string())?;
+        say!("wrote {}", png.display());
+        if args.exr {
+            let exr = args.out.join(format!("{stem}.exr"));
+            write_exr(&output.image, &exr).map_err(|e| e.to_string())?;
+            say!("wrote {}", exr.display());
+        }
+        images.push((model, display));
+    }
+    if images.len() == 2 {
+        let compare = args.out.join(format!("{}_path_compare.png", kind.name()));
+        let labelled: Vec<(&str, &aniso_render::Image)> =
+            images.iter().map(|(model, image)| (model.name(), image)).collect();
+        write_side_by_side(&labelled, &compare).map_err(|e| e.to_string())?;
+        say!("wrote {}", compare.display());
+    }
+    Ok(())
+}
+
 /// Runs the command line `args` (the first is the program name).
 pub fn run<I, T>(args: I) -> ExitCode
 where
@@ -334,7 +445,7 @@ where
     let cli = Cli::parse_from(args);
     // A bad `ANISO_SIMD` is reported once, before any work.
     let result = aniso::simd::active_level().map_err(|e| e.to_string()).and_then(|_| match cli.command {
-        Command::Render(args) => render(args).map(|()| true),
+        Command::Render(args) => render(*args).map(|()| true),
         Command::Figures(args) => figures(args).map(|()| true),
         Command::Compare(args) => compare(args),
     });

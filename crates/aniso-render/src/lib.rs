@@ -7,8 +7,11 @@
 
 pub mod description;
 pub mod embree;
+pub mod environment;
 pub mod output;
+pub mod path;
 pub mod render;
+pub mod sampling;
 pub mod scene;
 pub mod settings;
 

@@ -40,6 +40,22 @@ pub fn write_png(image: &Image, path: &Path) -> Result<(), WriteError> {
     to_srgb(image).save_with_format(path, image::ImageFormat::Png).map_err(write_error(path))
 }
 
+/// A filmic curve for path-traced images: Narkowicz's fit of the ACES reference rendering
+/// transform, `x (2.51 x + 0.03) / (x (2.43 x + 0.59) + 0.14)` clamped to `[0, 1]`, applied to
+/// `exposure` times the linear value (a display value, to be sRGB-encoded).
+pub fn aces(linear: f32, exposure: f32) -> f32 {
+    let x = (linear * exposure).max(0.0);
+    if !x.is_finite() {
+        return if x.is_nan() { 0.0 } else { 1.0 };
+    }
+    (x * (2.51 * x + 0.03) / (x * (2.43 * x + 0.59) + 0.14)).clamp(0.0, 1.0)
+}
+
+/// The image through [`aces`] (still linear, ready for [`write_png`]).
+pub fn tone_mapped(image: &Image, exposure: f32) -> Image {
+    Image { width: image.width, height: image.height, rgb: image.rgb.iter().map(|&v| aces(v, exposure)).collect() }
+}
+
 /// Writes a linear float EXR.
 pub fn write_exr(image: &Image, path: &Path) -> Result<(), WriteError> {
     let buffer: ImageBuffer<Rgb<f32>, Vec<f32>> =

@@ -84,18 +84,19 @@ pub enum RenderError {
 pub struct Renderer {
     description: SceneDescription,
     scene: Scene,
-    _device: Device,
+    device: Device,
 }
 
-struct Ray {
-    origin: Vec3,
+/// The camera's rays.
+pub(crate) struct PrimaryRays {
+    pub(crate) origin: Vec3,
     forward: Vec3,
     right: Vec3,
     up: Vec3,
     tan_half: f32,
 }
 
-impl Ray {
+impl PrimaryRays {
     fn new(description: &SceneDescription, settings: &Settings) -> Result<Self, RenderError> {
         let direction =
             settings.camera.direction.try_normalize().ok_or_else(|| RenderError::Setting("eye direction".into()))?;
@@ -115,11 +116,18 @@ impl Ray {
         Ok(Self { origin, forward, right, up, tan_half })
     }
 
+    /// The ray through the centre of pixel `(x, y)`.
     #[inline]
     fn direction(&self, x: usize, y: usize, width: usize, height: usize) -> Vec3 {
+        self.direction_at(x as f32 + 0.5, y as f32 + 0.5, width, height)
+    }
+
+    /// The ray through the image point `(x, y)` in pixels from the top left corner.
+    #[inline]
+    pub(crate) fn direction_at(&self, x: f32, y: f32, width: usize, height: usize) -> Vec3 {
         let aspect = width as f32 / height as f32;
-        let sx = (2.0 * (x as f32 + 0.5) / width as f32 - 1.0) * aspect * self.tan_half;
-        let sy = (1.0 - 2.0 * (y as f32 + 0.5) / height as f32) * self.tan_half;
+        let sx = (2.0 * x / width as f32 - 1.0) * aspect * self.tan_half;
+        let sy = (1.0 - 2.0 * y / height as f32) * self.tan_half;
         (self.forward + self.right * sx + self.up * sy).normalize()
     }
 }
@@ -149,7 +157,62 @@ impl Renderer {
     pub fn new(description: SceneDescription) -> Result<Self, RenderError> {
         let device = Device::new()?;
         let scene = Scene::new(&device, &description.meshes())?;
-        Ok(Self { description, scene, _device: device })
+        Ok(Self { description, scene, device })
+    }
+
+    /// The Embree device.
+    pub(crate) fn device(&self) -> &Device {
+        &self.device
+    }
+
+    /// Checks the image size.
+    pub(crate) fn check_size(&self, settings: &Settings) -> Result<(), RenderError> {
+        if settings.width == 0 || settings.height == 0 || settings.width > 1 << 15 || settings.height > 1 << 15 {
+            return Err(RenderError::Setting(format!("image size {}x{}", settings.width, settings.height)));
+        }
+        Ok(())
+    }
+
+    /// The camera's rays for `settings`.
+    pub(crate) fn camera(&self, settings: &Settings) -> Result<PrimaryRays, RenderError> {
+        PrimaryRays::new(&self.description, settings)
+    }
+
+    /// The shading point seen through the centre of pixel `(x, y)`: normal, brush tangent and
+    /// the direction to the eye; `None` where the camera ray misses.
+    pub fn shading_point(&self, settings: &Settings, x: usize, y: usize) -> Result<Option<[Vec3; 3]>, RenderError> {
+        let camera = self.camera(settings)?;
+        let direction = camera.direction(x, y, settings.width, settings.height);
+        let Some((t, geometry)) = self.scene.intersect(camera.origin.to_array(), direction.to_array(), f32::INFINITY)
+        else {
+            return Ok(None);
+        };
+        let p = camera.origin + direction * t;
+        let normal = self.description.surfaces[geometry as usize].0.normal(p);
+        Ok(Some([normal, self.description.tangent(p, normal), -direction]))
+    }
+
+    /// The top left corners of the tiles, row by row.
+    pub(crate) fn tiles(&self, settings: &Settings) -> Vec<(usize, usize)> {
+        (0..settings.height.div_ceil(TILE))
+            .flat_map(|ty| (0..settings.width.div_ceil(TILE)).map(move |tx| (tx * TILE, ty * TILE)))
+            .collect()
+    }
+
+    /// Runs `work` on `settings.threads` threads (rayon's default pool when `None`).
+    pub(crate) fn run_in_pool<T: Send>(
+        &self,
+        settings: &Settings,
+        work: impl FnOnce() -> T + Send,
+    ) -> Result<T, RenderError> {
+        match settings.threads {
+            Some(threads) => Ok(rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .map_err(|e| RenderError::Threads(e.to_string()))?
+                .install(work)),
+            None => Ok(work()),
+        }
     }
 
     /// The scene.
@@ -176,31 +239,20 @@ impl Renderer {
     /// Renders with `model`; `shade = false` traces the same rays and shades nothing (the
     /// benchmark's `trace_only`).
     pub fn render(&self, model: ModelKind, settings: &Settings, shade: bool) -> Result<Output, RenderError> {
-        if settings.width == 0 || settings.height == 0 || settings.width > 1 << 15 || settings.height > 1 << 15 {
-            return Err(RenderError::Setting(format!("image size {}x{}", settings.width, settings.height)));
-        }
+        self.check_size(settings)?;
         if !(settings.exposure.is_finite() && settings.exposure > 0.0) {
             return Err(RenderError::Setting(format!("exposure {}", settings.exposure)));
         }
-        let camera = Ray::new(&self.description, settings)?;
+        let camera = self.camera(settings)?;
         let material = self.material(model, settings)?;
         let level = aniso::simd::active_level()?;
         let settings = &Settings { light: settings.light.normalized(), ..*settings };
-        let tiles: Vec<(usize, usize)> = (0..settings.height.div_ceil(TILE))
-            .flat_map(|ty| (0..settings.width.div_ceil(TILE)).map(move |tx| (tx * TILE, ty * TILE)))
-            .collect();
+        let tiles = self.tiles(settings);
         let run = || -> Vec<TileOutput> {
             tiles.par_iter().map(|&(x0, y0)| self.tile((x0, y0), &camera, &material, level, settings, shade)).collect()
         };
         let start = Instant::now();
-        let outputs = match settings.threads {
-            Some(threads) => rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .map_err(|e| RenderError::Threads(e.to_string()))?
-                .install(run),
-            None => run(),
-        };
+        let outputs = self.run_in_pool(settings, run)?;
         let elapsed = start.elapsed();
         let mut image = Image {
             width: settings.width,
@@ -229,7 +281,7 @@ impl Renderer {
     fn tile(
         &self,
         (x0, y0): (usize, usize),
-        camera: &Ray,
+        camera: &PrimaryRays,
         material: &Material,
         level: aniso::Level,
         settings: &Settings,

@@ -58,6 +58,7 @@ pub mod microfacet;
 pub mod model;
 pub mod ohira;
 mod point;
+pub mod quadrature;
 #[allow(unsafe_code)]
 pub mod simd;
 pub mod smith;

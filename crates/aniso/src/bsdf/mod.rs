@@ -191,6 +191,25 @@ impl Bsdf {
         self.eval_pdf(normal, tangent, light, view).1
     }
 
+    /// The directional albedo `E(E) = int f(L, E) |n.L| dw_L`, RGB, by adaptive cubature of the
+    /// reference `f` over the hemisphere ([`crate::quadrature`], cells accepted at 1e-6 absolute
+    /// or 1e-5 relative): independent of the sampler, for white-furnace tests. 0 for degenerate
+    /// input.
+    pub fn albedo(&self, normal: Vec3, tangent: Vec3, view: Vec3) -> DVec3 {
+        let Some(frame) = Frame::new(normal, tangent) else { return DVec3::ZERO };
+        let accept = |value: f64| 1e-6f64.max(1e-5 * value.abs());
+        let channel = |k: usize| {
+            let integrand = |cos: f64, az: f64| {
+                let sin = (1.0 - cos * cos).max(0.0).sqrt();
+                let local = DVec3::new(sin * az.cos(), sin * az.sin(), cos);
+                let light = frame.u.as_dvec3() * local.x + frame.v.as_dvec3() * local.y + frame.w.as_dvec3() * local.z;
+                f64::from(self.eval(normal, tangent, light.as_vec3(), view)[k]) * cos
+            };
+            crate::quadrature::over_cells(&integrand, 4, 8, &accept).iter().sum::<f64>()
+        };
+        DVec3::new(channel(0), channel(1), channel(2))
+    }
+
     /// Draws a light direction for uniform `u1`, `u2` in `[0, 1)`; `None` when the sample
     /// fails (the direction would be below the surface, or the input is degenerate). The
     /// returned `pdf` and `f` are those of [`Self::eval_pdf`] at the returned `light` (rounded

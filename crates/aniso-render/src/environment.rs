@@ -1,0 +1,183 @@
+//! Environment light for the path tracer: a latitude-longitude radiance map (`y` up), the
+//! built-in studio or one read from a Radiance `.hdr` or OpenEXR file, importance-sampled by
+//! a piecewise-constant 2D distribution over its texels with the exact density.
+//!
+//! Mapping: `theta = acos(d.y)` from the zenith, `phi = atan2(d.z, d.x)` in `[0, 2 pi)`;
+//! texel `(phi / 2 pi, theta / pi)`. Radiance is constant per texel (nearest lookup), so the
+//! sampled density `p(u, v) / (2 pi^2 sin theta)` is exactly proportional to the map where
+//! the weights are `luminance sin theta`.
+
+use std::f32::consts::PI;
+use std::path::Path;
+
+use aniso::glam::Vec3;
+
+use crate::sampling::Distribution2D;
+
+/// Errors loading an environment.
+#[derive(Debug, thiserror::Error)]
+pub enum EnvironmentError {
+    /// The file could not be read or decoded.
+    #[error("cannot read environment {path}: {source}")]
+    Read {
+        /// The file.
+        path: String,
+        /// Why.
+        #[source]
+        source: image::ImageError,
+    },
+    /// The map holds a negative or non-finite value.
+    #[error("environment {path}: texel {index} is {value}, not a finite value >= 0")]
+    Value {
+        /// The file.
+        path: String,
+        /// The first bad value's index.
+        index: usize,
+        /// The value.
+        value: f32,
+    },
+}
+
+/// A lat-long environment map and its sampling distribution.
+#[derive(Debug, Clone)]
+pub struct Environment {
+    width: usize,
+    height: usize,
+    rgb: Vec<Vec3>,
+    distribution: Distribution2D,
+}
+
+/// Luminance of linear sRGB (Rec. 709 weights).
+pub fn luminance(c: Vec3) -> f32 {
+    0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z
+}
+
+impl Environment {
+    /// A map of `width x height` texels, top row (the zenith) first.
+    pub fn from_texels(width: usize, height: usize, rgb: Vec<Vec3>) -> Self {
+        assert_eq!(rgb.len(), width * height, "one colour per texel");
+        let weights: Vec<f32> = (0..width * height)
+            .map(|i| {
+                let theta = PI * ((i / width) as f32 + 0.5) / height as f32;
+                luminance(rgb[i]).max(0.0) * theta.sin()
+            })
+            .collect();
+        let distribution = Distribution2D::new(&weights, width, height);
+        Self { width, height, rgb, distribution }
+    }
+
+    /// Radiance `value` from every direction (the white furnace).
+    pub fn uniform(value: Vec3) -> Self {
+        Self::from_texels(4, 2, vec![value; 8])
+    }
+
+    /// The built-in studio: a dim dome, brighter towards the zenith, over a dark floor colour,
+    /// with three rectangular softboxes (a key at the upper right of the default view, a
+    /// wide fill opposite it and a strip overhead).
+    pub fn studio() -> Self {
+        let (width, height) = (512, 256);
+        let mut rgb = Vec::with_capacity(width * height);
+        for y in 0..height {
+            for x in 0..width {
+                let theta = 180.0 * (y as f32 + 0.5) / height as f32;
+                let phi = 360.0 * (x as f32 + 0.5) / width as f32;
+                let elevation = 90.0 - theta;
+                let dome = if elevation > 0.0 {
+                    Vec3::new(0.06, 0.065, 0.075) * (0.35 + 0.65 * (elevation / 90.0))
+                } else {
+                    Vec3::splat(0.01)
+                };
+                let inside = |t0: f32, t1: f32, p0: f32, p1: f32| (t0..t1).contains(&theta) && (p0..p1).contains(&phi);
+                let light = if inside(30.0, 55.0, 20.0, 55.0) {
+                    Vec3::splat(14.0)
+                } else if inside(45.0, 80.0, 190.0, 250.0) {
+                    Vec3::new(3.0, 3.1, 3.4)
+                } else if inside(4.0, 16.0, 80.0, 280.0) {
+                    Vec3::splat(5.0)
+                } else {
+                    Vec3::ZERO
+                };
+                rgb.push(dome + light);
+            }
+        }
+        Self::from_texels(width, height, rgb)
+    }
+
+    /// A lat-long map from a Radiance `.hdr` or OpenEXR file, times `scale`.
+    pub fn from_file(path: &Path) -> Result<Self, EnvironmentError> {
+        let name = path.display().to_string();
+        let image = image::open(path).map_err(|source| EnvironmentError::Read { path: name.clone(), source })?;
+        let image = image.to_rgb32f();
+        let (width, height) = (image.width() as usize, image.height() as usize);
+        let values = image.into_raw();
+        if let Some((index, &value)) = values.iter().enumerate().find(|(_, v)| !(v.is_finite() && **v >= 0.0)) {
+            return Err(EnvironmentError::Value { path: name, index, value });
+        }
+        let rgb = values.chunks_exact(3).map(|c| Vec3::new(c[0], c[1], c[2])).collect();
+        Ok(Self::from_texels(width, height, rgb))
+    }
+
+    fn texel(&self, [u, v]: [f32; 2]) -> Vec3 {
+        let x = ((u * self.width as f32) as usize).min(self.width - 1);
+        let y = ((v * self.height as f32) as usize).min(self.height - 1);
+        self.rgb[y * self.width + x]
+    }
+
+    fn coordinates(direction: Vec3) -> ([f32; 2], f32) {
+        let d = direction.normalize();
+        let theta = d.y.clamp(-1.0, 1.0).acos();
+        let phi = d.z.atan2(d.x).rem_euclid(2.0 * PI);
+        ([phi / (2.0 * PI), theta / PI], theta.sin())
+    }
+
+    /// The radiance arriving from `direction` (towards the environment).
+    pub fn radiance(&self, direction: Vec3) -> Vec3 {
+        self.texel(Self::coordinates(direction).0)
+    }
+
+    /// The solid-angle density with which [`Self::sample`] draws `direction`.
+    pub fn pdf(&self, direction: Vec3) -> f32 {
+        let (uv, sin) = Self::coordinates(direction);
+        if sin <= 0.0 { 0.0 } else { self.distribution.pdf(uv) / (2.0 * PI * PI * sin) }
+    }
+
+    /// A direction drawn in proportion to radiance times `sin theta` per texel: the direction,
+    /// its radiance and its solid-angle density (`None` at the poles).
+    pub fn sample(&self, u1: f32, u2: f32) -> Option<(Vec3, Vec3, f32)> {
+        let (uv, pdf_uv) = self.distribution.sample(u1, u2);
+        let (theta, phi) = (uv[1] * PI, uv[0] * 2.0 * PI);
+        let sin = theta.sin();
+        if !(sin > 0.0 && pdf_uv > 0.0) {
+            return None;
+        }
+        let direction = Vec3::new(sin * phi.cos(), theta.cos(), sin * phi.sin());
+        Some((direction, self.texel(uv), pdf_uv / (2.0 * PI * PI * sin)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_studio_density_integrates_to_one_and_follows_its_radiance() {
+        let env = Environment::studio();
+        // int pdf dw over the sphere by a midpoint rule finer than the texels.
+        let (n_theta, n_phi) = (1024, 2048);
+        let mut total = 0.0f64;
+        for i in 0..n_theta {
+            let theta = PI * (i as f32 + 0.5) / n_theta as f32;
+            for j in 0..n_phi {
+                let phi = 2.0 * PI * (j as f32 + 0.5) / n_phi as f32;
+                let d = Vec3::new(theta.sin() * phi.cos(), theta.cos(), theta.sin() * phi.sin());
+                total += f64::from(env.pdf(d) * theta.sin()) * f64::from(PI / n_theta as f32 * 2.0 * PI / n_phi as f32);
+            }
+        }
+        assert!((total - 1.0).abs() < 2e-3, "int pdf = {total}");
+        for i in 0..200 {
+            let (direction, radiance, pdf) = env.sample((i as f32 * 0.618) % 1.0, (i as f32 * 0.377) % 1.0).unwrap();
+            assert!((env.pdf(direction) - pdf).abs() <= 1e-3 * pdf, "{direction}");
+            assert_eq!(env.radiance(direction), radiance);
+        }
+    }
+}

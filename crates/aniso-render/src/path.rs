@@ -1,0 +1,453 @@
+//! Unidirectional path tracing with the core's BSDFs (`aniso::Bsdf`): the environment light
+//! and the scene's light sampled directly, the environment's samples and the BSDF's combined
+//! by multiple importance sampling (power heuristic), a diffuse ground, Russian roulette.
+//!
+//! Each tile traces its paths as a wavefront, one sample of every pixel at a time: the object
+//! hits of a bounce are shaded as SoA batches through the SIMD BSDF (`eval_batch`,
+//! `pdf_batch`, `sample_batch`). Random numbers come from a counter keyed by pixel, sample and
+//! dimension, so the image does not depend on the thread count.
+
+use std::time::{Duration, Instant};
+
+use aniso::bsdf::{SampleBatch, SampleOut};
+use aniso::glam::Vec3;
+use aniso::{Bsdf, ModelKind, ShadingBuf, Soa3Buf};
+use rayon::prelude::*;
+
+use crate::embree::{Scene, TriangleMesh};
+use crate::environment::Environment;
+use crate::render::{Image, PrimaryRays, RenderError, Renderer, TILE};
+use crate::sampling::{Counter, cosine_hemisphere, power_heuristic};
+use crate::settings::Settings;
+
+/// Which estimator of direct light from the environment a render uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Strategy {
+    /// Light sampling and BSDF sampling, weighted by the power heuristic.
+    Mis,
+    /// BSDF sampling only: the environment counts where a path escapes.
+    Bsdf,
+    /// Light sampling only: escaping paths after a bounce count nothing.
+    Light,
+}
+
+/// The settings of a path-traced render besides [`Settings`].
+#[derive(Debug, Clone, Copy)]
+pub struct PathSettings {
+    /// Samples per pixel.
+    pub spp: u32,
+    /// Bounces at most (1: direct light only).
+    pub max_depth: u32,
+    /// Russian roulette from this bounce on.
+    pub roulette_depth: u32,
+    /// The estimator of direct light.
+    pub strategy: Strategy,
+    /// A diffuse ground under the object.
+    pub ground: bool,
+    /// The ground's albedo.
+    pub ground_albedo: f32,
+    /// The conductor's Schlick `F0`.
+    pub f0: Vec3,
+    /// Radiance scale of the scene's distant or point light (0: the environment alone).
+    pub light_intensity: f32,
+    /// The seed of the random numbers.
+    pub seed: u64,
+    /// Camera rays through random points of each pixel (a box filter); `false` sends them
+    /// through the pixel centres (for tests that compare pixels with a value at the centre).
+    pub jitter: bool,
+}
+
+impl Default for PathSettings {
+    fn default() -> Self {
+        Self {
+            spp: 64,
+            max_depth: 5,
+            roulette_depth: 3,
+            strategy: Strategy::Mis,
+            ground: true,
+            ground_albedo: 0.18,
+            f0: aniso::Metal::Aluminium.f0(),
+            light_intensity: 0.0,
+            seed: 0x0061_6e69_736f,
+            jitter: true,
+        }
+    }
+}
+
+/// A finished path-traced render.
+#[derive(Debug, Clone)]
+pub struct PathOutput {
+    /// The mean radiance per pixel (linear).
+    pub image: Image,
+    /// The variance of that mean per pixel and channel (sample variance / spp).
+    pub variance: Image,
+    /// Rays traced: path segments and shadow rays.
+    pub rays: u64,
+    /// Time of the render alone.
+    pub elapsed: Duration,
+    /// Time spent inside Embree, summed over threads.
+    pub embree: Duration,
+    /// Thread time of the tiles, summed (for the share of time in Embree).
+    pub busy: Duration,
+}
+
+/// One path of the wavefront.
+struct PathState {
+    pixel: usize,
+    origin: Vec3,
+    direction: Vec3,
+    throughput: Vec3,
+    radiance: Vec3,
+    /// The BSDF density of `direction` (0 for a camera ray).
+    pdf: f32,
+    rng: Counter,
+    alive: bool,
+}
+
+/// Where a path's segment ended.
+#[derive(Clone, Copy)]
+enum Hit {
+    Object { p: Vec3, normal: Vec3 },
+    Ground { p: Vec3 },
+}
+
+/// What one tile computed.
+struct TileSums {
+    x0: usize,
+    y0: usize,
+    width: usize,
+    sum: Vec<Vec3>,
+    sum2: Vec<Vec3>,
+    rays: u64,
+    embree: Duration,
+    busy: Duration,
+}
+
+impl Renderer {
+    /// The scene's meshes, with the ground (a large square just below the object) last.
+    fn path_scene(&self, ground: bool) -> Result<(Scene, Option<u32>, f32), RenderError> {
+        let description = self.description();
+        let mut meshes = description.meshes();
+        let lowest = meshes.iter().flat_map(|m| m.positions.iter().map(|p| p[1])).fold(f32::INFINITY, f32::min);
+        let height = lowest - 1e-3 * description.radius;
+        let ground_id = ground.then(|| {
+            let half = 50.0 * description.radius;
+            let (cx, cz) = (description.centre.x, description.centre.z);
+            meshes.push(TriangleMesh {
+                positions: vec![
+                    [cx - half, height, cz - half],
+                    [cx + half, height, cz - half],
+                    [cx + half, height, cz + half],
+                    [cx - half, height, cz + half],
+                ],
+                triangles: vec![[0, 2, 1], [0, 3, 2]],
+            });
+            (meshes.len() - 1) as u32
+        });
+        Ok((Scene::new(self.device(), &meshes)?, ground_id, height))
+    }
+
+    /// Path-traces the scene with `model` as a conductor, lit by `environment` (and the
+    /// scene's light, scaled by `path.light_intensity`).
+    pub fn render_path(
+        &self,
+        model: ModelKind,
+        settings: &Settings,
+        path: &PathSettings,
+        environment: &Environment,
+        on_tile: &(dyn Fn() + Sync),
+    ) -> Result<PathOutput, RenderError> {
+        self.check_size(settings)?;
+        aniso::simd::active_level()?;
+        if path.spp == 0 || path.max_depth == 0 {
+            return Err(RenderError::Setting(format!(
+                "spp {} and max depth {} must be >= 1",
+                path.spp, path.max_depth
+            )));
+        }
+        let bsdf =
+            Bsdf::conductor(settings.models.get(model), path.f0).map_err(|e| RenderError::Setting(e.to_string()))?;
+        let camera = self.camera(settings)?;
+        let (scene, ground, _) = self.path_scene(path.ground)?;
+        let settings = &Settings { light: settings.light.normalized(), ..*settings };
+        let tiles = self.tiles(settings);
+        let start = Instant::now();
+        let run = || -> Vec<TileSums> {
+            tiles
+                .par_iter()
+                .map(|&(x0, y0)| {
+                    let context =
+                        Context { renderer: self, scene: &scene, ground, bsdf: &bsdf, environment, settings, path };
+                    let sums = context.tile(x0, y0, &camera);
+                    on_tile();
+                    sums
+                })
+                .collect()
+        };
+        let sums = self.run_in_pool(settings, run)?;
+        let elapsed = start.elapsed();
+        let pixels = settings.width * settings.height;
+        let (mut image, mut variance) = (vec![0.0; 3 * pixels], vec![0.0; 3 * pixels]);
+        let (mut rays, mut embree, mut busy) = (0, Duration::ZERO, Duration::ZERO);
+        let n = path.spp as f32;
+        for tile in &sums {
+            for (i, (sum, sum2)) in tile.sum.iter().zip(&tile.sum2).enumerate() {
+                let (x, y) = (tile.x0 + i % tile.width, tile.y0 + i / tile.width);
+                let mean = *sum / n;
+                let var = ((*sum2 / n - mean * mean) * (n / (n - 1.0).max(1.0))).max(Vec3::ZERO) / n;
+                let at = 3 * (y * settings.width + x);
+                image[at..at + 3].copy_from_slice(&mean.to_array());
+                variance[at..at + 3].copy_from_slice(&var.to_array());
+            }
+            rays += tile.rays;
+            embree += tile.embree;
+            busy += tile.busy;
+        }
+        let image_of = |rgb| Image { width: settings.width, height: settings.height, rgb };
+        Ok(PathOutput { image: image_of(image), variance: image_of(variance), rays, elapsed, embree, busy })
+    }
+}
+
+/// What every tile of one render shares.
+struct Context<'a> {
+    renderer: &'a Renderer,
+    scene: &'a Scene,
+    ground: Option<u32>,
+    bsdf: &'a Bsdf,
+    environment: &'a Environment,
+    settings: &'a Settings,
+    path: &'a PathSettings,
+}
+
+impl Context<'_> {
+    fn tile(&self, x0: usize, y0: usize, camera: &PrimaryRays) -> TileSums {
+        let started = Instant::now();
+        let settings = self.settings;
+        let (width, height) = (TILE.min(settings.width - x0), TILE.min(settings.height - y0));
+        let mut sums = TileSums {
+            x0,
+            y0,
+            width,
+            sum: vec![Vec3::ZERO; width * height],
+            sum2: vec![Vec3::ZERO; width * height],
+            rays: 0,
+            embree: Duration::ZERO,
+            busy: Duration::ZERO,
+        };
+        for sample in 0..self.path.spp {
+            let mut paths: Vec<PathState> = (0..width * height)
+                .map(|i| {
+                    let (x, y) = (x0 + i % width, y0 + i / width);
+                    let mut rng = Counter::new(self.path.seed, (y * settings.width + x) as u64, sample);
+                    let (jx, jy) = (rng.uniform(), rng.uniform());
+                    let (jx, jy) = if self.path.jitter { (jx, jy) } else { (0.5, 0.5) };
+                    let direction = camera.direction_at(x as f32 + jx, y as f32 + jy, settings.width, settings.height);
+                    PathState {
+                        pixel: i,
+                        origin: camera.origin,
+                        direction,
+                        throughput: Vec3::ONE,
+                        radiance: Vec3::ZERO,
+                        pdf: 0.0,
+                        rng,
+                        alive: true,
+                    }
+                })
+                .collect();
+            for depth in 0..=self.path.max_depth {
+                self.bounce(&mut paths, depth, &mut sums);
+                if !paths.iter().any(|p| p.alive) {
+                    break;
+                }
+            }
+            for p in &paths {
+                let value = if p.radiance.is_finite() { p.radiance } else { Vec3::ZERO };
+                sums.sum[p.pixel] += value;
+                sums.sum2[p.pixel] += value * value;
+            }
+        }
+        sums.busy = started.elapsed();
+        sums
+    }
+
+    /// Traces every live path's segment, adds what it sees, and (below the maximum depth)
+    /// samples the lights at its end and continues it.
+    fn bounce(&self, paths: &mut [PathState], depth: u32, sums: &mut TileSums) {
+        let constants = &self.renderer.description().constants;
+        let traced = Instant::now();
+        let hits: Vec<Option<Hit>> = paths
+            .iter()
+            .map(|p| {
+                if !p.alive {
+                    return None;
+                }
+                let (t, geometry) = self.scene.intersect(p.origin.to_array(), p.direction.to_array(), f32::INFINITY)?;
+                let point = p.origin + p.direction * t;
+                Some(if Some(geometry) == self.ground {
+                    Hit::Ground { p: point }
+                } else {
+                    let (surface, _) = self.renderer.description().surfaces[geometry as usize];
+                    Hit::Object { p: point, normal: surface.normal(point) }
+                })
+            })
+            .collect();
+        sums.embree += traced.elapsed();
+        sums.rays += paths.iter().filter(|p| p.alive).count() as u64;
+        // Escaped paths see the environment.
+        for (p, hit) in paths.iter_mut().zip(&hits) {
+            if p.alive && hit.is_none() {
+                let weight = match (depth, self.path.strategy) {
+                    (0, _) | (_, Strategy::Bsdf) => 1.0,
+                    (_, Strategy::Light) => 0.0,
+                    (_, Strategy::Mis) => power_heuristic(p.pdf, self.environment.pdf(p.direction)),
+                };
+                p.radiance += p.throughput * self.environment.radiance(p.direction) * weight;
+                p.alive = false;
+            }
+        }
+        if depth == self.path.max_depth {
+            return;
+        }
+        // Light samples: the environment (two dimensions, drawn whatever the strategy so that
+        // every path uses the same dimensions) and the scene's light.
+        let mut shading = ShadingBuf::with_capacity(paths.len());
+        let mut pending: Vec<(usize, Vec3, f32)> = Vec::new(); // path, Le / pdf_light, pdf_light
+        let occluded = |origin: Vec3, direction: Vec3, distance: f32| {
+            self.scene.occluded(origin.to_array(), direction.to_array(), distance)
+        };
+        let mut shadow_time = Duration::ZERO;
+        let mut shadow_rays = 0u64;
+        for (index, (p, hit)) in paths.iter_mut().zip(&hits).enumerate() {
+            let Some(hit) = *hit else { continue };
+            let (u1, u2) = (p.rng.uniform(), p.rng.uniform());
+            let (point, normal) = match hit {
+                Hit::Object { p, normal } => (p, normal),
+                Hit::Ground { p } => (p, Vec3::Y),
+            };
+            let origin = point + normal * constants.shadow_offset;
+            let mut lights: Vec<(Vec3, Vec3, f32, f32)> = Vec::new(); // direction, Le / pdf, pdf, distance
+            if self.path.strategy != Strategy::Bsdf
+                && let Some((direction, radiance, pdf)) = self.environment.sample(u1, u2)
+                && direction.dot(normal) > 0.0
+            {
+                lights.push((direction, radiance / pdf, pdf, f32::INFINITY));
+            }
+            if self.path.light_intensity > 0.0 {
+                let (direction, distance) = self.settings.light.towards(point);
+                if direction.dot(normal) > 0.0 {
+                    // A delta light: no density to weigh against (0 marks it).
+                    lights.push((direction, Vec3::splat(self.path.light_intensity), 0.0, distance));
+                }
+            }
+            for (direction, radiance, pdf, distance) in lights {
+                let timed = Instant::now();
+                shadow_rays += 1;
+                let blocked = occluded(origin, direction, distance);
+                shadow_time += timed.elapsed();
+                if blocked {
+                    continue;
+                }
+                match hit {
+                    Hit::Object { p: point, normal } => {
+                        let tangent = self.renderer.description().tangent(point, normal);
+                        shading.push(normal, tangent, direction, -p.direction);
+                        pending.push((index, radiance, pdf));
+                    }
+                    Hit::Ground { .. } => {
+                        let cos = direction.y;
+                        let weight = if pdf > 0.0 && self.path.strategy == Strategy::Mis {
+                            power_heuristic(pdf, cos / std::f32::consts::PI)
+                        } else {
+                            1.0
+                        };
+                        let f = self.path.ground_albedo / std::f32::consts::PI;
+                        p.radiance += p.throughput * radiance * (f * cos * weight);
+                    }
+                }
+            }
+        }
+        if !shading.is_empty() {
+            let n = shading.len();
+            let (mut f, mut pdf) = (Soa3Buf::zeros(n), vec![0.0f32; n]);
+            let batch = shading.batch();
+            self.bsdf.eval_batch(&batch, f.as_soa_mut()).expect("equal lengths, level checked at start");
+            self.bsdf.pdf_batch(&batch, &mut pdf).expect("equal lengths, level checked at start");
+            for (k, &(index, radiance, light_pdf)) in pending.iter().enumerate() {
+                let cos = batch.light.get(k).dot(batch.normal.get(k)).max(0.0);
+                let weight = if light_pdf > 0.0 && self.path.strategy == Strategy::Mis {
+                    power_heuristic(light_pdf, pdf[k])
+                } else {
+                    1.0
+                };
+                let p = &mut paths[index];
+                p.radiance += p.throughput * f.get(k) * radiance * (cos * weight);
+            }
+        }
+        sums.embree += shadow_time;
+        sums.rays += shadow_rays;
+        // Continuations: the BSDF's samples for the object, cosine samples for the ground.
+        let mut object = Vec::new();
+        let (mut normals, mut tangents, mut views) = (Soa3Buf::zeros(0), Soa3Buf::zeros(0), Soa3Buf::zeros(0));
+        let (mut u1s, mut u2s) = (Vec::new(), Vec::new());
+        for (index, (p, hit)) in paths.iter_mut().zip(&hits).enumerate() {
+            let Some(hit) = *hit else { continue };
+            let (u1, u2) = (p.rng.uniform(), p.rng.uniform());
+            match hit {
+                Hit::Object { p: point, normal } => {
+                    object.push((index, point, normal));
+                    normals.push(normal);
+                    tangents.push(self.renderer.description().tangent(point, normal));
+                    views.push(-p.direction);
+                    u1s.push(u1);
+                    u2s.push(u2);
+                }
+                Hit::Ground { p: point } => {
+                    let (direction, pdf) = cosine_hemisphere(Vec3::Y, u1, u2);
+                    p.throughput *= self.path.ground_albedo;
+                    p.origin = point + Vec3::Y * constants.shadow_offset;
+                    p.direction = direction;
+                    p.pdf = pdf;
+                }
+            }
+        }
+        if !object.is_empty() {
+            let n = object.len();
+            let (mut light, mut pdf, mut weight) = (Soa3Buf::zeros(n), vec![0.0f32; n], Soa3Buf::zeros(n));
+            let input = SampleBatch {
+                normal: normals.as_soa(),
+                tangent: tangents.as_soa(),
+                view: views.as_soa(),
+                u1: &u1s,
+                u2: &u2s,
+            };
+            let out = SampleOut { light: light.as_soa_mut(), pdf: &mut pdf, weight: weight.as_soa_mut() };
+            self.bsdf.sample_batch(&input, out).expect("equal lengths, level checked at start");
+            for (k, &(index, point, normal)) in object.iter().enumerate() {
+                let p = &mut paths[index];
+                if pdf[k] > 0.0 {
+                    p.throughput *= weight.get(k);
+                    p.origin = point + normal * constants.shadow_offset;
+                    p.direction = light.get(k);
+                    p.pdf = pdf[k];
+                } else {
+                    p.alive = false;
+                }
+            }
+        }
+        // Russian roulette (one dimension, drawn on every live path).
+        for (p, hit) in paths.iter_mut().zip(&hits) {
+            if hit.is_none() || !p.alive {
+                continue;
+            }
+            let u = p.rng.uniform();
+            if depth + 1 >= self.path.roulette_depth {
+                let survive = p.throughput.max_element().clamp(0.05, 1.0);
+                if u >= survive {
+                    p.alive = false;
+                } else {
+                    p.throughput /= survive;
+                }
+            }
+        }
+    }
+}

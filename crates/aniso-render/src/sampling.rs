@@ -1,0 +1,194 @@
+//! Sampling for the path tracer: the counter-based random numbers, piecewise-constant 1D and
+//! 2D distributions with their exact densities (pbrt's `PiecewiseConstant1D/2D`), cosine
+//! hemisphere sampling and the power heuristic.
+
+use std::f32::consts::PI;
+
+use aniso::glam::Vec3;
+use rand_chacha::ChaCha8Rng;
+use rand_chacha::rand_core::{RngCore, SeedableRng};
+
+/// Random numbers that depend only on `(pixel, sample, dimension)`: a ChaCha8 stream per
+/// pixel, positioned at the sample's block, so an image is the same whatever the number of
+/// threads and the order of the tiles.
+pub struct Counter {
+    rng: ChaCha8Rng,
+}
+
+/// Words of the stream reserved for one sample (dimensions beyond it would overlap the next
+/// sample's; a path of depth `d` uses `6 + 6 d`).
+pub const WORDS_PER_SAMPLE: u64 = 1 << 10;
+
+impl Counter {
+    /// The stream of `pixel` at the start of `sample`.
+    pub fn new(seed: u64, pixel: u64, sample: u32) -> Self {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        rng.set_stream(pixel);
+        rng.set_word_pos(u128::from(sample) * u128::from(WORDS_PER_SAMPLE));
+        Self { rng }
+    }
+
+    /// The next dimension, uniform in `[0, 1)`.
+    #[inline]
+    pub fn uniform(&mut self) -> f32 {
+        (self.rng.next_u32() >> 8) as f32 * (1.0 / (1u32 << 24) as f32)
+    }
+}
+
+/// A piecewise-constant density over `[0, 1)` proportional to `weights` (each bin `1/n`
+/// wide), and its inversion.
+#[derive(Debug, Clone)]
+pub struct Distribution1D {
+    weights: Vec<f32>,
+    cdf: Vec<f64>,
+    integral: f64,
+}
+
+impl Distribution1D {
+    /// The distribution of non-negative `weights`; all zero is uniform.
+    pub fn new(weights: Vec<f32>) -> Self {
+        let n = weights.len().max(1);
+        let mut cdf = Vec::with_capacity(n + 1);
+        let mut total = 0.0f64;
+        cdf.push(0.0);
+        for &w in &weights {
+            total += f64::from(w.max(0.0)) / n as f64;
+            cdf.push(total);
+        }
+        if total <= 0.0 {
+            cdf = (0..=n).map(|i| i as f64 / n as f64).collect();
+            return Self { weights: vec![1.0; n], cdf, integral: 1.0 };
+        }
+        Self { weights, cdf, integral: total }
+    }
+
+    /// `int_0^1` of the weights (bin value times width, summed).
+    pub fn integral(&self) -> f64 {
+        self.integral
+    }
+
+    /// Number of bins.
+    pub fn len(&self) -> usize {
+        self.weights.len()
+    }
+
+    /// Whether there are no bins (never: an empty list becomes one uniform bin).
+    pub fn is_empty(&self) -> bool {
+        self.weights.is_empty()
+    }
+
+    /// `x` in `[0, 1)` for uniform `u`, with its density and bin.
+    pub fn sample(&self, u: f32) -> (f32, f32, usize) {
+        let n = self.weights.len();
+        let target = f64::from(u) * self.integral;
+        let bin = (self.cdf.partition_point(|&c| c <= target).clamp(1, n)) - 1;
+        let mass = self.cdf[bin + 1] - self.cdf[bin];
+        let within = if mass > 0.0 { ((target - self.cdf[bin]) / mass).clamp(0.0, 1.0) } else { 0.5 };
+        let x = ((bin as f64 + within) / n as f64).min(1.0 - f64::EPSILON) as f32;
+        (x, self.density(bin), bin)
+    }
+
+    /// The density in bin `bin`.
+    pub fn density(&self, bin: usize) -> f32 {
+        (f64::from(self.weights[bin].max(0.0)) / self.integral) as f32
+    }
+
+    /// The bin of `x` in `[0, 1]`.
+    pub fn bin(&self, x: f32) -> usize {
+        ((x * self.weights.len() as f32) as usize).min(self.weights.len() - 1)
+    }
+}
+
+/// A piecewise-constant density over `[0, 1)^2` on a `width x height` grid of weights (rows
+/// top to bottom): the marginal over rows, then the row's conditional.
+#[derive(Debug, Clone)]
+pub struct Distribution2D {
+    rows: Vec<Distribution1D>,
+    marginal: Distribution1D,
+}
+
+impl Distribution2D {
+    /// The distribution of `weights` (`width * height`, row-major).
+    pub fn new(weights: &[f32], width: usize, height: usize) -> Self {
+        let rows: Vec<Distribution1D> =
+            (0..height).map(|y| Distribution1D::new(weights[y * width..(y + 1) * width].to_vec())).collect();
+        let marginal = Distribution1D::new(rows.iter().map(|row| row.integral() as f32).collect());
+        Self { rows, marginal }
+    }
+
+    /// `(u, v)` and its density for two uniform numbers.
+    pub fn sample(&self, u1: f32, u2: f32) -> ([f32; 2], f32) {
+        let (v, pdf_v, row) = self.marginal.sample(u1);
+        let (u, pdf_u, _) = self.rows[row].sample(u2);
+        ([u, v], pdf_v * pdf_u)
+    }
+
+    /// The density at `(u, v)`.
+    pub fn pdf(&self, [u, v]: [f32; 2]) -> f32 {
+        let row = self.marginal.bin(v);
+        self.marginal.density(row) * self.rows[row].density(self.rows[row].bin(u))
+    }
+}
+
+/// A direction about `normal` with density `cos / pi`, and that density.
+pub fn cosine_hemisphere(normal: Vec3, u1: f32, u2: f32) -> (Vec3, f32) {
+    let r = u1.sqrt();
+    let phi = 2.0 * PI * u2;
+    let (x, y) = (r * phi.cos(), r * phi.sin());
+    let z = (1.0 - u1).max(0.0).sqrt();
+    let (t, b) = normal.any_orthonormal_pair();
+    ((t * x + b * y + normal * z).normalize(), z / PI)
+}
+
+/// Veach's power heuristic (exponent 2) for `a` samples of density `pdf_a` against one of
+/// `pdf_b`.
+#[inline]
+pub fn power_heuristic(pdf_a: f32, pdf_b: f32) -> f32 {
+    let (a, b) = (pdf_a * pdf_a, pdf_b * pdf_b);
+    if a + b > 0.0 && (a + b).is_finite() {
+        a / (a + b)
+    } else if pdf_a > pdf_b {
+        1.0
+    } else {
+        0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_2d_density_integrates_to_one_and_matches_its_sampling() {
+        let (w, h) = (8, 4);
+        let weights: Vec<f32> = (0..w * h).map(|i| ((i * 7) % 5) as f32).collect();
+        let d = Distribution2D::new(&weights, w, h);
+        // Exact: the density is constant per cell.
+        let total: f32 = (0..w * h)
+            .map(|i| d.pdf([(i % w) as f32 / w as f32 + 0.01, (i / w) as f32 / h as f32 + 0.01]))
+            .sum::<f32>()
+            / (w * h) as f32;
+        assert!((total - 1.0).abs() < 1e-5, "{total}");
+        for i in 0..500 {
+            let (u1, u2) = ((i as f32 * 0.618_034) % 1.0, (i as f32 * 0.414_213_5) % 1.0);
+            let (uv, pdf) = d.sample(u1, u2);
+            assert!((d.pdf(uv) - pdf).abs() <= 1e-5 * pdf, "{uv:?}: {pdf} vs {}", d.pdf(uv));
+            let cell = (uv[1] * h as f32) as usize * w + (uv[0] * w as f32) as usize;
+            assert!(weights[cell] > 0.0, "sampled a cell of weight 0");
+        }
+    }
+
+    #[test]
+    fn counters_depend_only_on_pixel_sample_and_dimension() {
+        let draw = |pixel, sample| {
+            let mut c = Counter::new(7, pixel, sample);
+            [c.uniform(), c.uniform(), c.uniform()]
+        };
+        assert_eq!(draw(3, 5), draw(3, 5));
+        assert_ne!(draw(3, 5), draw(4, 5));
+        assert_ne!(draw(3, 5), draw(3, 6));
+        let values: Vec<f32> = (0..1000).map(|s| draw(1, s)[0]).collect();
+        let mean = values.iter().sum::<f32>() / values.len() as f32;
+        assert!((mean - 0.5).abs() < 0.05 && values.iter().all(|v| (0.0..1.0).contains(v)));
+    }
+}

@@ -1,0 +1,146 @@
+//! The path tracer against independent values: the three estimators of direct light agree
+//! tile by tile, a white furnace equals the BSDF's directional albedo by quadrature, and the
+//! image does not depend on the thread count.
+
+use aniso::glam::Vec3;
+use aniso::{Microfacet, Ohira, Specular};
+use aniso_render::environment::Environment;
+use aniso_render::path::{PathOutput, PathSettings, Strategy};
+use aniso_render::render::TILE;
+use aniso_render::{ModelKind, Renderer, SceneDescription, SceneKind, Settings, description};
+
+fn settings(size: usize, models: &[Specular]) -> Settings {
+    let mut settings = description::default_scene().settings;
+    settings.width = size;
+    settings.height = size;
+    for &model in models {
+        settings.models.set(model);
+    }
+    settings
+}
+
+/// Both models with the default parameters and with a sharp lobe (`a = 0.1`).
+fn parameter_sets() -> Vec<(&'static str, Vec<Specular>)> {
+    let sharp = Microfacet::new(0.1, 4.0, 40.0).unwrap();
+    vec![
+        ("default", vec![]),
+        ("sharp", vec![Specular::Microfacet(sharp), Specular::Ohira(Ohira::matched_to(&sharp).unwrap())]),
+    ]
+}
+
+fn render(
+    renderer: &Renderer,
+    model: ModelKind,
+    settings: &Settings,
+    path: &PathSettings,
+    env: &Environment,
+) -> PathOutput {
+    renderer.render_path(model, settings, path, env, &|| {}).unwrap()
+}
+
+/// Per tile: the mean over its pixels of each channel and its standard error.
+fn tile_means(output: &PathOutput) -> Vec<([f64; 3], [f64; 3])> {
+    let (w, h) = (output.image.width, output.image.height);
+    let mut out = Vec::new();
+    for ty in (0..h).step_by(TILE) {
+        for tx in (0..w).step_by(TILE) {
+            let (mut mean, mut var, mut n) = ([0.0f64; 3], [0.0f64; 3], 0.0);
+            for y in ty..(ty + TILE).min(h) {
+                for x in tx..(tx + TILE).min(w) {
+                    for k in 0..3 {
+                        mean[k] += f64::from(output.image.rgb[3 * (y * w + x) + k]);
+                        var[k] += f64::from(output.variance.rgb[3 * (y * w + x) + k]);
+                    }
+                    n += 1.0;
+                }
+            }
+            out.push((mean.map(|m| m / n), var.map(|v| v.sqrt() / n)));
+        }
+    }
+    out
+}
+
+#[test]
+fn bsdf_sampling_light_sampling_and_mis_agree_in_every_tile() {
+    let environment = Environment::studio();
+    let renderer = Renderer::new(SceneDescription::new(SceneKind::Cylinder)).unwrap();
+    for (name, models) in parameter_sets() {
+        let settings = settings(32, &models);
+        for model in [ModelKind::Microfacet, ModelKind::Ohira] {
+            let run = |strategy, spp| {
+                let path = PathSettings { spp, max_depth: 1, strategy, ground: false, ..Default::default() };
+                tile_means(&render(&renderer, model, &settings, &path, &environment))
+            };
+            let (mis, light, bsdf) = (run(Strategy::Mis, 64), run(Strategy::Light, 64), run(Strategy::Bsdf, 256));
+            for (label, other) in [("light", &light), ("bsdf", &bsdf)] {
+                for (tile, ((a, ea), (b, eb))) in mis.iter().zip(other.iter()).enumerate() {
+                    for k in 0..3 {
+                        let bound = 4.0 * (ea[k] * ea[k] + eb[k] * eb[k]).sqrt();
+                        assert!(
+                            (a[k] - b[k]).abs() <= bound,
+                            "{name} {model:?} tile {tile} channel {k}: MIS {} vs {label} {} (4 SE = {bound})",
+                            a[k],
+                            b[k]
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn a_white_furnace_gives_the_directional_albedo() {
+    let environment = Environment::uniform(Vec3::ONE);
+    let renderer = Renderer::new(SceneDescription::new(SceneKind::Cylinder)).unwrap();
+    for (name, models) in parameter_sets() {
+        let settings = settings(24, &models);
+        for model in [ModelKind::Microfacet, ModelKind::Ohira] {
+            let path = PathSettings {
+                spp: 256,
+                max_depth: 1,
+                ground: false,
+                f0: Vec3::ONE,
+                jitter: false,
+                ..Default::default()
+            };
+            let output = render(&renderer, model, &settings, &path, &environment);
+            let bsdf = aniso::Bsdf::conductor(settings.models.get(model), Vec3::ONE).unwrap();
+            let mut checked = 0;
+            for y in (1..settings.height).step_by(3) {
+                for x in (1..settings.width).step_by(3) {
+                    let Some([normal, tangent, view]) = renderer.shading_point(&settings, x, y).unwrap() else {
+                        continue;
+                    };
+                    let albedo = bsdf.albedo(normal, tangent, view).x;
+                    let at = 3 * (y * settings.width + x);
+                    let (value, error) = (f64::from(output.image.rgb[at]), f64::from(output.variance.rgb[at]).sqrt());
+                    assert!(value <= 1.0 + 3.0 * error, "{name} {model:?} pixel ({x}, {y}): {value} > 1 + 3 SE");
+                    assert!(
+                        (value - albedo).abs() <= 3.0 * error + 1e-4,
+                        "{name} {model:?} pixel ({x}, {y}): furnace {value} +- {error} vs albedo {albedo}"
+                    );
+                    checked += 1;
+                }
+            }
+            assert!(checked > 20, "{name} {model:?}: only {checked} pixels on the object");
+        }
+    }
+}
+
+#[test]
+fn path_traced_images_do_not_depend_on_the_thread_count() {
+    let environment = Environment::studio();
+    let renderer = Renderer::new(SceneDescription::new(SceneKind::Cylinder)).unwrap();
+    let path = PathSettings { spp: 4, light_intensity: 2.0, ..Default::default() };
+    let mut images = Vec::new();
+    for threads in [Some(1), Some(2), Some(3)] {
+        let mut settings = settings(40, &[]);
+        settings.threads = threads;
+        images.push(render(&renderer, ModelKind::Microfacet, &settings, &path, &environment));
+    }
+    for other in &images[1..] {
+        assert!(images[0].image.rgb.iter().zip(&other.image.rgb).all(|(a, b)| a.to_bits() == b.to_bits()));
+        assert_eq!(images[0].rays, other.rays);
+    }
+}
