@@ -175,7 +175,7 @@ mod tests {
         }
         assert!((total - 1.0).abs() < 2e-3, "int pdf = {total}");
         for i in 0..200 {
-            let (direction, radiance, pdf) = env.sample((i as f32 * 0.618) % 1.0, (i as f32 * 0.377) % 1.0).unwrap();
+            let (direction, radiance, pdf) = env.sample(((i as f32 + 0.5) * 0.618) % 1.0, ((i as f32 + 0.5) * 0.377) % 1.0).unwrap();
             assert!((env.pdf(direction) - pdf).abs() <= 1e-3 * pdf, "{direction}");
             assert_eq!(env.radiance(direction), radiance);
         }
