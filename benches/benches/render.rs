@@ -1,6 +1,10 @@
 //! The cylinder at 512x512: `trace_only` (one primary and one shadow ray per pixel, no
 //! shading: the Embree limit) against `full` (the same rays, shaded), at 1 and 2 threads.
+//! And the group `path`: the cylinder on the ground in the studio, path-traced at 128x128,
+//! 4 spp, 5 bounces, at 1 and 2 threads (throughput in samples).
 
+use aniso_render::environment::Environment;
+use aniso_render::path::PathSettings;
 use aniso_render::{ModelKind, Renderer, SceneDescription, SceneKind, description};
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 
@@ -23,5 +27,26 @@ fn render(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, render);
+fn path(c: &mut Criterion) {
+    let renderer = Renderer::new(SceneDescription::new(SceneKind::Cylinder)).expect("Embree builds the scene");
+    let environment = Environment::studio();
+    let path = PathSettings { spp: 4, ..Default::default() };
+    let mut group = c.benchmark_group("path");
+    group.sample_size(10);
+    for threads in [1usize, 2] {
+        let mut settings = description::default_scene().settings;
+        settings.width = 128;
+        settings.height = 128;
+        settings.threads = Some(threads);
+        group.throughput(Throughput::Elements((settings.width * settings.height) as u64 * u64::from(path.spp)));
+        group.bench_with_input(BenchmarkId::new("cylinder", format!("{threads}threads")), &threads, |b, _| {
+            b.iter(|| {
+                renderer.render_path(ModelKind::Microfacet, &settings, &path, &environment, &|| {}).expect("renders")
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, render, path);
 criterion_main!(benches);

@@ -75,7 +75,7 @@ impl Environment {
     /// with three rectangular softboxes (a key at the upper right of the default view, a
     /// wide fill opposite it and a strip overhead).
     pub fn studio() -> Self {
-        let (width, height) = (512, 256);
+        let (width, height) = (256, 128);
         let mut rgb = Vec::with_capacity(width * height);
         for y in 0..height {
             for x in 0..width {
@@ -175,7 +175,8 @@ mod tests {
         }
         assert!((total - 1.0).abs() < 2e-3, "int pdf = {total}");
         for i in 0..200 {
-            let (direction, radiance, pdf) = env.sample(((i as f32 + 0.5) * 0.618) % 1.0, ((i as f32 + 0.5) * 0.377) % 1.0).unwrap();
+            let (direction, radiance, pdf) =
+                env.sample(((i as f32 + 0.5) * 0.618) % 1.0, ((i as f32 + 0.5) * 0.377) % 1.0).unwrap();
             assert!((env.pdf(direction) - pdf).abs() <= 1e-3 * pdf, "{direction}");
             assert_eq!(env.radiance(direction), radiance);
         }

@@ -310,13 +310,20 @@ impl Context<'_> {
         }
         // Light samples: the environment (two dimensions, drawn whatever the strategy so that
         // every path uses the same dimensions) and the scene's light.
-        let mut shading = ShadingBuf::with_capacity(paths.len());
-        let mut pending: Vec<(usize, Vec3, f32)> = Vec::new(); // path, Le / pdf_light, pdf_light
-        let occluded = |origin: Vec3, direction: Vec3, distance: f32| {
-            self.scene.occluded(origin.to_array(), direction.to_array(), distance)
-        };
-        let mut shadow_time = Duration::ZERO;
-        let mut shadow_rays = 0u64;
+        // First every light sample and its shadow ray, then the rays in one go (timed as
+        // Embree's share), then the contributions.
+        struct Shadow {
+            path: usize,
+            hit: Hit,
+            origin: Vec3,
+            direction: Vec3,
+            distance: f32,
+            /// `Le / pdf_light` (the light's radiance for a delta light).
+            radiance: Vec3,
+            /// The light's density (0 for a delta light: nothing to weigh against).
+            pdf: f32,
+        }
+        let mut shadows: Vec<Shadow> = Vec::with_capacity(paths.len());
         for (index, (p, hit)) in paths.iter_mut().zip(&hits).enumerate() {
             let Some(hit) = *hit else { continue };
             let (u1, u2) = (p.rng.uniform(), p.rng.uniform());
@@ -325,44 +332,54 @@ impl Context<'_> {
                 Hit::Ground { p } => (p, Vec3::Y),
             };
             let origin = point + normal * constants.shadow_offset;
-            let mut lights: Vec<(Vec3, Vec3, f32, f32)> = Vec::new(); // direction, Le / pdf, pdf, distance
             if self.path.strategy != Strategy::Bsdf
                 && let Some((direction, radiance, pdf)) = self.environment.sample(u1, u2)
                 && direction.dot(normal) > 0.0
             {
-                lights.push((direction, radiance / pdf, pdf, f32::INFINITY));
+                shadows.push(Shadow {
+                    path: index,
+                    hit,
+                    origin,
+                    direction,
+                    distance: f32::INFINITY,
+                    radiance: radiance / pdf,
+                    pdf,
+                });
             }
             if self.path.light_intensity > 0.0 {
                 let (direction, distance) = self.settings.light.towards(point);
                 if direction.dot(normal) > 0.0 {
-                    // A delta light: no density to weigh against (0 marks it).
-                    lights.push((direction, Vec3::splat(self.path.light_intensity), 0.0, distance));
+                    let radiance = Vec3::splat(self.path.light_intensity);
+                    shadows.push(Shadow { path: index, hit, origin, direction, distance, radiance, pdf: 0.0 });
                 }
             }
-            for (direction, radiance, pdf, distance) in lights {
-                let timed = Instant::now();
-                shadow_rays += 1;
-                let blocked = occluded(origin, direction, distance);
-                shadow_time += timed.elapsed();
-                if blocked {
-                    continue;
+        }
+        let timed = Instant::now();
+        let visible: Vec<bool> = shadows
+            .iter()
+            .map(|s| !self.scene.occluded(s.origin.to_array(), s.direction.to_array(), s.distance))
+            .collect();
+        sums.embree += timed.elapsed();
+        sums.rays += shadows.len() as u64;
+        let mut shading = ShadingBuf::with_capacity(shadows.len());
+        let mut pending: Vec<(usize, Vec3, f32)> = Vec::new(); // path, Le / pdf_light, pdf_light
+        for (shadow, _) in shadows.iter().zip(&visible).filter(|(_, visible)| **visible) {
+            let p = &mut paths[shadow.path];
+            match shadow.hit {
+                Hit::Object { p: point, normal } => {
+                    let tangent = self.renderer.description().tangent(point, normal);
+                    shading.push(normal, tangent, shadow.direction, -p.direction);
+                    pending.push((shadow.path, shadow.radiance, shadow.pdf));
                 }
-                match hit {
-                    Hit::Object { p: point, normal } => {
-                        let tangent = self.renderer.description().tangent(point, normal);
-                        shading.push(normal, tangent, direction, -p.direction);
-                        pending.push((index, radiance, pdf));
-                    }
-                    Hit::Ground { .. } => {
-                        let cos = direction.y;
-                        let weight = if pdf > 0.0 && self.path.strategy == Strategy::Mis {
-                            power_heuristic(pdf, cos / std::f32::consts::PI)
-                        } else {
-                            1.0
-                        };
-                        let f = self.path.ground_albedo / std::f32::consts::PI;
-                        p.radiance += p.throughput * radiance * (f * cos * weight);
-                    }
+                Hit::Ground { .. } => {
+                    let cos = shadow.direction.y;
+                    let weight = if shadow.pdf > 0.0 && self.path.strategy == Strategy::Mis {
+                        power_heuristic(shadow.pdf, cos / std::f32::consts::PI)
+                    } else {
+                        1.0
+                    };
+                    let f = self.path.ground_albedo / std::f32::consts::PI;
+                    p.radiance += p.throughput * shadow.radiance * (f * cos * weight);
                 }
             }
         }
@@ -383,8 +400,6 @@ impl Context<'_> {
                 p.radiance += p.throughput * f.get(k) * radiance * (cos * weight);
             }
         }
-        sums.embree += shadow_time;
-        sums.rays += shadow_rays;
         // Continuations: the BSDF's samples for the object, cosine samples for the ground.
         let mut object = Vec::new();
         let (mut normals, mut tangents, mut views) = (Soa3Buf::zeros(0), Soa3Buf::zeros(0), Soa3Buf::zeros(0));

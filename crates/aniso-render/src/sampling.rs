@@ -42,6 +42,9 @@ pub struct Distribution1D {
     weights: Vec<f32>,
     cdf: Vec<f64>,
     integral: f64,
+    /// `guide[j]`: the last bin whose CDF is at most `j / n` of the total, where the search
+    /// for a target in `[j / n, (j + 1) / n)` starts (then it steps forward).
+    guide: Vec<u32>,
 }
 
 impl Distribution1D {
@@ -55,11 +58,16 @@ impl Distribution1D {
             total += f64::from(w.max(0.0)) / n as f64;
             cdf.push(total);
         }
-        if total <= 0.0 {
+        let (weights, integral) = if total <= 0.0 {
             cdf = (0..=n).map(|i| i as f64 / n as f64).collect();
-            return Self { weights: vec![1.0; n], cdf, integral: 1.0 };
-        }
-        Self { weights, cdf, integral: total }
+            (vec![1.0; n], 1.0)
+        } else {
+            (weights, total)
+        };
+        let guide = (0..n)
+            .map(|j| (cdf[..n].partition_point(|&c| c <= integral * j as f64 / n as f64).max(1) - 1) as u32)
+            .collect();
+        Self { weights, cdf, integral, guide }
     }
 
     /// `int_0^1` of the weights (bin value times width, summed).
@@ -80,8 +88,12 @@ impl Distribution1D {
     /// `x` in `[0, 1)` for uniform `u`, with its density and bin.
     pub fn sample(&self, u: f32) -> (f32, f32, usize) {
         let n = self.weights.len();
+        let u = u.clamp(0.0, 1.0);
         let target = f64::from(u) * self.integral;
-        let bin = (self.cdf.partition_point(|&c| c <= target).clamp(1, n)) - 1;
+        let mut bin = self.guide[((u * n as f32) as usize).min(n - 1)] as usize;
+        while bin + 1 < n && self.cdf[bin + 1] <= target {
+            bin += 1;
+        }
         let mass = self.cdf[bin + 1] - self.cdf[bin];
         let within = if mass > 0.0 { ((target - self.cdf[bin]) / mass).clamp(0.0, 1.0) } else { 0.5 };
         let x = ((bin as f64 + within) / n as f64).min(1.0 - f64::EPSILON) as f32;
@@ -175,6 +187,28 @@ mod tests {
             assert!((d.pdf(uv) - pdf).abs() <= 1e-5 * pdf, "{uv:?}: {pdf} vs {}", d.pdf(uv));
             let cell = (uv[1] * h as f32) as usize * w + (uv[0] * w as f32) as usize;
             assert!(weights[cell] > 0.0, "sampled a cell of weight 0");
+        }
+    }
+
+    #[test]
+    fn the_guide_table_finds_the_bin_a_binary_search_finds() {
+        let weights: Vec<f32> = (0..300)
+            .map(|i| {
+                if i % 37 < 3 {
+                    50.0
+                } else if i % 5 == 0 {
+                    0.0
+                } else {
+                    0.1
+                }
+            })
+            .collect();
+        let d = Distribution1D::new(weights);
+        for i in 0..100_000 {
+            let u = i as f32 / 100_000.0;
+            let target = f64::from(u) * d.integral;
+            let want = d.cdf.partition_point(|&c| c <= target).clamp(1, 300) - 1;
+            assert_eq!(d.sample(u).2, want, "u = {u}");
         }
     }
 

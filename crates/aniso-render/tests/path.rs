@@ -144,3 +144,46 @@ fn path_traced_images_do_not_depend_on_the_thread_count() {
         assert_eq!(images[0].rays, other.rays);
     }
 }
+
+/// A 64 px path-traced golden image of each model (the cylinder on the ground in the studio,
+/// 16 spp, tone-mapped): compared by statistics, every 16 px tile's mean per channel within
+/// 3/255 and the whole image's within 1/255, which absorbs the last bits that differ between
+/// SIMD levels but not a change of the integrator. A regression guard, not evidence (the
+/// estimator and furnace tests are). Regenerate with
+/// `ANISO_BLESS=1 cargo test -p aniso-render --test path golden`.
+#[test]
+fn golden_path_traced_images() {
+    let environment = Environment::studio();
+    let renderer = Renderer::new(SceneDescription::new(SceneKind::Cylinder)).unwrap();
+    let path = PathSettings { spp: 16, ..Default::default() };
+    for model in [ModelKind::Microfacet, ModelKind::Ohira] {
+        let output = render(&renderer, model, &settings(64, &[]), &path, &environment);
+        let got = aniso_render::output::to_srgb(&aniso_render::output::tone_mapped(&output.image, 1.0));
+        let name = format!("cylinder_{}_path_64", model.name());
+        let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("tests/golden/{name}.png"));
+        if std::env::var_os("ANISO_BLESS").is_some() {
+            got.save(&file).unwrap();
+            continue;
+        }
+        let want = image::open(&file).expect("golden image exists (ANISO_BLESS=1 writes it)").to_rgb8();
+        assert_eq!(got.dimensions(), want.dimensions(), "{name}");
+        let mean = |image: &image::RgbImage, x0: u32, y0: u32, size: u32, k: usize| {
+            let mut sum = 0.0;
+            for y in y0..y0 + size {
+                for x in x0..x0 + size {
+                    sum += f64::from(image.get_pixel(x, y)[k]);
+                }
+            }
+            sum / f64::from(size * size)
+        };
+        for k in 0..3 {
+            let (a, b) = (mean(&got, 0, 0, 64, k), mean(&want, 0, 0, 64, k));
+            assert!((a - b).abs() <= 1.0, "{name} channel {k}: image mean {a:.2} vs golden {b:.2}");
+            for (x0, y0) in (0..4).flat_map(|ty| (0..4).map(move |tx| (16 * tx, 16 * ty))) {
+                let (a, b) = (mean(&got, x0, y0, 16, k), mean(&want, x0, y0, 16, k));
+                assert!((a - b).abs() <= 3.0, "{name} tile ({x0}, {y0}) channel {k}: mean {a:.2} vs golden {b:.2}");
+            }
+        }
+        assert!(got.as_raw().iter().any(|&v| v > 150), "{name} shows no highlight");
+    }
+}
