@@ -63,13 +63,20 @@ pub struct FiguresArgs {
     /// Also write linear EXR next to each rendered PNG.
     #[arg(long)]
     exr: bool,
+    /// Samples per pixel of the path-traced renders.
+    #[arg(long, default_value_t = 64)]
+    path_spp: u32,
 }
 
 fn figures(args: FiguresArgs) -> Result<(), String> {
     if !(16..=4096).contains(&args.size) {
         return Err(format!("--size must be from 16 to 4096 pixels, got {}", args.size));
     }
-    let options = aniso_figures::Options { size: args.size, exr: args.exr, ..Default::default() };
+    if args.path_spp == 0 {
+        return Err("--path-spp must be at least 1".to_owned());
+    }
+    let options =
+        aniso_figures::Options { size: args.size, exr: args.exr, path_spp: args.path_spp, ..Default::default() };
     // Drawn on standard error, and hidden when that is not a terminal.
     let bar = indicatif::ProgressBar::new(aniso_figures::STEPS);
     bar.set_style(indicatif::ProgressStyle::with_template("{bar:32} {pos}/{len} {msg}").map_err(|e| e.to_string())?);

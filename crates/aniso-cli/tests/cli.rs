@@ -155,13 +155,72 @@ fn compare_passes_equal_images_and_fails_different_ones() {
 #[test]
 fn figures_writes_an_index_and_stays_quiet_off_a_terminal() {
     let out = temp_dir("figures");
-    let result = aniso(&["figures", "--out", out.to_str().unwrap(), "--size", "32"]);
+    let result = aniso(&["figures", "--out", out.to_str().unwrap(), "--size", "32", "--path-spp", "2"]);
     assert!(result.status.success(), "{}", String::from_utf8_lossy(&result.stderr));
     // The progress bar draws only on a terminal: with stderr piped, nothing is drawn.
     assert!(result.stderr.is_empty(), "unexpected output: {}", String::from_utf8_lossy(&result.stderr));
     let stdout = String::from_utf8_lossy(&result.stdout);
-    assert!(stdout.starts_with("wrote 13 figures") && stdout.contains("index.html"), "{stdout}");
+    assert!(stdout.starts_with("wrote 16 figures") && stdout.contains("index.html"), "{stdout}");
     assert!(out.join("index.html").exists());
     let _ = std::fs::remove_dir_all(&out);
     assert_eq!(aniso(&["figures", "--size", "4"]).status.code(), Some(2));
+}
+
+#[test]
+fn render_path_writes_tone_mapped_png_and_linear_exr_and_refuses_bad_options() {
+    let out = temp_dir("path");
+    let dir = out.to_str().unwrap();
+    let args =
+        ["render", "--integrator", "path", "--width", "24", "--height", "24", "--spp", "2", "--exr", "--out", dir];
+    let result = aniso(&args);
+    assert!(result.status.success(), "{}", String::from_utf8_lossy(&result.stderr));
+    let stdout = String::from_utf8_lossy(&result.stdout);
+    let line = stdout.lines().next().unwrap_or_default();
+    assert!(
+        line.starts_with("rendered 24x24, 2 spp in ")
+            && line.contains("Mrays/s, ")
+            && line.ends_with("% of the time in Embree)"),
+        "{stdout}"
+    );
+    for file in ["cylinder_microfacet_path.png", "cylinder_ohira_path.exr", "cylinder_path_compare.png"] {
+        assert!(out.join(file).exists(), "{file} missing");
+    }
+    // The EXR is linear and an environment file works: render lit by the EXR just written.
+    let env = out.join("cylinder_ohira_path.exr");
+    let lit = aniso(&[
+        "render",
+        "--integrator",
+        "path",
+        "--model",
+        "microfacet",
+        "--width",
+        "16",
+        "--height",
+        "16",
+        "--spp",
+        "1",
+        "--env",
+        env.to_str().unwrap(),
+        "--metal",
+        "gold",
+        "--ground",
+        "off",
+        "--out",
+        dir,
+    ]);
+    assert!(lit.status.success(), "{}", String::from_utf8_lossy(&lit.stderr));
+    for bad in [
+        vec!["--spp", "0"],
+        vec!["--max-depth", "0"],
+        vec!["--env", "/nonexistent.hdr"],
+        vec!["--f0", "1.5,0.5,0.5"],
+        vec!["--light-intensity", "-1"],
+    ] {
+        let mut args = vec!["render", "--integrator", "path", "--width", "8", "--height", "8", "--out", dir];
+        args.extend(bad.iter().copied());
+        let result = aniso(&args);
+        assert_eq!(result.status.code(), Some(2), "{bad:?}: {}", String::from_utf8_lossy(&result.stderr));
+        assert!(String::from_utf8_lossy(&result.stderr).starts_with("aniso: error: "), "{bad:?}");
+    }
+    let _ = std::fs::remove_dir_all(&out);
 }

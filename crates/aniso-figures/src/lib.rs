@@ -46,11 +46,13 @@ pub struct Options {
     pub exr: bool,
     /// Samples of `theta` over a turn in the plots and the map.
     pub samples: usize,
+    /// Samples per pixel of the path-traced renders.
+    pub path_spp: u32,
 }
 
 impl Default for Options {
     fn default() -> Self {
-        Self { size: 320, exr: false, samples: 3600 }
+        Self { size: 320, exr: false, samples: 3600, path_spp: 64 }
     }
 }
 
@@ -83,7 +85,7 @@ pub enum FigureError {
 }
 
 /// The number of steps [`generate`] reports through its progress callback.
-pub const STEPS: u64 = 9;
+pub const STEPS: u64 = 10;
 
 /// Writes every figure and `index.html` into `out`; `progress` is called once per step.
 pub fn generate(out: &Path, options: &Options, progress: &mut dyn FnMut(&str)) -> Result<Vec<Figure>, FigureError> {
@@ -100,6 +102,7 @@ pub fn generate(out: &Path, options: &Options, progress: &mut dyn FnMut(&str)) -
     step("figure 26", &mut figures, map::figure_26(out, options))?;
     step("figures 22, 24, 25 (microfacet)", &mut figures, plots::figure(out, options, aniso::ModelKind::Microfacet))?;
     step("figures 22, 24, 25 (Ohira)", &mut figures, plots::figure(out, options, aniso::ModelKind::Ohira))?;
+    step("path-traced renders", &mut figures, renders::path_traced(out, options))?;
     step("checks", &mut figures, Ok(Vec::new()))?;
     progress("index.html");
     html::write(out, &figures)?;

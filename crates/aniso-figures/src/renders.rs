@@ -1,5 +1,6 @@
 //! The rendered figures: 10 (the cylinder under both models), 15-16 (the grazing case),
-//! 17 (plastic, parameter strips and a turning object) and 18-20 (metal examples).
+//! 17 (plastic, parameter strips and a turning object) and 18-20 (metal examples); and,
+//! beyond the paper, path-traced renders with the BSDFs in the studio environment.
 
 use std::path::Path;
 
@@ -237,4 +238,43 @@ pub fn figures_15_16(out: &Path, options: &Options) -> Result<Vec<Figure>, Figur
             files: vec![save(out, "fig16_ohira_grazing", &ohira.image, options)?],
         },
     ])
+}
+
+/// Beyond the paper: the cylinder, the knob and the record path-traced with both models as
+/// conductors (aluminium; the record gold), in the built-in studio on a grey ground.
+pub fn path_traced(out: &Path, options: &Options) -> Result<Vec<Figure>, FigureError> {
+    let environment = aniso_render::environment::Environment::studio();
+    let cases = [
+        ("cylinder", SceneKind::Cylinder, aniso::Metal::Aluminium),
+        ("knob", SceneKind::Knob, aniso::Metal::Aluminium),
+        ("record", SceneKind::Record, aniso::Metal::Gold),
+    ];
+    let mut figures = Vec::new();
+    for (index, (name, kind, metal)) in cases.into_iter().enumerate() {
+        let renderer = Renderer::new(SceneDescription::new(kind))?;
+        let settings = settings(options);
+        let path = aniso_render::path::PathSettings { spp: options.path_spp, f0: metal.f0(), ..Default::default() };
+        let mut images = Vec::new();
+        for model in [ModelKind::Microfacet, ModelKind::Ohira] {
+            let output = renderer.render_path(model, &settings, &path, &environment, &|| {})?;
+            images.push((model.name().to_owned(), aniso_render::output::tone_mapped(&output.image, 1.0)));
+        }
+        figures.push(Figure {
+            number: format!("P{}", index + 1),
+            title: format!("Beyond the paper: the {name} path-traced, both models as BSDFs"),
+            caption: format!(
+                "Beyond the paper: the {name} as a {} conductor (Schlick F0 from measured n, k), the \
+                 Takagi BSDF (left) and Ohira's lobe (right), {}; lit by the built-in studio \
+                 (a dim dome and three softboxes) on a diffuse ground of albedo {}, {} samples per \
+                 pixel, {} bounces, MIS of environment and BSDF sampling, ACES tone mapping.",
+                metal.name(),
+                parameters(&settings),
+                path.ground_albedo,
+                path.spp,
+                path.max_depth
+            ),
+            files: vec![save_strip(out, &format!("path_{name}"), &images)?],
+        });
+    }
+    Ok(figures)
 }

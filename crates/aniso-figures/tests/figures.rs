@@ -17,12 +17,13 @@ fn out_dir() -> PathBuf {
 #[test]
 fn index_names_every_figure_and_every_file_decodes_at_its_size() {
     let out = out_dir();
-    let options = Options { size: 64, exr: true, samples: 720 };
+    let options = Options { size: 64, exr: true, samples: 720, path_spp: 2 };
     let mut steps = 0;
     let figures = generate(&out, &options, &mut |_| steps += 1).expect("figures are written");
     assert_eq!(steps as u64, aniso_figures::STEPS);
     let html = std::fs::read_to_string(out.join("index.html")).unwrap();
-    for number in ["10", "15", "16", "17a", "17b", "17c", "17d", "18", "19", "20", "22, 24, 25", "26"] {
+    for number in ["10", "15", "16", "17a", "17b", "17c", "17d", "18", "19", "20", "22, 24, 25", "26", "P1", "P2", "P3"]
+    {
         assert!(html.contains(&format!("<h2>Figure {number}: ")), "figure {number} is missing from the index");
     }
     assert!(!html.contains("http://") && !html.contains("https://"), "no external resources");
@@ -59,7 +60,7 @@ fn index_names_every_figure_and_every_file_decodes_at_its_size() {
 #[test]
 fn grazing_pair_differs() {
     let out = out_dir().with_extension("grazing");
-    let options = Options { size: 96, exr: false, samples: 360 };
+    let options = Options { size: 96, exr: false, samples: 360, path_spp: 2 };
     std::fs::create_dir_all(&out).unwrap();
     let figures = aniso_figures::renders::figures_15_16(&out, &options).unwrap();
     assert!(figures[0].caption.contains("largest phi(H)") && figures[1].caption.contains("largest chord is 0.0000"));
