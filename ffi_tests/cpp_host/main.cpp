@@ -2,7 +2,13 @@
 // traces it, and shades every hit through libaniso's C ABI in SoA batches per tile, as a C++
 // renderer would. The image must match `aniso render` (see ffi_tests/run.sh).
 //
+// With --integrator path it is the reference integration of the BSDFs in a path tracer:
+// aniso_bsdf_sample / _eval / _pdf in SoA batches per bounce, the studio environment sampled
+// directly and combined with BSDF sampling by MIS, a diffuse ground, Russian roulette, as
+// `aniso render --integrator path` does (compared tile by tile, statistically: check.sh).
+//
 //   cpp_host        --scene FILE --model microfacet|ohira --out FILE.png [--width W --height H] [--threads N]
+//                   [--integrator direct|path] [--spp N] [--max-depth N] [--tile-stats FILE]
 //   cpp_host_plugin --plugin libaniso.so ... (the same options): uses nothing but aniso_plugin()
 #include <aniso.h>
 #include <embree4/rtcore.h>
@@ -11,7 +17,9 @@
 #include <dlfcn.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
+#include <cstdint>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -42,6 +50,11 @@ struct Api {
                                  const AnisoSoa3Mut *);
     const char *(*status_message)(AnisoStatus);
     const char *version;
+    AnisoStatus (*bsdf_new_metal)(const AnisoSpecular *, AnisoMetal, AnisoBsdf **);
+    void (*bsdf_free)(AnisoBsdf *);
+    AnisoStatus (*bsdf_eval)(const AnisoBsdf *, const AnisoShadingSoa *, size_t, const AnisoSoa3Mut *);
+    AnisoStatus (*bsdf_pdf)(const AnisoBsdf *, const AnisoShadingSoa *, size_t, float *);
+    AnisoStatus (*bsdf_sample)(const AnisoBsdf *, const AnisoSampleSoa *, size_t, const AnisoSampleOut *);
 };
 
 void check(const Api &api, AnisoStatus status, const char *what) {
@@ -50,8 +63,10 @@ void check(const Api &api, AnisoStatus status, const char *what) {
 
 #ifdef ANISO_HOST_LINKED
 Api linked_api() {
-    return Api{aniso_microfacet_eval, aniso_ohira_eval,   aniso_material_new_metal, aniso_material_free,
-               aniso_material_shade,  aniso_tangents_spun, aniso_status_message,    aniso_version_string()};
+    return Api{aniso_microfacet_eval, aniso_ohira_eval,    aniso_material_new_metal, aniso_material_free,
+               aniso_material_shade,  aniso_tangents_spun, aniso_status_message,     aniso_version_string(),
+               aniso_bsdf_new_metal,  aniso_bsdf_free,     aniso_bsdf_eval,          aniso_bsdf_pdf,
+               aniso_bsdf_sample};
 }
 #else
 Api plugin_api(const std::string &path) {
@@ -64,7 +79,9 @@ Api plugin_api(const std::string &path) {
     if (!plugin || plugin->abi_version != ANISO_ABI_VERSION || plugin->struct_size < sizeof(AnisoPlugin))
         fail("the plugin's ABI version or table size does not match this host's header");
     return Api{plugin->microfacet_eval, plugin->ohira_eval,     plugin->material_new_metal, plugin->material_free,
-               plugin->material_shade,  plugin->tangents_spun, plugin->status_message,     plugin->version};
+               plugin->material_shade,  plugin->tangents_spun, plugin->status_message,     plugin->version,
+               plugin->bsdf_new_metal,  plugin->bsdf_free,     plugin->bsdf_eval,          plugin->bsdf_pdf,
+               plugin->bsdf_sample};
 }
 #endif
 
@@ -74,6 +91,7 @@ struct V3 {
 };
 V3 operator+(V3 a, V3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 V3 operator*(V3 a, float s) { return {a.x * s, a.y * s, a.z * s}; }
+V3 operator*(V3 a, V3 b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
 V3 operator-(V3 a) { return {-a.x, -a.y, -a.z}; }
 float dot(V3 a, V3 b) { return (a.x * b.x) + (a.y * b.y) + (a.z * b.z); }
 V3 cross(V3 a, V3 b) { return {a.y * b.z - b.y * a.z, a.z * b.x - b.z * a.x, a.x * b.y - b.x * a.y}; }
@@ -159,7 +177,9 @@ void embree_error(void *, RTCError code, const char *message) {
 }
 
 // One geometry per profile segment, with rings along the profile (as the Rust renderer).
-void build(Embree &embree, const std::vector<Segment> &segments, int steps, float rings_per_unit) {
+// With `ground_half > 0`, a square ground of that half-size at height `ground_y` is added last.
+void build(Embree &embree, const std::vector<Segment> &segments, int steps, float rings_per_unit,
+           float ground_y = 0.0f, float ground_half = 0.0f, V3 centre = {0, 0, 0}) {
     embree.device = rtcNewDevice(nullptr);
     if (!embree.device) fail("rtcNewDevice failed");
     rtcSetDeviceErrorFunction(embree.device, embree_error, nullptr);
@@ -198,6 +218,22 @@ void build(Embree &embree, const std::vector<Segment> &segments, int steps, floa
         }
         rtcCommitGeometry(geometry);
         rtcAttachGeometryByID(embree.scene, geometry, static_cast<unsigned>(id));
+        rtcReleaseGeometry(geometry);
+    }
+    if (ground_half > 0.0f) {
+        RTCGeometry geometry = rtcNewGeometry(embree.device, RTC_GEOMETRY_TYPE_TRIANGLE);
+        auto *v = static_cast<float *>(
+            rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 12, 4));
+        auto *t = static_cast<unsigned *>(
+            rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 12, 2));
+        const float h = ground_half, cx = centre.x, cz = centre.z;
+        const float corners[12] = {cx - h, ground_y, cz - h, cx + h, ground_y, cz - h,
+                                   cx + h, ground_y, cz + h, cx - h, ground_y, cz + h};
+        const unsigned triangles[6] = {0, 2, 1, 0, 3, 2};
+        std::copy(corners, corners + 12, v);
+        std::copy(triangles, triangles + 6, t);
+        rtcCommitGeometry(geometry);
+        rtcAttachGeometryByID(embree.scene, geometry, static_cast<unsigned>(segments.size()));
         rtcReleaseGeometry(geometry);
     }
     rtcCommitScene(embree.scene);
@@ -252,11 +288,347 @@ struct Columns {
     }
 };
 
+// --- path tracing: the reference integration of the BSDFs ---------------------------------
+
+constexpr float kPi = 3.14159265f;
+
+// Counter-based random numbers: SplitMix64 of (pixel, sample, dimension), so that an image
+// does not depend on the thread count.
+struct Random {
+    std::uint64_t key;
+    std::uint64_t dimension = 0;
+    static std::uint64_t mix(std::uint64_t z) {
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+        return z ^ (z >> 31);
+    }
+    Random(std::uint64_t pixel, std::uint32_t sample) : key(mix(pixel * 0x9E3779B97F4A7C15ull + sample)) {}
+    float uniform() {
+        return static_cast<float>(mix(key + 0x9E3779B97F4A7C15ull * ++dimension) >> 40) * (1.0f / 16777216.0f);
+    }
+};
+
+// A piecewise-constant density over [0, 1) proportional to the weights, and its inversion.
+struct Distribution1D {
+    std::vector<float> weights;
+    std::vector<double> cdf;
+    double integral = 0.0;
+    explicit Distribution1D(std::vector<float> w) : weights(std::move(w)), cdf(weights.size() + 1, 0.0) {
+        const double n = static_cast<double>(weights.size());
+        for (size_t i = 0; i < weights.size(); i++) cdf[i + 1] = cdf[i] + std::max(weights[i], 0.0f) / n;
+        integral = cdf.back();
+        if (integral <= 0.0) {
+            std::fill(weights.begin(), weights.end(), 1.0f);
+            for (size_t i = 0; i <= weights.size(); i++) cdf[i] = static_cast<double>(i) / n;
+            integral = 1.0;
+        }
+    }
+    float density(size_t bin) const { return static_cast<float>(std::max(weights[bin], 0.0f) / integral); }
+    size_t bin_of(float x) const {
+        return std::min(static_cast<size_t>(x * static_cast<float>(weights.size())), weights.size() - 1);
+    }
+    // x in [0, 1), its density and its bin.
+    float sample(float u, float &pdf, size_t &bin) const {
+        const double target = static_cast<double>(u) * integral;
+        bin = static_cast<size_t>(std::upper_bound(cdf.begin(), cdf.end(), target) - cdf.begin());
+        bin = std::min(std::max(bin, size_t{1}), weights.size()) - 1;
+        const double mass = cdf[bin + 1] - cdf[bin];
+        const double within = mass > 0.0 ? std::clamp((target - cdf[bin]) / mass, 0.0, 1.0) : 0.5;
+        pdf = density(bin);
+        return static_cast<float>(std::min((static_cast<double>(bin) + within) / static_cast<double>(weights.size()),
+                                           1.0 - 1e-16));
+    }
+};
+
+// The built-in studio of `aniso render --integrator path` (crates/aniso-render/src/environment.rs):
+// a lat-long map, theta = acos(d.y), phi = atan2(d.z, d.x), importance-sampled per texel by
+// luminance times sin(theta).
+struct Studio {
+    static constexpr int width = 256, height = 128;
+    std::vector<V3> rgb;
+    std::vector<Distribution1D> rows;
+    Distribution1D marginal{std::vector<float>(1, 1.0f)};
+
+    Studio() {
+        std::vector<float> weights;
+        for (int y = 0; y < height; y++) {
+            for (int x = 0; x < width; x++) {
+                const float theta = 180.0f * (static_cast<float>(y) + 0.5f) / height;
+                const float phi = 360.0f * (static_cast<float>(x) + 0.5f) / width;
+                const float elevation = 90.0f - theta;
+                V3 dome = elevation > 0.0f ? V3{0.06f, 0.065f, 0.075f} * (0.35f + 0.65f * (elevation / 90.0f))
+                                           : V3{0.01f, 0.01f, 0.01f};
+                auto inside = [&](float t0, float t1, float p0, float p1) {
+                    return theta >= t0 && theta < t1 && phi >= p0 && phi < p1;
+                };
+                V3 light = inside(30, 55, 20, 55)    ? V3{14, 14, 14}
+                           : inside(45, 80, 190, 250) ? V3{3.0f, 3.1f, 3.4f}
+                           : inside(4, 16, 80, 280)   ? V3{5, 5, 5}
+                                                      : V3{0, 0, 0};
+                rgb.push_back(dome + light);
+            }
+        }
+        std::vector<float> row_integrals;
+        for (int y = 0; y < height; y++) {
+            const float sin_theta = std::sin(kPi * (static_cast<float>(y) + 0.5f) / height);
+            std::vector<float> w(width);
+            for (int x = 0; x < width; x++) {
+                const V3 c = rgb[static_cast<size_t>(y) * width + x];
+                w[x] = (0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z) * sin_theta;
+            }
+            rows.emplace_back(std::move(w));
+            row_integrals.push_back(static_cast<float>(rows.back().integral));
+        }
+        marginal = Distribution1D(row_integrals);
+    }
+    static void coordinates(V3 d, float &u, float &v, float &sin_theta) {
+        d = normalize(d);
+        const float theta = std::acos(std::clamp(d.y, -1.0f, 1.0f));
+        float phi = std::atan2(d.z, d.x);
+        if (phi < 0.0f) phi += 2.0f * kPi;
+        u = phi / (2.0f * kPi);
+        v = theta / kPi;
+        sin_theta = std::sin(theta);
+    }
+    V3 texel(float u, float v) const {
+        const int x = std::min(static_cast<int>(u * width), width - 1), y = std::min(static_cast<int>(v * height), height - 1);
+        return rgb[static_cast<size_t>(y) * width + x];
+    }
+    V3 radiance(V3 d) const {
+        float u, v, s;
+        coordinates(d, u, v, s);
+        return texel(u, v);
+    }
+    float pdf(V3 d) const {
+        float u, v, s;
+        coordinates(d, u, v, s);
+        if (s <= 0.0f) return 0.0f;
+        const size_t row = marginal.bin_of(v);
+        return marginal.density(row) * rows[row].density(rows[row].bin_of(u)) / (2.0f * kPi * kPi * s);
+    }
+    // A direction, its radiance and its solid-angle density; false at the poles.
+    bool sample(float u1, float u2, V3 &direction, V3 &value, float &pdf) const {
+        float pdf_v, pdf_u;
+        size_t row, bin;
+        const float v = marginal.sample(u1, pdf_v, row);
+        const float u = rows[row].sample(u2, pdf_u, bin);
+        const float theta = v * kPi, phi = u * 2.0f * kPi, s = std::sin(theta);
+        if (!(s > 0.0f && pdf_v * pdf_u > 0.0f)) return false;
+        direction = {s * std::cos(phi), std::cos(theta), s * std::sin(phi)};
+        value = texel(u, v);
+        pdf = pdf_v * pdf_u / (2.0f * kPi * kPi * s);
+        return true;
+    }
+};
+
+float power_heuristic(float a, float b) {
+    const float a2 = a * a, b2 = b * b;
+    if (a2 + b2 > 0.0f && std::isfinite(a2 + b2)) return a2 / (a2 + b2);
+    return a > b ? 1.0f : 0.0f;
+}
+
+V3 cosine_hemisphere_up(float u1, float u2) {
+    const float r = std::sqrt(u1), phi = 2.0f * kPi * u2;
+    return normalize(V3{r * std::cos(phi), std::sqrt(std::max(1.0f - u1, 0.0f)), r * std::sin(phi)});
+}
+
+// ACES filmic (Narkowicz's fit), as `aniso render --integrator path` writes its PNG.
+float aces(float x) {
+    x = std::max(x, 0.0f);
+    if (!std::isfinite(x)) return std::isnan(x) ? 0.0f : 1.0f;
+    return std::clamp(x * (2.51f * x + 0.03f) / (x * (2.43f * x + 0.59f) + 0.14f), 0.0f, 1.0f);
+}
+
+struct PathOptions {
+    int spp = 64, max_depth = 5, roulette_depth = 3;
+    float ground_albedo = 0.18f;
+    unsigned ground_id = 0;
+};
+
+// SoA columns for the C ABI's batches.
+struct Soa {
+    std::vector<float> x, y, z;
+    void push(V3 v) {
+        x.push_back(v.x);
+        y.push_back(v.y);
+        z.push_back(v.z);
+    }
+    void resize(size_t n) {
+        x.assign(n, 0.0f);
+        y.assign(n, 0.0f);
+        z.assign(n, 0.0f);
+    }
+    V3 at(size_t i) const { return {x[i], y[i], z[i]}; }
+    AnisoSoa3 in() const { return {x.data(), y.data(), z.data()}; }
+    AnisoSoa3Mut out() { return {x.data(), y.data(), z.data()}; }
+    size_t size() const { return x.size(); }
+};
+
+struct Path {
+    V3 origin, direction, throughput{1, 1, 1}, radiance{0, 0, 0};
+    float pdf = 0.0f;  // the BSDF density of `direction`; 0 for a camera ray
+    bool alive = true;
+    Random random;
+};
+
+// One sample of every path of a tile, bounce by bounce: the object's hits go through the C
+// ABI's BSDF batches, the ground's through Lambert's law.
+void trace_paths(const Api &api, const AnisoBsdf *bsdf, const Embree &embree, const std::vector<Segment> &segments,
+                 const AnisoSpunField &field, const Studio &studio, const PathOptions &options, float shadow_offset,
+                 std::vector<Path> &paths, unsigned long long &rays) {
+    for (int depth = 0; depth <= options.max_depth; depth++) {
+        struct Hit {
+            size_t path;
+            V3 p, normal;
+            bool ground;
+        };
+        std::vector<Hit> hits;
+        for (size_t i = 0; i < paths.size(); i++) {
+            Path &path = paths[i];
+            if (!path.alive) continue;
+            RTCRayHit query{};
+            query.ray = {path.origin.x, path.origin.y, path.origin.z, 0.0f, path.direction.x, path.direction.y,
+                         path.direction.z, 0.0f, INFINITY, 0xffffffffu, 0, 0};
+            query.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+            query.hit.primID = RTC_INVALID_GEOMETRY_ID;
+            rtcIntersect1(embree.scene, &query);
+            rays++;
+            if (query.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+                // Escaped: the environment, weighted against its own sampling.
+                const float weight = depth == 0 ? 1.0f : power_heuristic(path.pdf, studio.pdf(path.direction));
+                path.radiance = path.radiance + path.throughput * studio.radiance(path.direction) * weight;
+                path.alive = false;
+                continue;
+            }
+            const V3 p = path.origin + path.direction * query.ray.tfar;
+            const bool ground = query.hit.geomID == options.ground_id;
+            hits.push_back({i, p, ground ? V3{0, 1, 0} : segments[query.hit.geomID].normal(p), ground});
+        }
+        if (depth == options.max_depth || hits.empty()) return;
+        // The brush tangents of the object's hits.
+        Soa normals, positions, tangents;
+        std::vector<size_t> object;
+        for (size_t k = 0; k < hits.size(); k++) {
+            if (hits[k].ground) continue;
+            object.push_back(k);
+            normals.push(hits[k].normal);
+            positions.push(hits[k].p);
+        }
+        tangents.resize(object.size());
+        if (!object.empty()) {
+            const AnisoSoa3 n_in = normals.in(), p_in = positions.in();
+            const AnisoSoa3Mut t_out = tangents.out();
+            check(api, api.tangents_spun(&field, &p_in, &n_in, object.size(), &t_out), "tangents");
+        }
+        std::vector<int> object_index(hits.size(), -1);
+        for (size_t j = 0; j < object.size(); j++) object_index[object[j]] = static_cast<int>(j);
+        // Environment samples with shadow rays; the object's go through aniso_bsdf_eval/_pdf.
+        Soa s_normal, s_tangent, s_light, s_view;
+        std::vector<std::pair<size_t, V3>> pending;  // path, Le / pdf_light
+        std::vector<float> light_pdfs;
+        for (size_t k = 0; k < hits.size(); k++) {
+            Path &path = paths[hits[k].path];
+            const float u1 = path.random.uniform(), u2 = path.random.uniform();
+            V3 direction, value;
+            float pdf;
+            if (!studio.sample(u1, u2, direction, value, pdf) || dot(direction, hits[k].normal) <= 0.0f) continue;
+            const V3 start = hits[k].p + hits[k].normal * shadow_offset;
+            RTCRay shadow = {start.x, start.y, start.z, 0.0f, direction.x, direction.y, direction.z, 0.0f,
+                             INFINITY, 0xffffffffu, 0, 0};
+            rtcOccluded1(embree.scene, &shadow);
+            rays++;
+            if (shadow.tfar == -INFINITY) continue;
+            if (hits[k].ground) {
+                const float cos = direction.y, f = options.ground_albedo / kPi;
+                const float weight = power_heuristic(pdf, cos / kPi);
+                path.radiance = path.radiance + path.throughput * value * (f * cos * weight / pdf);
+            } else {
+                s_normal.push(hits[k].normal);
+                s_tangent.push(tangents.at(static_cast<size_t>(object_index[k])));
+                s_light.push(direction);
+                s_view.push(-path.direction);
+                pending.emplace_back(hits[k].path, value * (1.0f / pdf));
+                light_pdfs.push_back(pdf);
+            }
+        }
+        if (!pending.empty()) {
+            const size_t n = pending.size();
+            Soa f;
+            f.resize(n);
+            std::vector<float> bsdf_pdf(n);
+            const AnisoShadingSoa shading = {s_normal.in(), s_tangent.in(), s_light.in(), s_view.in()};
+            const AnisoSoa3Mut f_out = f.out();
+            check(api, api.bsdf_eval(bsdf, &shading, n, &f_out), "bsdf eval");
+            check(api, api.bsdf_pdf(bsdf, &shading, n, bsdf_pdf.data()), "bsdf pdf");
+            for (size_t j = 0; j < n; j++) {
+                Path &path = paths[pending[j].first];
+                const float cos = std::max(dot(s_light.at(j), s_normal.at(j)), 0.0f);
+                const float weight = power_heuristic(light_pdfs[j], bsdf_pdf[j]);
+                path.radiance = path.radiance + path.throughput * f.at(j) * pending[j].second * (cos * weight);
+            }
+        }
+        // Continue: aniso_bsdf_sample for the object, cosine samples for the ground.
+        Soa b_view;
+        std::vector<float> u1s, u2s;
+        for (size_t k = 0; k < hits.size(); k++) {
+            Path &path = paths[hits[k].path];
+            const float u1 = path.random.uniform(), u2 = path.random.uniform();
+            if (hits[k].ground) {
+                const V3 direction = cosine_hemisphere_up(u1, u2);
+                path.throughput = path.throughput * options.ground_albedo;
+                path.origin = hits[k].p + V3{0, 1, 0} * shadow_offset;
+                path.direction = direction;
+                path.pdf = direction.y / kPi;
+            } else {
+                b_view.push(-path.direction);
+                u1s.push_back(u1);
+                u2s.push_back(u2);
+            }
+        }
+        if (!object.empty()) {
+            const size_t n = object.size();
+            Soa light, weight;
+            light.resize(n);
+            weight.resize(n);
+            std::vector<float> pdf(n);
+            const AnisoSampleSoa in = {normals.in(), tangents.in(), b_view.in(), u1s.data(), u2s.data()};
+            const AnisoSampleOut out = {light.out(), pdf.data(), weight.out()};
+            check(api, api.bsdf_sample(bsdf, &in, n, &out), "bsdf sample");
+            for (size_t j = 0; j < n; j++) {
+                const Hit &hit = hits[object[j]];
+                Path &path = paths[hit.path];
+                if (pdf[j] > 0.0f) {
+                    path.throughput = path.throughput * weight.at(j);
+                    path.origin = hit.p + hit.normal * shadow_offset;
+                    path.direction = light.at(j);
+                    path.pdf = pdf[j];
+                } else {
+                    path.alive = false;
+                }
+            }
+        }
+        // Russian roulette from `roulette_depth` bounces on.
+        for (const Hit &hit : hits) {
+            Path &path = paths[hit.path];
+            if (!path.alive) continue;
+            const float u = path.random.uniform();
+            if (depth + 1 >= options.roulette_depth) {
+                const float survive =
+                    std::clamp(std::max(path.throughput.x, std::max(path.throughput.y, path.throughput.z)), 0.05f, 1.0f);
+                if (u >= survive) path.alive = false;
+                else path.throughput = path.throughput * (1.0f / survive);
+            }
+        }
+    }
+}
+
 }  // namespace
 
 int main(int argc, char **argv) {
-    std::string scene_path = "scenes/default.scene", model = "microfacet", out, plugin;
+    std::string scene_path = "scenes/default.scene", model = "microfacet", out, plugin, integrator = "direct";
+    std::string tile_stats;
     int width = 0, height = 0;
+    PathOptions path_options;
     unsigned threads = std::max(1u, std::thread::hardware_concurrency());
     for (int i = 1; i < argc; i++) {
         std::string arg = argv[i];
@@ -271,8 +643,14 @@ int main(int argc, char **argv) {
         else if (arg == "--width") width = std::atoi(value().c_str());
         else if (arg == "--height") height = std::atoi(value().c_str());
         else if (arg == "--threads") threads = static_cast<unsigned>(std::max(1, std::atoi(value().c_str())));
+        else if (arg == "--integrator") integrator = value();
+        else if (arg == "--spp") path_options.spp = std::atoi(value().c_str());
+        else if (arg == "--max-depth") path_options.max_depth = std::atoi(value().c_str());
+        else if (arg == "--tile-stats") tile_stats = value();
         else fail("unknown option " + arg);
     }
+    if (integrator != "direct" && integrator != "path") fail("--integrator must be direct or path");
+    if (path_options.spp < 1 || path_options.max_depth < 1) fail("--spp and --max-depth must be at least 1");
     if (out.empty()) fail("--out FILE.png is required");
     if (model != "microfacet" && model != "ohira") fail("--model must be microfacet or ohira");
 #ifdef ANISO_HOST_LINKED
@@ -304,14 +682,21 @@ int main(int argc, char **argv) {
     const float radius = file.number("radius"), distance = file.number("distance") * radius;
     const float fit = file.number("fit"), shadow_offset = file.number("shadow_offset");
     const float background = file.number("background"), exposure = file.number("exposure");
+    const float exposure_path = 1.0f;  // `aniso render --integrator path`'s default
     const V3 light_towards = normalize(file.vector("light"));
     // The models' keys are optional; missing, they keep the paper's parameters (figure 26 and
     // Ohira's lobe matched to it), as the Rust parser does.
     const std::vector<float> m = file.numbers_or("microfacet", {1, 4, 40}), o = file.numbers_or("ohira", {1, 4, 20});
     if (m.size() != 3 || o.size() != 3) fail("scene file: microfacet and ohira need three numbers each");
 
+    // The ground of the path tracer: just below the lowest point of the profile.
+    float lowest = INFINITY;
+    for (const Segment &segment : segments) lowest = std::min(lowest, std::min(segment.y0, segment.y1));
+    const bool path = integrator == "path";
+    path_options.ground_id = static_cast<unsigned>(segments.size());
     Embree embree;
-    build(embree, segments, static_cast<int>(file.number("segments")), file.number("rings"));
+    build(embree, segments, static_cast<int>(file.number("segments")), file.number("rings"),
+          lowest - 1e-3f * file.number("radius"), path ? 50.0f * file.number("radius") : 0.0f, centre);
 
     // The camera, as the Rust renderer's.
     const V3 eye_direction = normalize(file.vector("eye"));
@@ -328,16 +713,110 @@ int main(int argc, char **argv) {
     specular.model = model == "microfacet" ? ANISO_MODEL_MICROFACET : ANISO_MODEL_OHIRA;
     specular.microfacet = microfacet;
     specular.ohira = ohira;
-    AnisoMaterial *material = nullptr;
-    check(api, api.material_new_metal(&specular, AnisoVec3{metal.x, metal.y, metal.z}, &material), "material");
     const AnisoSpunField field = {{brush[0], brush[1], brush[2]}, {brush[3], brush[4], brush[5]}};
-
     const int tile = 16;
     const int tiles_x = (width + tile - 1) / tile, tiles_y = (height + tile - 1) / tile;
+    std::atomic<int> next{0};
+    auto camera_ray = [&](float x, float y) {
+        float aspect = static_cast<float>(width) / static_cast<float>(height);
+        float sx = (2.0f * x / static_cast<float>(width) - 1.0f) * aspect * tan_half;
+        float sy = (1.0f - 2.0f * y / static_cast<float>(height)) * tan_half;
+        return normalize(forward + right * sx + up * sy);
+    };
+
+    if (path) {
+        // The path tracer: an aluminium conductor of the model, in the studio, on the ground.
+        AnisoBsdf *bsdf = nullptr;
+        check(api, api.bsdf_new_metal(&specular, ANISO_METAL_ALUMINIUM, &bsdf), "bsdf");
+        const Studio studio;
+        std::vector<V3> sum(static_cast<size_t>(width) * height, V3{0, 0, 0}), sum2 = sum;
+        std::vector<unsigned long long> rays(tiles_x * tiles_y, 0);
+        auto work = [&]() {
+            for (int index = next++; index < tiles_x * tiles_y; index = next++) {
+                const int x0 = (index % tiles_x) * tile, y0 = (index / tiles_x) * tile;
+                for (int sample = 0; sample < path_options.spp; sample++) {
+                    std::vector<Path> paths;
+                    std::vector<size_t> pixels;
+                    for (int y = y0; y < std::min(y0 + tile, height); y++) {
+                        for (int x = x0; x < std::min(x0 + tile, width); x++) {
+                            const size_t pixel = static_cast<size_t>(y) * width + x;
+                            Random random(pixel, static_cast<std::uint32_t>(sample));
+                            const float jx = random.uniform(), jy = random.uniform();
+                            const V3 direction = camera_ray(static_cast<float>(x) + jx, static_cast<float>(y) + jy);
+                            paths.push_back(Path{origin, direction, {1, 1, 1}, {0, 0, 0}, 0.0f, true, random});
+                            pixels.push_back(pixel);
+                        }
+                    }
+                    trace_paths(api, bsdf, embree, segments, field, studio, path_options, shadow_offset, paths,
+                                rays[index]);
+                    for (size_t i = 0; i < paths.size(); i++) {
+                        V3 value = paths[i].radiance;
+                        if (!std::isfinite(value.x + value.y + value.z)) value = {0, 0, 0};
+                        sum[pixels[i]] = sum[pixels[i]] + value;
+                        sum2[pixels[i]] = sum2[pixels[i]] + value * value;
+                    }
+                }
+            }
+        };
+        auto start = std::chrono::steady_clock::now();
+        std::vector<std::thread> pool;
+        for (unsigned t = 0; t < threads; t++) pool.emplace_back(work);
+        for (auto &t : pool) t.join();
+        double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        api.bsdf_free(bsdf);
+        unsigned long long total = 0;
+        for (auto r : rays) total += r;
+        // The mean per pixel, tone-mapped as `aniso render` writes it; per tile, the mean of
+        // each channel and its standard error from the pixels' sample variances.
+        const float n = static_cast<float>(path_options.spp);
+        std::vector<float> display(3 * static_cast<size_t>(width) * height);
+        std::vector<V3> variance(sum.size());
+        for (size_t i = 0; i < sum.size(); i++) {
+            const V3 mean = sum[i] * (1.0f / n);
+            const V3 second = sum2[i] * (1.0f / n);
+            const float bessel = n / std::max(n - 1.0f, 1.0f) / n;
+            variance[i] = {std::max(second.x - mean.x * mean.x, 0.0f) * bessel,
+                           std::max(second.y - mean.y * mean.y, 0.0f) * bessel,
+                           std::max(second.z - mean.z * mean.z, 0.0f) * bessel};
+            display[3 * i] = aces(exposure_path * mean.x);
+            display[3 * i + 1] = aces(exposure_path * mean.y);
+            display[3 * i + 2] = aces(exposure_path * mean.z);
+            sum[i] = mean;
+        }
+        std::printf("rendered %dx%d, %d spp in %.2f s (%.2f Mrays/s)\n", width, height, path_options.spp, seconds,
+                    total / seconds / 1e6);
+        write_png(out, width, height, display);
+        std::printf("wrote %s (aniso %s, %s)\n", out.c_str(), api.version, plugin.empty() ? "linked" : "plugin");
+        if (!tile_stats.empty()) {
+            FILE *stats = std::fopen(tile_stats.c_str(), "w");
+            if (!stats) fail("cannot write " + tile_stats);
+            for (int ty = 0; ty < tiles_y; ty++) {
+                for (int tx = 0; tx < tiles_x; tx++) {
+                    double m[3] = {0, 0, 0}, v[3] = {0, 0, 0}, count = 0;
+                    for (int y = ty * tile; y < std::min((ty + 1) * tile, height); y++) {
+                        for (int x = tx * tile; x < std::min((tx + 1) * tile, width); x++) {
+                            const size_t i = static_cast<size_t>(y) * width + x;
+                            m[0] += sum[i].x, m[1] += sum[i].y, m[2] += sum[i].z;
+                            v[0] += variance[i].x, v[1] += variance[i].y, v[2] += variance[i].z;
+                            count += 1;
+                        }
+                    }
+                    std::fprintf(stats, "%d %d %.9g %.9g %.9g %.9g %.9g %.9g\n", tx * tile, ty * tile, m[0] / count,
+                                 m[1] / count, m[2] / count, std::sqrt(v[0]) / count, std::sqrt(v[1]) / count,
+                                 std::sqrt(v[2]) / count);
+                }
+            }
+            std::fclose(stats);
+        }
+        return 0;
+    }
+
+    AnisoMaterial *material = nullptr;
+    check(api, api.material_new_metal(&specular, AnisoVec3{metal.x, metal.y, metal.z}, &material), "material");
+
     std::vector<float> image(3 * static_cast<size_t>(width) * height, background);
     std::vector<Best> top(tiles_x * tiles_y), side(tiles_x * tiles_y);
     std::vector<unsigned long long> rays(tiles_x * tiles_y, 0);
-    std::atomic<int> next{0};
 
     auto work = [&]() {
         for (int index = next++; index < tiles_x * tiles_y; index = next++) {
@@ -348,10 +827,7 @@ int main(int argc, char **argv) {
             std::vector<float> thetas;
             for (int y = y0; y < std::min(y0 + tile, height); y++) {
                 for (int x = x0; x < std::min(x0 + tile, width); x++) {
-                    float aspect = static_cast<float>(width) / static_cast<float>(height);
-                    float sx = (2.0f * (static_cast<float>(x) + 0.5f) / static_cast<float>(width) - 1.0f) * aspect * tan_half;
-                    float sy = (1.0f - 2.0f * (static_cast<float>(y) + 0.5f) / static_cast<float>(height)) * tan_half;
-                    V3 direction = normalize(forward + right * sx + up * sy);
+                    V3 direction = camera_ray(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f);
                     RTCRayHit query{};
                     query.ray = {origin.x, origin.y, origin.z, 0.0f, direction.x, direction.y, direction.z, 0.0f,
                                  INFINITY, 0xffffffffu, 0, 0};

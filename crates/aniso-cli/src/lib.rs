@@ -431,6 +431,9 @@ fn render_path(args: RenderArgs) -> Result<(), String> {
             write_exr(&output.image, &exr).map_err(|e| e.to_string())?;
             say!("wrote {}", exr.display());
         }
+        let tiles = args.out.join(format!("{stem}_tiles.txt"));
+        std::fs::write(&tiles, output.tile_statistics())
+            .map_err(|e| format!("cannot write {}: {e}", tiles.display()))?;
         images.push((model, display));
     }
     if images.len() == 2 {

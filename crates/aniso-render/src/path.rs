@@ -91,6 +91,33 @@ pub struct PathOutput {
     pub busy: Duration,
 }
 
+impl PathOutput {
+    /// Per 16 x 16 tile, row by row: `x0 y0` and the mean of each channel over its pixels,
+    /// then each mean's standard error (from the pixels' sample variances), one line per tile
+    /// (the C++ host writes the same, for a statistical comparison).
+    pub fn tile_statistics(&self) -> String {
+        let (w, h) = (self.image.width, self.image.height);
+        let mut text = String::new();
+        for y0 in (0..h).step_by(TILE) {
+            for x0 in (0..w).step_by(TILE) {
+                let (mut mean, mut variance, mut count) = ([0.0f64; 3], [0.0f64; 3], 0.0);
+                for y in y0..(y0 + TILE).min(h) {
+                    for x in x0..(x0 + TILE).min(w) {
+                        for k in 0..3 {
+                            mean[k] += f64::from(self.image.rgb[3 * (y * w + x) + k]);
+                            variance[k] += f64::from(self.variance.rgb[3 * (y * w + x) + k]);
+                        }
+                        count += 1.0;
+                    }
+                }
+                let [m, e] = [mean.map(|m| m / count), variance.map(|v| v.sqrt() / count)];
+                text += &format!("{x0} {y0} {} {} {} {} {} {}\n", m[0], m[1], m[2], e[0], e[1], e[2]);
+            }
+        }
+        text
+    }
+}
+
 /// One path of the wavefront.
 struct PathState {
     pixel: usize,
