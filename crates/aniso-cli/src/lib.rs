@@ -331,6 +331,32 @@ pub fn render_settings(args: &RenderArgs) -> Result<(SceneKind, Settings), Strin
     Ok((kind, settings))
 }
 
+/// Writes `display` as `<stem>.png` and, with `--exr`, `linear` as `<stem>.exr`.
+fn write_images(
+    args: &RenderArgs,
+    stem: &str,
+    display: &aniso_render::Image,
+    linear: &aniso_render::Image,
+) -> Result<(), String> {
+    let png = args.out.join(format!("{stem}.png"));
+    write_png(display, &png).map_err(|e| e.to_string())?;
+    say!("wrote {}", png.display());
+    if args.exr {
+        let exr = args.out.join(format!("{stem}.exr"));
+        write_exr(linear, &exr).map_err(|e| e.to_string())?;
+        say!("wrote {}", exr.display());
+    }
+    Ok(())
+}
+
+/// Writes the labelled images side by side as `<stem>.png`.
+fn write_comparison(args: &RenderArgs, stem: &str, labelled: &[(&str, &aniso_render::Image)]) -> Result<(), String> {
+    let compare = args.out.join(format!("{stem}.png"));
+    write_side_by_side(labelled, &compare).map_err(|e| e.to_string())?;
+    say!("wrote {}", compare.display());
+    Ok(())
+}
+
 fn render(args: RenderArgs) -> Result<(), String> {
     if args.integrator == "path" {
         return render_path(args);
@@ -352,14 +378,7 @@ fn render(args: RenderArgs) -> Result<(), String> {
             output.rays as f64 / seconds / 1e6
         );
         let stem = format!("{}_{}", kind.name(), model.name());
-        let png = args.out.join(format!("{stem}.png"));
-        write_png(&output.image, &png).map_err(|e| e.to_string())?;
-        say!("wrote {}", png.display());
-        if args.exr {
-            let exr = args.out.join(format!("{stem}.exr"));
-            write_exr(&output.image, &exr).map_err(|e| e.to_string())?;
-            say!("wrote {}", exr.display());
-        }
+        write_images(&args, &stem, &output.image, &output.image)?;
         images.push((model, output));
     }
     if kind == SceneKind::Cylinder
@@ -378,11 +397,8 @@ fn render(args: RenderArgs) -> Result<(), String> {
         }
     }
     if images.len() == 2 {
-        let compare = args.out.join(format!("{}_compare.png", kind.name()));
-        let labelled: Vec<(&str, &aniso_render::Image)> =
-            images.iter().map(|(model, output)| (model.name(), &output.image)).collect();
-        write_side_by_side(&labelled, &compare).map_err(|e| e.to_string())?;
-        say!("wrote {}", compare.display());
+        let labelled: Vec<_> = images.iter().map(|(model, output)| (model.name(), &output.image)).collect();
+        write_comparison(&args, &format!("{}_compare", kind.name()), &labelled)?;
     }
     Ok(())
 }
@@ -422,26 +438,16 @@ fn render_path(args: RenderArgs) -> Result<(), String> {
             share
         );
         let stem = format!("{}_{}_path", kind.name(), model.name());
-        let png = args.out.join(format!("{stem}.png"));
         let display = aniso_render::output::tone_mapped(&output.image, settings.exposure);
-        write_png(&display, &png).map_err(|e| e.to_string())?;
-        say!("wrote {}", png.display());
-        if args.exr {
-            let exr = args.out.join(format!("{stem}.exr"));
-            write_exr(&output.image, &exr).map_err(|e| e.to_string())?;
-            say!("wrote {}", exr.display());
-        }
+        write_images(&args, &stem, &display, &output.image)?;
         let tiles = args.out.join(format!("{stem}_tiles.txt"));
         std::fs::write(&tiles, output.tile_statistics())
             .map_err(|e| format!("cannot write {}: {e}", tiles.display()))?;
         images.push((model, display));
     }
     if images.len() == 2 {
-        let compare = args.out.join(format!("{}_path_compare.png", kind.name()));
-        let labelled: Vec<(&str, &aniso_render::Image)> =
-            images.iter().map(|(model, image)| (model.name(), image)).collect();
-        write_side_by_side(&labelled, &compare).map_err(|e| e.to_string())?;
-        say!("wrote {}", compare.display());
+        let labelled: Vec<_> = images.iter().map(|(model, image)| (model.name(), image)).collect();
+        write_comparison(&args, &format!("{}_path_compare", kind.name()), &labelled)?;
     }
     Ok(())
 }

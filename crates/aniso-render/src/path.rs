@@ -91,13 +91,22 @@ pub struct PathOutput {
     pub busy: Duration,
 }
 
+/// One 16 x 16 tile's statistics of a [`PathOutput`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TileStatistics {
+    /// The tile's top left pixel.
+    pub corner: (usize, usize),
+    /// The mean over its pixels of each channel.
+    pub mean: [f64; 3],
+    /// Each mean's standard error, from the pixels' sample variances.
+    pub error: [f64; 3],
+}
+
 impl PathOutput {
-    /// Per 16 x 16 tile, row by row: `x0 y0` and the mean of each channel over its pixels,
-    /// then each mean's standard error (from the pixels' sample variances), one line per tile
-    /// (the C++ host writes the same, for a statistical comparison).
-    pub fn tile_statistics(&self) -> String {
+    /// Every tile's statistics, row by row.
+    pub fn tiles(&self) -> Vec<TileStatistics> {
         let (w, h) = (self.image.width, self.image.height);
-        let mut text = String::new();
+        let mut tiles = Vec::new();
         for y0 in (0..h).step_by(TILE) {
             for x0 in (0..w).step_by(TILE) {
                 let (mut mean, mut variance, mut count) = ([0.0f64; 3], [0.0f64; 3], 0.0);
@@ -110,11 +119,26 @@ impl PathOutput {
                         count += 1.0;
                     }
                 }
-                let [m, e] = [mean.map(|m| m / count), variance.map(|v| v.sqrt() / count)];
-                text += &format!("{x0} {y0} {} {} {} {} {} {}\n", m[0], m[1], m[2], e[0], e[1], e[2]);
+                tiles.push(TileStatistics {
+                    corner: (x0, y0),
+                    mean: mean.map(|m| m / count),
+                    error: variance.map(|v| v.sqrt() / count),
+                });
             }
         }
-        text
+        tiles
+    }
+
+    /// [`Self::tiles`] as text, one line per tile: `x0 y0`, the three means, the three errors
+    /// (the C++ host writes the same, for a statistical comparison).
+    pub fn tile_statistics(&self) -> String {
+        self.tiles()
+            .iter()
+            .map(|t| {
+                let ((x0, y0), m, e) = (t.corner, t.mean, t.error);
+                format!("{x0} {y0} {} {} {} {} {} {}\n", m[0], m[1], m[2], e[0], e[1], e[2])
+            })
+            .collect()
     }
 }
 

@@ -6,7 +6,6 @@ use aniso::glam::Vec3;
 use aniso::{Microfacet, Ohira, Specular};
 use aniso_render::environment::Environment;
 use aniso_render::path::{PathOutput, PathSettings, Strategy};
-use aniso_render::render::TILE;
 use aniso_render::{ModelKind, Renderer, SceneDescription, SceneKind, Settings, description};
 
 fn settings(size: usize, models: &[Specular]) -> Settings {
@@ -40,24 +39,7 @@ fn render(
 
 /// Per tile: the mean over its pixels of each channel and its standard error.
 fn tile_means(output: &PathOutput) -> Vec<([f64; 3], [f64; 3])> {
-    let (w, h) = (output.image.width, output.image.height);
-    let mut out = Vec::new();
-    for ty in (0..h).step_by(TILE) {
-        for tx in (0..w).step_by(TILE) {
-            let (mut mean, mut var, mut n) = ([0.0f64; 3], [0.0f64; 3], 0.0);
-            for y in ty..(ty + TILE).min(h) {
-                for x in tx..(tx + TILE).min(w) {
-                    for k in 0..3 {
-                        mean[k] += f64::from(output.image.rgb[3 * (y * w + x) + k]);
-                        var[k] += f64::from(output.variance.rgb[3 * (y * w + x) + k]);
-                    }
-                    n += 1.0;
-                }
-            }
-            out.push((mean.map(|m| m / n), var.map(|v| v.sqrt() / n)));
-        }
-    }
-    out
+    output.tiles().iter().map(|tile| (tile.mean, tile.error)).collect()
 }
 
 #[test]
