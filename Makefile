@@ -40,11 +40,12 @@ test-ffi:
 	ffi_tests/run.sh
 
 # Miri cannot be installed here (no nightly component can be fetched), so the unsafe code's
-# unit tests and the SIMD suite run under valgrind memcheck instead.
+# unit tests, the SIMD suite and the BSDF batches at every level (their gathers) run under
+# valgrind memcheck instead.
 VALGRIND_RUNNER := valgrind -q --error-exitcode=3 --leak-check=full --show-possibly-lost=no --errors-for-leak-kinds=definite
 test-valgrind: setup
 	CARGO_TARGET_X86_64_UNKNOWN_LINUX_GNU_RUNNER="$(VALGRIND_RUNNER)" $(CARGO) test -q -p aniso-capi --lib
-	CARGO_TARGET_X86_64_UNKNOWN_LINUX_GNU_RUNNER="$(VALGRIND_RUNNER)" $(CARGO) test -q -p aniso --test simd_levels
+	CARGO_TARGET_X86_64_UNKNOWN_LINUX_GNU_RUNNER="$(VALGRIND_RUNNER)" $(CARGO) test -q -p aniso --test simd_levels --test bsdf_levels
 
 # libFuzzer through cargo-fuzz, FUZZ_SECONDS (default 60) per target; grows fuzz/corpus.
 fuzz: setup
