@@ -148,8 +148,9 @@ impl SmithLanes {
         let (fx, fy) = (x - i, y - j);
         let row = splat::<S>((SIN_STEPS + 1) as f32);
         let base = i * row + j;
-        let at = |offset: S| S::gather(&self.values, base + offset);
-        let (v00, v01, v10, v11) = (at(zero()), at(splat(1.0)), at(row), at(row + splat(1.0)));
+        let values = &self.values;
+        let (v00, v01) = (S::gather(values, base), S::gather(values, base + splat(1.0)));
+        let (v10, v11) = (S::gather(values, base + row), S::gather(values, base + row + splat(1.0)));
         let one = splat::<S>(1.0);
         let value = (one - fx) * ((one - fy) * v00 + fy * v01) + fx * ((one - fy) * v10 + fy * v11);
         splat::<S>(0.5) * ((one + value * (w.z * w.z).fast_recip()).sqrt() - one)
@@ -211,6 +212,18 @@ fn microfacet_partial_with<S: Lanes>(k2: S, inverse_k2: S, x: S) -> S {
     let x2 = x * x;
     let q = x2 + k2 * (splat::<S>(1.0) - x2);
     x2 * x * inverse_k2 * s_series((k2 - splat(1.0)) * x2 * inverse_k2, q * inverse_k2)
+}
+
+/// Whether the lanes are finite (not NaN, not infinite).
+#[inline(always)]
+fn bounded<S: Lanes>(x: S) -> S::Mask {
+    x.ge(splat(-f32::MAX)) & x.le(splat(f32::MAX))
+}
+
+/// Schlick's `F0 + (1 - F0) m5` for one channel, `m5 = (1 - cos)^5`.
+#[inline(always)]
+fn schlick<S: Lanes>(f0: f32, m5: S) -> S {
+    splat::<S>(f0) + splat::<S>(1.0 - f0) * m5
 }
 
 /// Whether the lanes are finite and `>= 0`.
@@ -351,8 +364,7 @@ impl BsdfLanes {
         // Written out: array `map` is a function of its own, compiled without the SIMD
         // features, so the lane operations inside it would not inline.
         let [r, g, b] = self.f0;
-        let channel = |f0: f32| splat::<S>(f0) + splat::<S>(1.0 - f0) * m5;
-        [channel(r), channel(g), channel(b)]
+        [schlick(r, m5), schlick(g, m5), schlick(b, m5)]
     }
 
     /// `f`, and `pdf` when `PDF`, for unit local `l`, `e` where `ok`.
@@ -546,7 +558,6 @@ impl Kernel<7> for SampleKernel<'_> {
         let scale = value.cos_light / value.pdf;
         let weight = [value.f[0] * scale, value.f[1] * scale, value.f[2] * scale];
         // Uniform numbers that are not finite fail, as in the reference.
-        let bounded = |u: S| u.ge(splat(-f32::MAX)) & u.le(splat(f32::MAX));
         let success = drawn
             & bounded(uniforms.x)
             & bounded(uniforms.y)
@@ -556,15 +567,14 @@ impl Kernel<7> for SampleKernel<'_> {
             & finite(weight[0])
             & finite(weight[1])
             & finite(weight[2]);
-        let keep = |x: S| S::select(success, x, zero());
         [
-            keep(light.x),
-            keep(light.y),
-            keep(light.z),
-            keep(value.pdf),
-            keep(weight[0]),
-            keep(weight[1]),
-            keep(weight[2]),
+            S::select(success, light.x, zero()),
+            S::select(success, light.y, zero()),
+            S::select(success, light.z, zero()),
+            S::select(success, value.pdf, zero()),
+            S::select(success, weight[0], zero()),
+            S::select(success, weight[1], zero()),
+            S::select(success, weight[2], zero()),
         ]
     }
 }
