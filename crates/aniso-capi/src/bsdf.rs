@@ -13,7 +13,7 @@ use crate::material::AnisoSpecular;
 use crate::models::write_one;
 use crate::pointers::{self, components, components_mut, read, writable};
 use crate::soa::{AnisoShadingSoa, AnisoSoa3, AnisoSoa3Mut, AnisoVec3};
-use crate::status::{self, ANISO_STATUS_INVALID_ARGUMENT, ANISO_STATUS_NULL_POINTER, AnisoStatus};
+use crate::status::{self, ANISO_STATUS_INVALID_ARGUMENT, AnisoStatus};
 
 /// An immutable BSDF. Create with `aniso_bsdf_new_*`, release with `aniso_bsdf_free`; it may
 /// be used from many threads at once.
@@ -168,9 +168,6 @@ pub unsafe extern "C" fn aniso_bsdf_eval(
     guard::batch(n, || {
         // SAFETY: the caller's contract.
         let bsdf = unsafe { bsdf_ref(bsdf)? };
-        if input.is_null() {
-            return Err(ANISO_STATUS_NULL_POINTER);
-        }
         // SAFETY: the caller's contract.
         let value = unsafe { read(value)? };
         // SAFETY: the caller's contract.
@@ -194,10 +191,7 @@ pub unsafe extern "C" fn aniso_bsdf_pdf(
     guard::batch(n, || {
         // SAFETY: the caller's contract.
         let bsdf = unsafe { bsdf_ref(bsdf)? };
-        if input.is_null() || pdf.is_null() {
-            return Err(ANISO_STATUS_NULL_POINTER);
-        }
-        // SAFETY: the caller's contract.
+        // SAFETY: the caller's contract (a NULL `input` or `pdf` is `NULL_POINTER` there).
         let (batch, [pdf]) = unsafe { pointers::shading_batch(input, [pdf], n)? };
         bsdf.pdf_batch(&batch, pdf).map_err(status::from_batch)
     })

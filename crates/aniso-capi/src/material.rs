@@ -185,9 +185,6 @@ pub unsafe extern "C" fn aniso_material_shade(
     guard::batch(n, || {
         // SAFETY: the caller's contract.
         let material = unsafe { material_ref(material)? };
-        if input.is_null() {
-            return Err(crate::status::ANISO_STATUS_NULL_POINTER);
-        }
         // SAFETY: the caller's contract.
         let out = unsafe { read(out)? };
         // SAFETY: the caller's contract.

@@ -78,10 +78,8 @@ unsafe fn eval_batch<P: ModelParams>(
         // Null pointers first, then the arrays' layout, then the parameters.
         // SAFETY: the caller's contract.
         let params = unsafe { read(params)? };
-        if input.is_null() || out.is_null() {
-            return Err(crate::status::ANISO_STATUS_NULL_POINTER);
-        }
-        // SAFETY: the caller's contract.
+        // SAFETY: the caller's contract (a NULL `input` or `out` is `NULL_POINTER` there,
+        // before any layout check).
         let (batch, [out]) = unsafe { pointers::shading_batch(input, [out], n)? };
         params.model()?.eval_batch(&batch, out).map_err(status::from_batch)
     })

@@ -158,8 +158,25 @@ struct PathState {
 /// Where a path's segment ended.
 #[derive(Clone, Copy)]
 enum Hit {
-    Object { p: Vec3, normal: Vec3 },
-    Ground { p: Vec3 },
+    /// On the object: the analytic normal and the brush tangent there.
+    Object {
+        p: Vec3,
+        normal: Vec3,
+        tangent: Vec3,
+    },
+    Ground {
+        p: Vec3,
+    },
+}
+
+impl Hit {
+    /// The point and its normal.
+    fn point_normal(self) -> (Vec3, Vec3) {
+        match self {
+            Hit::Object { p, normal, .. } => (p, normal),
+            Hit::Ground { p } => (p, Vec3::Y),
+        }
+    }
 }
 
 /// What one tile computed.
@@ -321,28 +338,41 @@ impl Context<'_> {
         sums
     }
 
+    /// The MIS weight of a light sample of density `light_pdf` (0 for a delta light) against
+    /// the surface's sampling density `bsdf_pdf`: 1 unless the strategy is MIS.
+    fn light_weight(&self, light_pdf: f32, bsdf_pdf: f32) -> f32 {
+        if light_pdf > 0.0 && self.path.strategy == Strategy::Mis { power_heuristic(light_pdf, bsdf_pdf) } else { 1.0 }
+    }
+
     /// Traces every live path's segment, adds what it sees, and (below the maximum depth)
     /// samples the lights at its end and continues it.
     fn bounce(&self, paths: &mut [PathState], depth: u32, sums: &mut TileSums) {
-        let constants = &self.renderer.description().constants;
+        let description = self.renderer.description();
+        let constants = &description.constants;
         let traced = Instant::now();
-        let hits: Vec<Option<Hit>> = paths
+        let found: Vec<Option<(f32, u32)>> = paths
             .iter()
             .map(|p| {
-                if !p.alive {
-                    return None;
-                }
-                let (t, geometry) = self.scene.intersect(p.origin.to_array(), p.direction.to_array(), f32::INFINITY)?;
+                p.alive
+                    .then(|| self.scene.intersect(p.origin.to_array(), p.direction.to_array(), f32::INFINITY))
+                    .flatten()
+            })
+            .collect();
+        sums.embree += traced.elapsed();
+        let hits: Vec<Option<Hit>> = paths
+            .iter()
+            .zip(found)
+            .map(|(p, found)| {
+                let (t, geometry) = found?;
                 let point = p.origin + p.direction * t;
                 Some(if Some(geometry) == self.ground {
                     Hit::Ground { p: point }
                 } else {
-                    let (surface, _) = self.renderer.description().surfaces[geometry as usize];
-                    Hit::Object { p: point, normal: surface.normal(point) }
+                    let normal = description.surfaces[geometry as usize].0.normal(point);
+                    Hit::Object { p: point, normal, tangent: description.tangent(point, normal) }
                 })
             })
             .collect();
-        sums.embree += traced.elapsed();
         sums.rays += paths.iter().filter(|p| p.alive).count() as u64;
         // Escaped paths see the environment.
         for (p, hit) in paths.iter_mut().zip(&hits) {
@@ -378,10 +408,7 @@ impl Context<'_> {
         for (index, (p, hit)) in paths.iter_mut().zip(&hits).enumerate() {
             let Some(hit) = *hit else { continue };
             let (u1, u2) = (p.rng.uniform(), p.rng.uniform());
-            let (point, normal) = match hit {
-                Hit::Object { p, normal } => (p, normal),
-                Hit::Ground { p } => (p, Vec3::Y),
-            };
+            let (point, normal) = hit.point_normal();
             let origin = point + normal * constants.shadow_offset;
             if self.path.strategy != Strategy::Bsdf
                 && let Some((direction, radiance, pdf)) = self.environment.sample(u1, u2)
@@ -417,18 +444,13 @@ impl Context<'_> {
         for (shadow, _) in shadows.iter().zip(&visible).filter(|(_, visible)| **visible) {
             let p = &mut paths[shadow.path];
             match shadow.hit {
-                Hit::Object { p: point, normal } => {
-                    let tangent = self.renderer.description().tangent(point, normal);
+                Hit::Object { normal, tangent, .. } => {
                     shading.push(normal, tangent, shadow.direction, -p.direction);
                     pending.push((shadow.path, shadow.radiance, shadow.pdf));
                 }
                 Hit::Ground { .. } => {
                     let cos = shadow.direction.y;
-                    let weight = if shadow.pdf > 0.0 && self.path.strategy == Strategy::Mis {
-                        power_heuristic(shadow.pdf, cos / std::f32::consts::PI)
-                    } else {
-                        1.0
-                    };
+                    let weight = self.light_weight(shadow.pdf, cos / std::f32::consts::PI);
                     let f = self.path.ground_albedo / std::f32::consts::PI;
                     p.radiance += p.throughput * shadow.radiance * (f * cos * weight);
                 }
@@ -442,11 +464,7 @@ impl Context<'_> {
             self.bsdf.pdf_batch(&batch, &mut pdf).expect("equal lengths, level checked at start");
             for (k, &(index, radiance, light_pdf)) in pending.iter().enumerate() {
                 let cos = batch.light.get(k).dot(batch.normal.get(k)).max(0.0);
-                let weight = if light_pdf > 0.0 && self.path.strategy == Strategy::Mis {
-                    power_heuristic(light_pdf, pdf[k])
-                } else {
-                    1.0
-                };
+                let weight = self.light_weight(light_pdf, pdf[k]);
                 let p = &mut paths[index];
                 p.radiance += p.throughput * f.get(k) * radiance * (cos * weight);
             }
@@ -459,10 +477,10 @@ impl Context<'_> {
             let Some(hit) = *hit else { continue };
             let (u1, u2) = (p.rng.uniform(), p.rng.uniform());
             match hit {
-                Hit::Object { p: point, normal } => {
+                Hit::Object { p: point, normal, tangent } => {
                     object.push((index, point, normal));
                     normals.push(normal);
-                    tangents.push(self.renderer.description().tangent(point, normal));
+                    tangents.push(tangent);
                     views.push(-p.direction);
                     u1s.push(u1);
                     u2s.push(u2);

@@ -4,7 +4,7 @@
 //! ([`super::TOLERANCE`]).
 //!
 //! Same formulas as the reference, with the tables in `f32`: Smith's `V` (bilinear), the
-//! azimuth CDF normalized to 1 (binary search by gathers) and its per-bin density; `I(k)`,
+//! azimuth CDF normalized to 1 (searched through a guide table) and its per-bin density; `I(k)`,
 //! `J(k)` and the conditional CDFs in closed form through `ln`, `exp` and `atan` polynomials
 //! (`crate::lane_math`). The sampler returns `f` and `pdf` of the very light direction it
 //! stores, by the same operations as the `eval` and `pdf` batches, so `pdf` from the sample
@@ -206,6 +206,19 @@ fn microfacet_partial<S: Lanes>(k2: S, x: S) -> S {
     microfacet_partial_with(k2, splat::<S>(1.0) / k2, x)
 }
 
+/// `I(k) = G(1)`, the azimuthal marginal of the microfacet density.
+#[inline(always)]
+fn i_integral<S: Lanes>(k2: S, inverse_k2: S) -> S {
+    microfacet_partial_with(k2, inverse_k2, splat(1.0))
+}
+
+/// `x^2` with `ln(1 - w x^2) / ln(1 - w) = u`, `w = m / k^2`: the inverse CDF of the density
+/// `x / (k^2 - m x^2)` (Ohira's conditional, and the start of the microfacet Newton steps).
+#[inline(always)]
+fn inverse_log_cdf<S: Lanes>(k2: S, m: S, log_k2: S, u: S) -> S {
+    S::select(m.abs().gt(zero()), negate(exp_m1(negate(u) * log_k2)) * k2 / m, u)
+}
+
 /// [`microfacet_partial`] with `1 / k^2` given.
 #[inline(always)]
 fn microfacet_partial_with<S: Lanes>(k2: S, inverse_k2: S, x: S) -> S {
@@ -216,7 +229,7 @@ fn microfacet_partial_with<S: Lanes>(k2: S, inverse_k2: S, x: S) -> S {
 
 /// Whether the lanes are finite (not NaN, not infinite).
 #[inline(always)]
-fn bounded<S: Lanes>(x: S) -> S::Mask {
+fn finite<S: Lanes>(x: S) -> S::Mask {
     x.ge(splat(-f32::MAX)) & x.le(splat(f32::MAX))
 }
 
@@ -228,7 +241,7 @@ fn schlick<S: Lanes>(f0: f32, m5: S) -> S {
 
 /// Whether the lanes are finite and `>= 0`.
 #[inline(always)]
-fn finite<S: Lanes>(x: S) -> S::Mask {
+fn finite_non_negative<S: Lanes>(x: S) -> S::Mask {
     x.ge(zero()) & x.le(splat(f32::MAX))
 }
 
@@ -384,7 +397,7 @@ impl BsdfLanes {
                 let value = d * g2 * (splat::<S>(4.0) * l.z * e.z).fast_recip();
                 let pdf = if PDF {
                     let k2 = k_squared(*a2, *b2, h.x, h.y);
-                    let i = s_series((k2 - splat(1.0)) / k2, splat::<S>(1.0) / k2) / k2;
+                    let i = i_integral(k2, splat::<S>(1.0) / k2);
                     self.azimuth.density(h.x, h.y, k2) * h.z * h.z / (q * i) / (splat::<S>(4.0) * eh)
                 } else {
                     zero()
@@ -407,7 +420,11 @@ impl BsdfLanes {
             }
         };
         let f = [fresnel[0] * value, fresnel[1] * value, fresnel[2] * value];
-        let valid = ok & finite(f[0]) & finite(f[1]) & finite(f[2]) & finite(pdf);
+        let valid = ok
+            & finite_non_negative(f[0])
+            & finite_non_negative(f[1])
+            & finite_non_negative(f[2])
+            & finite_non_negative(pdf);
         Evaluated {
             f: [S::select(valid, f[0], zero()), S::select(valid, f[1], zero()), S::select(valid, f[2], zero())],
             pdf: S::select(valid, pdf, zero()),
@@ -436,9 +453,12 @@ impl BsdfLanes {
     fn sample_local<S: Lanes>(&self, e: V3<S>, u1: S, u2: S, ok: S::Mask) -> (V3<S>, S::Mask) {
         let (cos_az, sin_az) = self.azimuth.sample(u1);
         let u = u2.max(zero()).min(splat(1.0));
+        let (a2, b2) = match self.lobe {
+            LobeLanes::Takagi { a2, b2, .. } | LobeLanes::Ohira { a2, b2, .. } => (a2, b2),
+        };
+        let k2 = splat::<S>(a2) * cos_az * cos_az + splat::<S>(b2) * sin_az * sin_az;
         match &self.lobe {
-            LobeLanes::Takagi { a2, b2, .. } => {
-                let k2 = splat::<S>(*a2) * cos_az * cos_az + splat::<S>(*b2) * sin_az * sin_az;
+            LobeLanes::Takagi { .. } => {
                 let x = invert_microfacet_cdf(k2, u, ok);
                 let sin = ((splat::<S>(1.0) - x) * (splat::<S>(1.0) + x)).max(zero()).sqrt();
                 let h = V3 { x: sin * cos_az, y: sin * sin_az, z: x };
@@ -446,15 +466,13 @@ impl BsdfLanes {
                 let l = h.scale(eh + eh) - e;
                 (l, ok & eh.gt(zero()) & l.z.gt(zero()))
             }
-            LobeLanes::Ohira { a2, b2, .. } => {
-                let k2 = splat::<S>(*a2) * cos_az * cos_az + splat::<S>(*b2) * sin_az * sin_az;
-                // The conditional CDF ln(1 - w x^2) / ln(1 - w), w = m / k^2, inverted for
-                // x^2 and for 1 - x^2 (each accurate where it is small).
+            LobeLanes::Ohira { .. } => {
+                // The conditional CDF inverted for x^2 and for 1 - x^2 (each accurate where
+                // it is small).
                 let m = k2 - splat(1.0);
                 let log_k2 = ln_k2(k2, m);
-                let exact = m.abs().gt(zero());
-                let x2 = S::select(exact, negate(exp_m1(negate(u) * log_k2)) * k2 / m, u);
-                let y2 = S::select(exact, exp_m1((splat::<S>(1.0) - u) * log_k2) / m, splat::<S>(1.0) - u);
+                let x2 = inverse_log_cdf(k2, m, log_k2, u);
+                let y2 = S::select(m.abs().gt(zero()), exp_m1((splat::<S>(1.0) - u) * log_k2) / m, splat::<S>(1.0) - u);
                 let (x, sin) = (x2.max(zero()).min(splat(1.0)).sqrt(), y2.max(zero()).min(splat(1.0)).sqrt());
                 let frame = ohira_frame(e);
                 let l = frame.u.scale(sin * cos_az) + frame.v.scale(sin * sin_az) + frame.w.scale(x);
@@ -474,6 +492,7 @@ fn ohira_frame<S: Lanes>(e: V3<S>) -> LocalFrame<S> {
     let along = across2.gt(splat(1e-20));
     let v = V3::select(along, V3 { x: zero(), y: w.z, z: negate(w.y) }, V3 { x: w.y, y: negate(w.x), z: zero() });
     let v = v.scale(v.dot(v).fast_rsqrt());
+    // `ok` is unused here (the eye is above the surface wherever this frame is used).
     LocalFrame { u: v.cross(w), v, w, ok: w.z.ge(w.z) }
 }
 
@@ -483,13 +502,11 @@ fn ohira_frame<S: Lanes>(e: V3<S>) -> LocalFrame<S> {
 fn invert_microfacet_cdf<S: Lanes>(k2: S, u: S, ok: S::Mask) -> S {
     let one = splat::<S>(1.0);
     let inverse_k2 = one / k2;
-    let total = microfacet_partial_with(k2, inverse_k2, one);
+    let total = i_integral(k2, inverse_k2);
     let target = u * total;
     // Start from the inverse of the neighbouring density x / (k^2 - m x^2).
     let m = k2 - one;
-    let exact = m.abs().gt(zero());
-    let start = S::select(exact, negate(exp_m1(negate(u) * ln_k2(k2, m))) * k2 / m, u);
-    let mut x = start.max(zero()).min(one).sqrt();
+    let mut x = inverse_log_cdf(k2, m, ln_k2(k2, m), u).max(zero()).min(one).sqrt();
     let (mut low, mut high) = (zero::<S>(), one);
     // Lanes stay settled once their residual is small or their step falls to the rounding of
     // x (near x = 1 a sharp lobe's CDF moves by more than the tolerance per step of f32).
@@ -559,14 +576,14 @@ impl Kernel<7> for SampleKernel<'_> {
         let weight = [value.f[0] * scale, value.f[1] * scale, value.f[2] * scale];
         // Uniform numbers that are not finite fail, as in the reference.
         let success = drawn
-            & bounded(uniforms.x)
-            & bounded(uniforms.y)
+            & finite(uniforms.x)
+            & finite(uniforms.y)
             & light_ok
             & value.pdf.gt(zero())
             & value.cos_light.gt(zero())
-            & finite(weight[0])
-            & finite(weight[1])
-            & finite(weight[2]);
+            & finite_non_negative(weight[0])
+            & finite_non_negative(weight[1])
+            & finite_non_negative(weight[2]);
         [
             S::select(success, light.x, zero()),
             S::select(success, light.y, zero()),
