@@ -43,7 +43,7 @@ pub(crate) fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
 /// `S(w) = sum_n w^n / (2n + 3) = (atanh(sqrt w) - sqrt w) / w^(3/2)` (its analytic
 /// continuation `(sqrt(-w) - atan(sqrt(-w))) / (-w)^(3/2)` for `w < 0`), for `w < 1`, with
 /// `one_minus_w = 1 - w` passed in exactly.
-fn s_series(w: f64, one_minus_w: f64) -> f64 {
+pub(crate) fn s_series(w: f64, one_minus_w: f64) -> f64 {
     if w.abs() < 1e-3 {
         1.0 / 3.0 + w * (1.0 / 5.0 + w * (1.0 / 7.0 + w * (1.0 / 9.0 + w / 11.0)))
     } else if w > 0.0 {

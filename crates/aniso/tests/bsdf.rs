@@ -334,32 +334,63 @@ fn degenerate_input_gives_zero_and_failed_samples() {
     assert!(Bsdf::conductor(Specular::Microfacet(Microfacet::default()), Vec3::new(1.5, 0.0, 0.0)).is_err());
 }
 
-/// The table against the converged quadrature: within 1e-3 up to 80 degrees from the normal,
-/// within 1e-2 up to 88 (the bilinear table falls short of 1e-3 near grazing along the
-/// scratches of the sharpest lobe).
+fn local(theta_deg: f64, az_deg: f64) -> aniso::glam::DVec3 {
+    let (t, a) = (theta_deg.to_radians(), az_deg.to_radians());
+    aniso::glam::DVec3::new(t.sin() * a.cos(), t.sin() * a.sin(), t.cos())
+}
+
+/// Smith's integral `cos(theta) Lambda = int max(0, -w.h) D(h) dw_h` against adaptive
+/// cubature over the hemisphere of `h` (independent of the azimuth quadrature and of the
+/// closed-form inner integral), up to 89 degrees, across and along the scratches.
 #[test]
-fn the_smith_table_is_within_1e_3_of_the_integral() {
+fn the_smith_integral_agrees_with_cubature_over_the_hemisphere() {
+    for &(a, b, c) in &PARAMETERS {
+        let ndf = TakagiNdf::new(&Microfacet::new(a, b, c).unwrap());
+        for theta in [30.0, 80.0, 89.0] {
+            for az in [0.0, 2.0, 37.0, 90.0] {
+                let w = local(theta, az);
+                let g = |cos: f64, phi: f64| {
+                    let s = (1.0 - cos * cos).max(0.0).sqrt();
+                    let h = aniso::glam::DVec3::new(s * phi.cos(), s * phi.sin(), cos);
+                    (-w.dot(h)).max(0.0) * aniso::smith::Ndf::d(&ndf, h)
+                };
+                let cubature: f64 =
+                    over_cells(&g, 8, 32, &|v: f64| 1e-10f64.max(1e-8 * v.abs())).iter().sum::<f64>() / w.z;
+                let quadrature = aniso::smith::lambda(&ndf, w);
+                assert!(
+                    (quadrature - cubature).abs() <= 2e-4 + 2e-5 * cubature,
+                    "({a},{b},{c}) at {theta}, {az} degrees: Lambda {quadrature} by quadrature, {cubature} by cubature"
+                );
+            }
+        }
+    }
+}
+
+/// The table against the converged quadrature (96 azimuth nodes): within 1e-3 in `Lambda`
+/// up to 89 degrees from the normal, a third of the directions beyond 85 degrees and a quarter
+/// within 6 degrees of the scratches (where a sharp lobe's `Lambda` changes fastest).
+#[test]
+fn the_smith_table_is_within_1e_3_of_the_integral_up_to_89_degrees() {
     let mut rng = Pcg64::seed_from_u64(13);
     for &(a, b, c) in &PARAMETERS {
         let ndf = TakagiNdf::new(&Microfacet::new(a, b, c).unwrap());
-        let (mut worst, mut worst_grazing) = (0.0f64, 0.0f64);
-        for k in 0..300 {
-            // Random directions, a third of them between 80 and 88 degrees.
-            let theta = if k % 3 == 0 { rng.random_range(80.0f64..88.0) } else { rng.random_range(0.0f64..80.0) };
-            let az = rng.random_range(0.0..2.0 * PI);
-            let w = aniso::glam::DVec3::new(
-                theta.to_radians().sin() * az.cos(),
-                theta.to_radians().sin() * az.sin(),
-                theta.to_radians().cos(),
-            );
-            let (table, direct) = (ndf.lambda(w), aniso::smith::lambda(&ndf, w));
-            if theta <= 80.0 {
-                worst = worst.max((table - direct).abs());
-            } else {
-                worst_grazing = worst_grazing.max((table - direct).abs());
+        let mut worst = (0.0f64, 0.0, 0.0);
+        for k in 0..600 {
+            let theta = if k % 3 == 0 { rng.random_range(85.0f64..89.0) } else { rng.random_range(0.0f64..89.0) };
+            let az = if k % 4 == 0 { rng.random_range(-6.0f64..6.0) } else { rng.random_range(0.0..360.0) };
+            let w = local(theta, az);
+            let converged = aniso::smith::cos_lambda_with_nodes(&ndf, w, 96) / w.z;
+            let error = (ndf.lambda(w) - converged).abs();
+            if error > worst.0 {
+                worst = (error, theta, az);
             }
         }
-        assert!(worst < 1e-3, "({a},{b},{c}): largest table error in Lambda {worst} up to 80 degrees");
-        assert!(worst_grazing < 1e-2, "({a},{b},{c}): largest table error in Lambda {worst_grazing} at 80-88 degrees");
+        assert!(
+            worst.0 < 1e-3,
+            "({a},{b},{c}): table error in Lambda {:e} at {:.2}, {:.2} degrees",
+            worst.0,
+            worst.1,
+            worst.2
+        );
     }
 }

@@ -18,7 +18,7 @@ use crate::lanes::{Lanes, V3};
 use crate::limits::{IN_RANGE_MAX, IN_RANGE_MIN, PARALLEL_SINE_SQUARED};
 use crate::lobe::{AzimuthTable, BINS};
 use crate::point::{Kernel, usable, zero};
-use crate::smith::{COS_STEPS, SIN_STEPS, SmithTable};
+use crate::smith::{COLUMNS, FIRST_OCTAVE, OCTAVE_STEPS, ROWS, SmithTable};
 
 #[inline(always)]
 fn splat<S: Lanes>(value: f32) -> S {
@@ -129,38 +129,66 @@ impl AzimuthLanes {
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct SmithLanes {
     values: Vec<f32>,
+    /// `r^2 - 1` and `sqrt(r + 1) COLUMNS` of the column coordinate, and whether it starts
+    /// from `y`.
+    ratio_squared_minus_one: f32,
+    column_scale: f32,
+    swapped: bool,
 }
 
 impl SmithLanes {
     fn new(table: &SmithTable) -> Self {
-        Self { values: table.values().iter().map(|&v| v as f32).collect() }
+        let columns = table.columns();
+        let r = columns.ratio;
+        Self {
+            values: table.values().iter().map(|&v| v as f32).collect(),
+            ratio_squared_minus_one: (r * r - 1.0) as f32,
+            column_scale: ((r + 1.0).sqrt() * COLUMNS as f64) as f32,
+            swapped: columns.swapped,
+        }
     }
 
-    /// `Lambda(w)` for a unit local `w` with `w.z > 0` (bilinear in `V`, as the reference).
+    /// `cos(theta_w) Lambda(w) = sin(theta_w) T` for a unit local `w` with `w.z > 0`, by
+    /// [`SmithTable::lambda`]'s interpolation, with no division: `G2 / (4 L.z E.z) = 1 / (4
+    /// (L.z E.z + E.z cos_lambda(L) + L.z cos_lambda(E)))`. Finite for every `w`.
     #[inline(always)]
-    fn lambda<S: Lanes>(&self, w: V3<S>) -> S {
-        let tangent2 = w.x * w.x + w.y * w.y;
-        let sin_az = S::select(tangent2.gt(zero()), w.y.abs() * tangent2.fast_rsqrt(), zero());
-        let x = w.z.max(zero()).min(splat(1.0)) * splat(COS_STEPS as f32);
-        let y = sin_az.min(splat(1.0)) * splat(SIN_STEPS as f32);
-        let i = floor(x).min(splat((COS_STEPS - 1) as f32));
-        let j = floor(y).min(splat((SIN_STEPS - 1) as f32));
-        let (fx, fy) = (x - i, y - j);
-        let row = splat::<S>((SIN_STEPS + 1) as f32);
-        let base = i * row + j;
-        let values = &self.values;
-        let (v00, v01) = (S::gather(values, base), S::gather(values, base + splat(1.0)));
-        let (v10, v11) = (S::gather(values, base + row), S::gather(values, base + row + splat(1.0)));
+    fn cos_lambda<S: Lanes>(&self, w: V3<S>) -> S {
         let one = splat::<S>(1.0);
-        let value = (one - fx) * ((one - fy) * v00 + fy * v01) + fx * ((one - fy) * v10 + fy * v11);
-        splat::<S>(0.5) * ((one + value * (w.z * w.z).fast_recip()).sqrt() - one)
+        // Kept above 2^-120 so that its 1/sqrt stays finite; sin and s are then 0 at the normal.
+        let tangent2 = (w.x * w.x + w.y * w.y).max(splat(f32::from_bits(0x0380_0000)));
+        let inverse_sin = tangent2.fast_rsqrt();
+        let sin = tangent2 * inverse_sin;
+        let mu = (w.z * inverse_sin).max(splat(f32::from_bits(0x2180_0000))).min(splat(f32::from_bits(0x5d80_0000)));
+        // The float bits of mu as a number, 2^23 (127 + e + f) for mu = 2^e (1 + f): rows
+        // uniform in e + f.
+        let row = (mu.bits_to_float() * splat(OCTAVE_STEPS as f32 / 8_388_608.0)
+            - splat((OCTAVE_STEPS as i32 * (127 + FIRST_OCTAVE)) as f32))
+        .max(zero())
+        .min(splat((ROWS - 1) as f32));
+        // sqrt(v) = s sqrt((r + 1) / (h + 1)), h = sqrt(1 + (r^2 - 1) s^2), s = sin(az).
+        let across = if self.swapped { w.x } else { w.y };
+        let s = across.abs() * inverse_sin;
+        let x = one + splat::<S>(self.ratio_squared_minus_one) * s * s;
+        let h = x * x.fast_rsqrt();
+        let column = (s * splat::<S>(self.column_scale) * (h + one).fast_rsqrt()).min(splat(COLUMNS as f32));
+        let i = floor(row).min(splat((ROWS - 2) as f32));
+        let j = floor(column).min(splat((COLUMNS - 1) as f32));
+        let (fx, fy) = (row - i, column - j);
+        let stride = splat::<S>((COLUMNS + 1) as f32);
+        let base = i * stride + j;
+        let values = &self.values;
+        let (t00, t01) = (S::gather(values, base), S::gather(values, base + one));
+        let (t10, t11) = (S::gather(values, base + stride), S::gather(values, base + stride + one));
+        let t0 = t00 + fy * (t01 - t00);
+        let t1 = t10 + fy * (t11 - t10);
+        sin * (t0 + fx * (t1 - t0))
     }
 }
 
 /// `S(w) = sum w^n / (2n + 3)` of `crate::lobe` (its closed forms away from 0), with
 /// `one_minus_w = 1 - w` passed in exactly.
 #[inline(always)]
-fn s_series<S: Lanes>(w: S, one_minus_w: S) -> S {
+pub(crate) fn s_series<S: Lanes>(w: S, one_minus_w: S) -> S {
     const SERIES: [f32; 10] = [
         1.0 / 21.0,
         1.0 / 19.0,
@@ -221,7 +249,7 @@ fn inverse_log_cdf<S: Lanes>(k2: S, m: S, log_k2: S, u: S) -> S {
 
 /// [`microfacet_partial`] with `1 / k^2` given.
 #[inline(always)]
-fn microfacet_partial_with<S: Lanes>(k2: S, inverse_k2: S, x: S) -> S {
+pub(crate) fn microfacet_partial_with<S: Lanes>(k2: S, inverse_k2: S, x: S) -> S {
     let x2 = x * x;
     let q = x2 + k2 * (splat::<S>(1.0) - x2);
     x2 * x * inverse_k2 * s_series((k2 - splat(1.0)) * x2 * inverse_k2, q * inverse_k2)
@@ -393,8 +421,8 @@ impl BsdfLanes {
                 let tangential = splat::<S>(*a2) * h.x * h.x + splat::<S>(*b2) * h.y * h.y;
                 let q = h.z * h.z + tangential;
                 let d = splat::<S>(*d_scale) * h.z * q.fast_recip();
-                let g2 = (splat::<S>(1.0) + smith.lambda(l) + smith.lambda(e)).fast_recip();
-                let value = d * g2 * (splat::<S>(4.0) * l.z * e.z).fast_recip();
+                let masking = l.z * e.z + e.z * smith.cos_lambda(l) + l.z * smith.cos_lambda(e);
+                let value = d * (splat::<S>(4.0) * masking).fast_recip();
                 let pdf = if PDF {
                     let k2 = k_squared(*a2, *b2, h.x, h.y);
                     let i = i_integral(k2, splat::<S>(1.0) / k2);

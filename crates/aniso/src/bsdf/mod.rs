@@ -39,6 +39,9 @@ mod batch;
 pub mod fresnel;
 mod lanes;
 
+/// The lane forms of the lobes' shared integrals, for the Smith table's builder.
+pub(crate) use lanes::{microfacet_partial_with, s_series};
+
 pub use batch::{SampleBatch, SampleOut};
 
 /// The agreement of the batches (every SIMD level) with the `f64` reference, for `f` and

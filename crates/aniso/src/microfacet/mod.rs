@@ -15,6 +15,7 @@ use crate::limits::{MIN_HALF_VECTOR_LENGTH_SQUARED, is_usable_length_squared};
 use crate::point::{Kernel, Point, ellipsoid_chord, guarded_quotient, point, zero};
 
 pub mod ndf;
+mod smith_table;
 
 pub use ndf::TakagiNdf;
 

@@ -5,7 +5,9 @@
 use glam::DVec3;
 
 use super::Microfacet;
-use crate::lobe::{AzimuthTable, i_integral, k_squared, microfacet_partial};
+use super::smith_table;
+use crate::lobe::{AzimuthTable, i_integral, k_squared, microfacet_partial, s_series};
+use crate::simd::Level;
 use crate::smith::{Ndf, SmithTable};
 
 /// `D(h) = phi(h) / Z`, `Z = int phi(h) cos(theta_h) dw_h = 2c int_0^{2 pi} I(k(az)) daz`, so
@@ -32,7 +34,7 @@ impl TakagiNdf {
         let two_c = 2.0 * f64::from(model.c());
         let z = two_c * azimuth.full_turn_integral();
         let mut ndf = Self { a, b, a2: a * a, b2: b * b, two_c, z, azimuth, smith: SmithTable::empty() };
-        ndf.smith = SmithTable::new(&ndf);
+        ndf.smith = smith_table::build(&ndf, Level::best());
         ndf
     }
 
@@ -45,6 +47,11 @@ impl TakagiNdf {
     #[inline]
     pub fn phi(&self, h: DVec3) -> f64 {
         if h.z <= 0.0 { 0.0 } else { self.two_c * h.z / (h.z * h.z + self.a2 * h.x * h.x + self.b2 * h.y * h.y) }
+    }
+
+    /// `k^2` of the azimuth `(cos_az, sin_az)`.
+    pub(crate) fn k_squared(&self, cos_az: f64, sin_az: f64) -> f64 {
+        k_squared(self.a2, self.b2, cos_az, sin_az)
     }
 
     /// `2c`, the peak of `phi`.
@@ -97,6 +104,19 @@ impl Ndf for TakagiNdf {
     }
     fn stretch(&self) -> (f64, f64) {
         (self.a, self.b)
+    }
+    /// In closed form: `D dx = (2c / Z) x dx / (k^2 - m x^2)`, so with `t = sqrt(1 - x^2)`
+    /// (`k^2 - m x^2 = 1 + m t^2`) the two parts are `int_{t0}^1 t^2 / (1 + m t^2) dt` and
+    /// `G(x0)` of [`microfacet_partial`], `t0 = cos_w / hypot(g, cos_w)`.
+    fn facing_away(&self, cos_az: f64, sin_az: f64, g: f64, cos_w: f64) -> f64 {
+        let k2 = k_squared(self.a2, self.b2, cos_az, sin_az);
+        let m = k2 - 1.0;
+        let r = g.hypot(cos_w);
+        let (x0, t0) = (g / r, cos_w / r);
+        // int_0^t s^2 / (1 + m s^2) ds = t^3 S(-m t^2).
+        let partial = |t: f64| t * t * t * s_series(-m * t * t, 1.0 + m * t * t);
+        let sine_part = partial(1.0) - partial(t0);
+        self.two_c / self.z * (g * sine_part - cos_w * microfacet_partial(k2, x0))
     }
 }
 

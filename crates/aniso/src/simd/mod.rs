@@ -213,6 +213,41 @@ pub(crate) fn run<const K: usize, F: Kernel<K>>(
     Ok(())
 }
 
+/// Work that runs its own loop over lanes of any width (`S::WIDTH` at a time), such as
+/// building a table: the counterpart of [`Kernel`] for work that is not a shading batch.
+pub(crate) trait Sweep {
+    /// Runs the whole work at the lane type `S`.
+    fn sweep<S: Lanes>(&mut self);
+}
+
+/// Runs `task` at `level`, which is checked here.
+pub(crate) fn sweep<T: Sweep>(level: Level, task: &mut T) -> Result<(), SimdError> {
+    let level = level.checked()?;
+    if matches!(level, Level::Scalar | Level::Sse2) {
+        clear_upper_state();
+    }
+    match level {
+        Level::Scalar => task.sweep::<f32>(),
+        #[cfg(target_arch = "x86_64")]
+        Level::Sse2 => x86::sweep_sse2(task),
+        #[cfg(target_arch = "x86_64")]
+        Level::Avx2 => {
+            // SAFETY: `checked` confirmed AVX2 at run time.
+            unsafe { x86::sweep_avx2(task) }
+        }
+        #[cfg(target_arch = "x86_64")]
+        Level::Avx512 => {
+            // SAFETY: `checked` confirmed AVX-512F and AVX2 at run time.
+            unsafe { x86::sweep_avx512(task) }
+        }
+        #[cfg(target_arch = "aarch64")]
+        Level::Neon => neon::sweep_neon(task),
+        #[allow(unreachable_patterns)]
+        _ => return Err(SimdError::Unsupported(level.name())),
+    }
+    Ok(())
+}
+
 /// The scalar level: the kernel at one `f32` lane, point after point, as a plain loop with no
 /// hand-written SIMD. The compiler may vectorize it (SSE2 on x86-64); it rounds as the
 /// reference does either way, since every lane performs the same IEEE operations.

@@ -3,7 +3,7 @@
 use std::arch::aarch64::*;
 use std::ops::{Add, BitAnd, BitOr, Div, Mul, Sub};
 
-use super::drive_at;
+use super::{Sweep, drive_at};
 use crate::lanes::{Lanes, gather_by_lane};
 use crate::point::Kernel;
 use crate::soa::ShadingBatch;
@@ -157,4 +157,8 @@ impl Lanes for Neon {
 
 pub(super) fn run_neon<const K: usize, F: Kernel<K>>(kernel: &F, input: &ShadingBatch<'_>, out: [&mut [f32]; K]) {
     drive_at::<Neon, K, F>(kernel, input, out)
+}
+
+pub(super) fn sweep_neon<T: Sweep>(task: &mut T) {
+    task.sweep::<Neon>()
 }

@@ -3,7 +3,7 @@
 use std::arch::x86_64::*;
 use std::ops::{Add, BitAnd, BitOr, Div, Mul, Sub};
 
-use super::drive_at;
+use super::{Sweep, drive_at};
 use crate::lanes::{Lanes, gather_by_lane};
 use crate::point::Kernel;
 use crate::soa::ShadingBatch;
@@ -505,6 +505,24 @@ pub(super) unsafe fn run_avx512<const K: usize, F: Kernel<K>>(
     out: [&mut [f32]; K],
 ) {
     drive_at::<Avx512, K, F>(kernel, input, out)
+}
+
+pub(super) fn sweep_sse2<T: Sweep>(task: &mut T) {
+    task.sweep::<Sse2>()
+}
+
+/// # Safety
+/// The CPU must support AVX2.
+#[target_feature(enable = "avx2")]
+pub(super) unsafe fn sweep_avx2<T: Sweep>(task: &mut T) {
+    task.sweep::<Avx2>()
+}
+
+/// # Safety
+/// The CPU must support AVX-512F and AVX2.
+#[target_feature(enable = "avx512f,avx2")]
+pub(super) unsafe fn sweep_avx512<T: Sweep>(task: &mut T) {
+    task.sweep::<Avx512>()
 }
 
 /// `vzeroupper` (see [`super::clear_upper_state`]).
