@@ -155,22 +155,21 @@ impl Scene {
     /// The nearest hit along a ray: `(t, geometry ID)`, or `None`.
     #[inline]
     pub fn intersect(&self, origin: [f32; 3], direction: [f32; 3], t_far: f32) -> Option<(f32, u32)> {
-        let mut query = sys::RTCRayHit {
+        let mut query = RayHit {
             ray: ray(origin, direction, t_far),
-            hit: sys::RTCHit {
-                Ng_x: 0.0,
-                Ng_y: 0.0,
-                Ng_z: 0.0,
-                u: 0.0,
-                v: 0.0,
-                primID: INVALID_GEOMETRY_ID,
-                geomID: INVALID_GEOMETRY_ID,
-                instID: [INVALID_GEOMETRY_ID],
+            hit: Hit {
+                normal: [0.0; 3],
+                uv: [0.0; 2],
+                primitive: INVALID_GEOMETRY_ID,
+                geometry: INVALID_GEOMETRY_ID,
+                instance: [INVALID_GEOMETRY_ID],
+                instance_primitive: [INVALID_GEOMETRY_ID],
             },
         };
-        // SAFETY: a committed scene; the query is initialized; NULL arguments mean defaults.
-        unsafe { sys::rtcIntersect1(self.raw, &mut query, std::ptr::null_mut()) };
-        (query.hit.geomID != INVALID_GEOMETRY_ID).then_some((query.ray.tfar, query.hit.geomID))
+        // SAFETY: a committed scene; the query is initialized and laid out as the library's
+        // `RTCRayHit` (see `RayHit`); NULL arguments mean defaults.
+        unsafe { sys::rtcIntersect1(self.raw, (&raw mut query).cast(), std::ptr::null_mut()) };
+        (query.hit.geometry != INVALID_GEOMETRY_ID).then_some((query.ray.tfar, query.hit.geometry))
     }
 
     /// Whether anything lies along the ray before `t_far`.
@@ -182,6 +181,28 @@ impl Scene {
         // Embree sets tfar to -inf when the ray is occluded.
         query.tfar == f32::NEG_INFINITY
     }
+}
+
+/// `RTCHit` as the Embree we link lays it out. Its `rtcore_config.h` defines
+/// `RTC_GEOMETRY_INSTANCE_ARRAY`, which appends `instPrimID` to the hit; the bindings of
+/// `embree4-sys` come from older headers without it, so their `RTCRayHit` is 16 bytes short
+/// and Embree would write past it. This layout is right with or without the option (without
+/// it, the last field is merely unused).
+#[repr(C, align(16))]
+struct Hit {
+    normal: [f32; 3],
+    uv: [f32; 2],
+    primitive: u32,
+    geometry: u32,
+    instance: [u32; 1],
+    instance_primitive: [u32; 1],
+}
+
+/// `RTCRayHit` with [`Hit`].
+#[repr(C, align(16))]
+struct RayHit {
+    ray: sys::RTCRay,
+    hit: Hit,
 }
 
 fn ray(origin: [f32; 3], direction: [f32; 3], t_far: f32) -> sys::RTCRay {
@@ -205,5 +226,54 @@ impl Drop for Scene {
     fn drop(&mut self) {
         // SAFETY: releases our reference to a live scene.
         unsafe { sys::rtcReleaseScene(self.raw) };
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn one_triangle() -> (Device, Scene) {
+        let device = Device::new().expect("Embree device");
+        let mesh = TriangleMesh {
+            positions: vec![[-1.0, -1.0, 0.0], [1.0, -1.0, 0.0], [0.0, 1.0, 0.0]],
+            triangles: vec![[0, 1, 2]],
+        };
+        let scene = Scene::new(&device, &[mesh]).expect("scene");
+        (device, scene)
+    }
+
+    /// The library writes the whole of its `RTCRayHit`, `instPrimID` included, and nothing
+    /// past [`RayHit`]; the bindings' `RTCRayHit` is shorter than what it writes.
+    #[test]
+    fn a_hit_writes_nothing_past_our_hit_layout() {
+        #[repr(C)]
+        struct Guarded<T> {
+            query: T,
+            canary: [u32; 8],
+        }
+        let (_device, scene) = one_triangle();
+        let ray = ray([0.0, 0.0, -1.0], [0.0, 0.0, 1.0], f32::INFINITY);
+        let canary = [0xdead_beef; 8];
+        let mut ours = Guarded {
+            query: RayHit {
+                ray,
+                hit: Hit {
+                    normal: [0.0; 3],
+                    uv: [0.0; 2],
+                    primitive: 7,
+                    geometry: 7,
+                    instance: [7],
+                    instance_primitive: [7],
+                },
+            },
+            canary,
+        };
+        // SAFETY: a committed scene and an initialized query.
+        unsafe { sys::rtcIntersect1(scene.raw, (&raw mut ours.query).cast(), std::ptr::null_mut()) };
+        assert_eq!(ours.query.hit.geometry, 0, "the ray hits the triangle");
+        assert_eq!(ours.query.hit.instance_primitive, [INVALID_GEOMETRY_ID], "instPrimID is written");
+        assert_eq!(ours.canary, canary, "nothing past RayHit is written");
+        assert_eq!(scene.intersect([0.0, 0.0, -1.0], [0.0, 0.0, 1.0], f32::INFINITY), Some((1.0, 0)));
     }
 }
