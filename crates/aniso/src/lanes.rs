@@ -54,6 +54,16 @@ pub(crate) trait Lanes:
     /// 0); 0 for an empty table.
     fn gather(table: &[f32], index: Self) -> Self;
 
+    /// `(table[i], table[i + 1])` per lane, `i` the integer-valued `index` clamped into
+    /// `0..=table.len() - 2` (NaN to 0), for a table of at least two entries: two neighbours
+    /// at once, as one 64-bit gather where the backend has it.
+    #[inline(always)]
+    fn gather_pair(table: &[f32], index: Self) -> (Self, Self) {
+        let index = Self::select(index.ge(Self::splat(0.0)), index, Self::splat(0.0));
+        let index = index.min(Self::splat(table.len().saturating_sub(2) as f32));
+        (Self::gather(table, index), Self::gather(table, index + Self::splat(1.0)))
+    }
+
     /// `1 / sqrt(self)` within 1e-6 relative for positive normal lanes (a hardware estimate
     /// and one Newton step; exact at one lane). Not for the bit-identical kernels.
     #[inline(always)]
@@ -350,6 +360,11 @@ impl<S: Lanes> Lanes for Pair<S> {
     #[inline(always)]
     fn gather(table: &[f32], index: Self) -> Self {
         Self(S::gather(table, index.0), S::gather(table, index.1))
+    }
+    #[inline(always)]
+    fn gather_pair(table: &[f32], index: Self) -> (Self, Self) {
+        let ((a0, b0), (a1, b1)) = (S::gather_pair(table, index.0), S::gather_pair(table, index.1));
+        (Self(a0, a1), Self(b0, b1))
     }
     #[inline(always)]
     fn fast_rsqrt(self) -> Self {

@@ -177,8 +177,8 @@ impl SmithLanes {
         let stride = splat::<S>((COLUMNS + 1) as f32);
         let base = i * stride + j;
         let values = &self.values;
-        let (t00, t01) = (S::gather(values, base), S::gather(values, base + one));
-        let (t10, t11) = (S::gather(values, base + stride), S::gather(values, base + stride + one));
+        let (t00, t01) = S::gather_pair(values, base);
+        let (t10, t11) = S::gather_pair(values, base + stride);
         let t0 = t00 + fy * (t01 - t00);
         let t1 = t10 + fy * (t11 - t10);
         sin * (t0 + fx * (t1 - t0))

@@ -4,6 +4,8 @@ use std::arch::x86_64::*;
 use std::ops::{Add, BitAnd, BitOr, Div, Mul, Sub};
 
 use super::{Sweep, drive_at};
+#[cfg(test)]
+use crate::lanes::gather_one;
 use crate::lanes::{Lanes, gather_by_lane};
 use crate::point::Kernel;
 use crate::soa::ShadingBatch;
@@ -469,6 +471,33 @@ impl Lanes for Avx512 {
         })
     }
     #[inline(always)]
+    fn gather_pair(table: &[f32], index: Self) -> (Self, Self) {
+        if table.len() < 2 || table.len() > i32::MAX as usize {
+            let index = Self::select(index.ge(Self::splat(0.0)), index, Self::splat(0.0));
+            let index = index.min(Self::splat(table.len().saturating_sub(2) as f32));
+            return (Self::gather(table, index), Self::gather(table, index + Self::splat(1.0)));
+        }
+        // SAFETY: AVX-512F detected (see `Lanes`); every index is clamped so that both
+        // neighbours lie in `table` (8-byte loads at 4-byte steps need no alignment).
+        unsafe {
+            let index = clamped_indices!(
+                index.0,
+                table.len() - 1,
+                _mm512_cvttps_epi32,
+                _mm512_max_epi32,
+                _mm512_min_epi32,
+                _mm512_set1_epi32
+            );
+            let base = table.as_ptr().cast::<i64>();
+            let low = _mm512_castsi512_ps(_mm512_i32gather_epi64::<4>(_mm512_castsi512_si256(index), base));
+            let high = _mm512_castsi512_ps(_mm512_i32gather_epi64::<4>(_mm512_extracti64x4_epi64::<1>(index), base));
+            // low and high hold (t[i], t[i + 1]) per lane: even floats first, odd second.
+            let even = _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
+            let odd = _mm512_setr_epi32(1, 3, 5, 7, 9, 11, 13, 15, 17, 19, 21, 23, 25, 27, 29, 31);
+            (Self(_mm512_permutex2var_ps(low, even, high)), Self(_mm512_permutex2var_ps(low, odd, high)))
+        }
+    }
+    #[inline(always)]
     fn fast_rsqrt(self) -> Self {
         // SAFETY: AVX-512F detected (see `Lanes`).
         refined_rsqrt!(Avx512, self.0, unsafe { _mm512_rsqrt14_ps(self.0) })
@@ -537,6 +566,47 @@ pub(super) unsafe fn zero_upper() {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `gather_pair` of the backends against `gather_one`, indices inside, at the ends and
+    /// outside the table (clamped), and NaN.
+    #[test]
+    fn pair_gathers_match_two_lane_by_lane_reads() {
+        let table: Vec<f32> = (0..101).map(|i| i as f32 * 0.5 - 7.0).collect();
+        let indices: Vec<f32> = (0..32).map(|k| [0.0, 1.0, 99.0, 100.0, 250.0, -3.0, f32::NAN, 57.0][k % 8]).collect();
+        let want = |i: f32| {
+            let i = if i.is_nan() { 0.0 } else { i.clamp(0.0, 99.0) };
+            (gather_one(&table, i), gather_one(&table, i + 1.0))
+        };
+        let check = |name: &str, got: &dyn Fn(&[f32], &mut [f32], &mut [f32])| {
+            let (mut first, mut second) = ([0.0f32; 16], [0.0f32; 16]);
+            got(&indices[..16], &mut first, &mut second);
+            for k in 0..16 {
+                assert_eq!((first[k], second[k]), want(indices[k]), "{name} lane {k}, index {}", indices[k]);
+            }
+        };
+        if is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("avx2") {
+            #[target_feature(enable = "avx512f,avx2")]
+            unsafe fn run(table: &[f32], index: &[f32], first: &mut [f32], second: &mut [f32]) {
+                let (a, b) = Avx512::gather_pair(table, Avx512::load(index));
+                a.store(first);
+                b.store(second);
+            }
+            // SAFETY: AVX-512F and AVX2 detected.
+            check("avx512", &|i, a, b| unsafe { run(&table, i, a, b) });
+        }
+        if is_x86_feature_detected!("avx2") {
+            #[target_feature(enable = "avx2")]
+            unsafe fn run(table: &[f32], index: &[f32], first: &mut [f32], second: &mut [f32]) {
+                for half in 0..2 {
+                    let (a, b) = Avx2::gather_pair(table, Avx2::load(&index[8 * half..]));
+                    a.store(&mut first[8 * half..]);
+                    b.store(&mut second[8 * half..]);
+                }
+            }
+            // SAFETY: AVX2 detected.
+            check("avx2", &|i, a, b| unsafe { run(&table, i, a, b) });
+        }
+    }
 
     /// `fast_rsqrt` and `fast_recip` of every backend within 1e-6 of the exact values.
     #[test]
