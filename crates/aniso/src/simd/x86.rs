@@ -577,7 +577,8 @@ mod tests {
             let i = if i.is_nan() { 0.0 } else { i.clamp(0.0, 99.0) };
             (gather_one(&table, i), gather_one(&table, i + 1.0))
         };
-        let check = |name: &str, got: &dyn Fn(&[f32], &mut [f32], &mut [f32])| {
+        type Reader<'a> = &'a dyn Fn(&[f32], &mut [f32], &mut [f32]);
+        let check = |name: &str, got: Reader<'_>| {
             let (mut first, mut second) = ([0.0f32; 16], [0.0f32; 16]);
             got(&indices[..16], &mut first, &mut second);
             for k in 0..16 {
