@@ -7,7 +7,7 @@
 //!
 //! That integral is taken over the half-turn of facet azimuths facing away from `w` by
 //! Gauss-Legendre in an azimuth variable that resolves both where a sharp lobe's facets are
-//! and where the facets facing away from `w` are ([`AzimuthMap`]), and along each azimuth in
+//! and where the facets facing away from `w` are (`AzimuthMap`), and along each azimuth in
 //! closed form where the NDF has one (eq. 9 has: `crate::microfacet`), numerically otherwise
 //! ([`Ndf::facing_away`]). [`SmithTable`] tabulates it for the BSDF.
 
@@ -58,7 +58,7 @@ pub trait Ndf {
 }
 
 /// `cos(theta_w) Lambda(w)` for the unit direction `w` (`w.z >= 0`), with
-/// [`AZIMUTH_NODES`] nodes.
+/// `AZIMUTH_NODES` (40) nodes.
 pub fn cos_lambda<N: Ndf + ?Sized>(ndf: &N, w: DVec3) -> f64 {
     cos_lambda_with(ndf, w, nodes(AZIMUTH_NODES))
 }
@@ -207,9 +207,11 @@ pub(crate) const COLUMNS: usize = 64;
 /// Smith's `Lambda` tabulated as `T = mu Lambda` (`mu = cot(theta_w)`; `T` tends to the mean
 /// facing-away slope at grazing and to 0 at the normal, and has no singularity to resolve),
 /// interpolated bilinearly in:
-/// - rows, `log2(mu)` (piecewise linear, [`ROWS`]): grazing angles get as many rows as
+/// - rows, `log2(mu)` (piecewise linear, `ROWS` = 112): grazing angles get as many rows as
 ///   steep ones, and `T` is close to linear in `mu` within each octave;
-/// - columns, `sqrt(v)` (see [`Columns`]).
+/// - columns, `sqrt(v)` with `v = (h - 1) / (r - 1)`, `h = sqrt(cos^2 + r^2 sin^2)` of the
+///   azimuth from the narrower axis and `r` the ratio of `T` across and along it at grazing
+///   (`COLUMNS` = 64 intervals; `Columns`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SmithTable {
     values: Vec<f64>,

@@ -107,7 +107,7 @@ impl Ndf for TakagiNdf {
     }
     /// In closed form: `D dx = (2c / Z) x dx / (k^2 - m x^2)`, so with `t = sqrt(1 - x^2)`
     /// (`k^2 - m x^2 = 1 + m t^2`) the two parts are `int_{t0}^1 t^2 / (1 + m t^2) dt` and
-    /// `G(x0)` of [`microfacet_partial`], `t0 = cos_w / hypot(g, cos_w)`.
+    /// `G(x0) = int_0^x0 x^2 / (k^2 - m x^2) dx`, `t0 = cos_w / hypot(g, cos_w)`.
     fn facing_away(&self, cos_az: f64, sin_az: f64, g: f64, cos_w: f64) -> f64 {
         let k2 = k_squared(self.a2, self.b2, cos_az, sin_az);
         let m = k2 - 1.0;
