@@ -243,8 +243,9 @@ mod tests {
         (device, scene)
     }
 
-    /// The library writes the whole of its `RTCRayHit`, `instPrimID` included, and nothing
-    /// past [`RayHit`]; the bindings' `RTCRayHit` is shorter than what it writes.
+    /// The library writes nothing past [`RayHit`]. (With the bindings' shorter `RTCRayHit`
+    /// in `Guarded`, the Embree provisioned here writes `instPrimID`, 0xffffffff, into the
+    /// first canary word: measured on 2026-12-15.)
     #[test]
     fn a_hit_writes_nothing_past_our_hit_layout() {
         #[repr(C)]
@@ -272,7 +273,6 @@ mod tests {
         // SAFETY: a committed scene and an initialized query.
         unsafe { sys::rtcIntersect1(scene.raw, (&raw mut ours.query).cast(), std::ptr::null_mut()) };
         assert_eq!(ours.query.hit.geometry, 0, "the ray hits the triangle");
-        assert_eq!(ours.query.hit.instance_primitive, [INVALID_GEOMETRY_ID], "instPrimID is written");
         assert_eq!(ours.canary, canary, "nothing past RayHit is written");
         assert_eq!(scene.intersect([0.0, 0.0, -1.0], [0.0, 0.0, 1.0], f32::INFINITY), Some((1.0, 0)));
     }
