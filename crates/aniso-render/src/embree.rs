@@ -155,17 +155,7 @@ impl Scene {
     /// The nearest hit along a ray: `(t, geometry ID)`, or `None`.
     #[inline]
     pub fn intersect(&self, origin: [f32; 3], direction: [f32; 3], t_far: f32) -> Option<(f32, u32)> {
-        let mut query = RayHit {
-            ray: ray(origin, direction, t_far),
-            hit: Hit {
-                normal: [0.0; 3],
-                uv: [0.0; 2],
-                primitive: INVALID_GEOMETRY_ID,
-                geometry: INVALID_GEOMETRY_ID,
-                instance: [INVALID_GEOMETRY_ID],
-                instance_primitive: [INVALID_GEOMETRY_ID],
-            },
-        };
+        let mut query = RayHit::new(origin, direction, t_far);
         // SAFETY: a committed scene; the query is initialized and laid out as the library's
         // `RTCRayHit` (see `RayHit`); NULL arguments mean defaults.
         unsafe { sys::rtcIntersect1(self.raw, (&raw mut query).cast(), std::ptr::null_mut()) };
@@ -203,6 +193,24 @@ struct Hit {
 struct RayHit {
     ray: sys::RTCRay,
     hit: Hit,
+}
+
+impl RayHit {
+    /// A query along a ray, with no hit yet.
+    fn new(origin: [f32; 3], direction: [f32; 3], t_far: f32) -> Self {
+        let none = INVALID_GEOMETRY_ID;
+        Self {
+            ray: ray(origin, direction, t_far),
+            hit: Hit {
+                normal: [0.0; 3],
+                uv: [0.0; 2],
+                primitive: none,
+                geometry: none,
+                instance: [none],
+                instance_primitive: [none],
+            },
+        }
+    }
 }
 
 fn ray(origin: [f32; 3], direction: [f32; 3], t_far: f32) -> sys::RTCRay {
@@ -254,22 +262,8 @@ mod tests {
             canary: [u32; 8],
         }
         let (_device, scene) = one_triangle();
-        let ray = ray([0.0, 0.0, -1.0], [0.0, 0.0, 1.0], f32::INFINITY);
         let canary = [0xdead_beef; 8];
-        let mut ours = Guarded {
-            query: RayHit {
-                ray,
-                hit: Hit {
-                    normal: [0.0; 3],
-                    uv: [0.0; 2],
-                    primitive: 7,
-                    geometry: 7,
-                    instance: [7],
-                    instance_primitive: [7],
-                },
-            },
-            canary,
-        };
+        let mut ours = Guarded { query: RayHit::new([0.0, 0.0, -1.0], [0.0, 0.0, 1.0], f32::INFINITY), canary };
         // SAFETY: a committed scene and an initialized query.
         unsafe { sys::rtcIntersect1(scene.raw, (&raw mut ours.query).cast(), std::ptr::null_mut()) };
         assert_eq!(ours.query.hit.geometry, 0, "the ray hits the triangle");

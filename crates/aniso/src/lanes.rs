@@ -59,9 +59,7 @@ pub(crate) trait Lanes:
     /// at once, as one 64-bit gather where the backend has it.
     #[inline(always)]
     fn gather_pair(table: &[f32], index: Self) -> (Self, Self) {
-        let index = Self::select(index.ge(Self::splat(0.0)), index, Self::splat(0.0));
-        let index = index.min(Self::splat(table.len().saturating_sub(2) as f32));
-        (Self::gather(table, index), Self::gather(table, index + Self::splat(1.0)))
+        gather_pair_by_gathers(table, index)
     }
 
     /// `1 / sqrt(self)` within 1e-6 relative for positive normal lanes (a hardware estimate
@@ -178,6 +176,15 @@ pub(crate) fn gather_one(table: &[f32], index: f32) -> f32 {
     // `as` saturates and sends NaN to 0.
     let last = table.len().saturating_sub(1);
     table.get((index as usize).min(last)).copied().unwrap_or(0.0)
+}
+
+/// [`Lanes::gather_pair`] as two [`Lanes::gather`]s, for the backends without a 64-bit gather
+/// (and for tables a 64-bit gather cannot index).
+#[inline(always)]
+pub(crate) fn gather_pair_by_gathers<S: Lanes>(table: &[f32], index: S) -> (S, S) {
+    let index = S::select(index.ge(S::splat(0.0)), index, S::splat(0.0));
+    let index = index.min(S::splat(table.len().saturating_sub(2) as f32));
+    (S::gather(table, index), S::gather(table, index + S::splat(1.0)))
 }
 
 /// [`Lanes::gather`] one lane at a time, through memory.

@@ -41,7 +41,7 @@ pub trait Ndf {
         let beta_edge = (k * cos_w).atan2(g);
         let half = 0.5 * (FRAC_PI_2 - beta_edge);
         let mut sum = 0.0;
-        for &(s, weight) in nodes(BETA_NODES) {
+        for &(s, weight) in beta_rule() {
             let beta = beta_edge + half * (1.0 + s);
             let (sin_b, cos_b) = beta.sin_cos();
             let norm2 = sin_b * sin_b + k * k * cos_b * cos_b;
@@ -60,7 +60,7 @@ pub trait Ndf {
 /// `cos(theta_w) Lambda(w)` for the unit direction `w` (`w.z >= 0`), with
 /// `AZIMUTH_NODES` (40) nodes.
 pub fn cos_lambda<N: Ndf + ?Sized>(ndf: &N, w: DVec3) -> f64 {
-    cos_lambda_with(ndf, w, nodes(AZIMUTH_NODES))
+    cos_lambda_with(ndf, w, azimuth_rule())
 }
 
 /// [`cos_lambda`] with `n` azimuth nodes (for convergence checks).
@@ -177,16 +177,16 @@ impl AzimuthMap {
     }
 }
 
-/// Gauss-Legendre nodes of the two rules, computed once.
-fn nodes(n: usize) -> &'static [(f64, f64)] {
-    static AZIMUTH: OnceLock<Vec<(f64, f64)>> = OnceLock::new();
-    static BETA: OnceLock<Vec<(f64, f64)>> = OnceLock::new();
-    let cell = if n == AZIMUTH_NODES { &AZIMUTH } else { &BETA };
-    cell.get_or_init(|| gauss_legendre(n))
+/// The azimuth quadrature's Gauss-Legendre rule, computed once.
+pub(crate) fn azimuth_rule() -> &'static [(f64, f64)] {
+    static RULE: OnceLock<Vec<(f64, f64)>> = OnceLock::new();
+    RULE.get_or_init(|| gauss_legendre(AZIMUTH_NODES))
 }
 
-pub(crate) fn azimuth_rule() -> &'static [(f64, f64)] {
-    nodes(AZIMUTH_NODES)
+/// The numeric inner integral's Gauss-Legendre rule, computed once.
+fn beta_rule() -> &'static [(f64, f64)] {
+    static RULE: OnceLock<Vec<(f64, f64)>> = OnceLock::new();
+    RULE.get_or_init(|| gauss_legendre(BETA_NODES))
 }
 
 /// `Lambda(w)` for a unit local `w` above the surface, by quadrature (`+inf` at grazing).
@@ -233,7 +233,7 @@ pub(crate) struct Columns {
 impl Columns {
     /// At most [`MAX_RATIO`] (a lobe sharper than that in one direction only gets a coarser
     /// layout, never a non-finite one).
-    fn of<N: Ndf + ?Sized>(ndf: &N) -> Self {
+    pub(crate) fn of<N: Ndf + ?Sized>(ndf: &N) -> Self {
         let (along_x, along_y) = (cos_lambda(ndf, DVec3::X), cos_lambda(ndf, DVec3::Y));
         let (narrow, wide, swapped) =
             if along_y >= along_x { (along_x, along_y, false) } else { (along_y, along_x, true) };
@@ -296,11 +296,6 @@ impl SmithTable {
             }
         }
         Self { values, columns }
-    }
-
-    /// The column layout of `ndf`'s table.
-    pub(crate) fn columns_of<N: Ndf + ?Sized>(ndf: &N) -> Columns {
-        Columns::of(ndf)
     }
 
     /// A table from its entries (row by row, `COLUMNS + 1` per row) and column layout.

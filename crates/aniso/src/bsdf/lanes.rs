@@ -3,7 +3,7 @@
 //! The `f64` functions of [`super::Bsdf`] are the reference it is tested against
 //! ([`super::TOLERANCE`]).
 //!
-//! Same formulas as the reference, with the tables in `f32`: Smith's `V` (bilinear), the
+//! Same formulas as the reference, with the tables in `f32`: Smith's `T` (bilinear), the
 //! azimuth CDF normalized to 1 (searched through a guide table) and its per-bin density; `I(k)`,
 //! `J(k)` and the conditional CDFs in closed form through `ln`, `exp` and `atan` polynomials
 //! (`crate::lane_math`). The sampler returns `f` and `pdf` of the very light direction it

@@ -49,7 +49,7 @@ impl TakagiNdf {
         if h.z <= 0.0 { 0.0 } else { self.two_c * h.z / (h.z * h.z + self.a2 * h.x * h.x + self.b2 * h.y * h.y) }
     }
 
-    /// `k^2` of the azimuth `(cos_az, sin_az)`.
+    /// `k^2` of the azimuth of a direction with tangent components `(along, across)`.
     pub(crate) fn k_squared(&self, cos_az: f64, sin_az: f64) -> f64 {
         k_squared(self.a2, self.b2, cos_az, sin_az)
     }
@@ -81,7 +81,7 @@ impl TakagiNdf {
     /// its closed-form CDF with `u2` (safeguarded Newton).
     pub fn sample(&self, u1: f64, u2: f64) -> DVec3 {
         let (cos_az, sin_az) = self.azimuth.sample(u1);
-        let k2 = k_squared(self.a2, self.b2, cos_az, sin_az);
+        let k2 = self.k_squared(cos_az, sin_az);
         let x = invert_cdf(k2, u2.clamp(0.0, 1.0));
         let sin = ((1.0 - x) * (1.0 + x)).max(0.0).sqrt();
         DVec3::new(sin * cos_az, sin * sin_az, x)
@@ -92,7 +92,7 @@ impl TakagiNdf {
         if h.z <= 0.0 {
             return 0.0;
         }
-        let k2 = k_squared(self.a2, self.b2, h.x, h.y);
+        let k2 = self.k_squared(h.x, h.y);
         let q = h.z * h.z + self.a2 * h.x * h.x + self.b2 * h.y * h.y;
         self.azimuth.density(h.x, h.y, k2) * h.z * h.z / (q * i_integral(k2))
     }
@@ -109,7 +109,7 @@ impl Ndf for TakagiNdf {
     /// (`k^2 - m x^2 = 1 + m t^2`) the two parts are `int_{t0}^1 t^2 / (1 + m t^2) dt` and
     /// `G(x0) = int_0^x0 x^2 / (k^2 - m x^2) dx`, `t0 = cos_w / hypot(g, cos_w)`.
     fn facing_away(&self, cos_az: f64, sin_az: f64, g: f64, cos_w: f64) -> f64 {
-        let k2 = k_squared(self.a2, self.b2, cos_az, sin_az);
+        let k2 = self.k_squared(cos_az, sin_az);
         let m = k2 - 1.0;
         let r = g.hypot(cos_w);
         let (x0, t0) = (g / r, cos_w / r);

@@ -9,7 +9,7 @@ use crate::lanes::Lanes;
 use crate::lobe::s_series as s_series_f64;
 use crate::point::zero;
 use crate::simd::{Level, Sweep, sweep};
-use crate::smith::{AwayNodes, COLUMNS, Ndf, ROWS, SmithTable, azimuth_rule};
+use crate::smith::{AwayNodes, COLUMNS, Columns, Ndf, ROWS, SmithTable, azimuth_rule};
 
 /// One node of a column's quadrature, in `f32`.
 struct Node {
@@ -35,9 +35,10 @@ struct Build {
 /// Rows padded to a whole number of the widest vectors.
 const PADDED_ROWS: usize = ROWS.div_ceil(32) * 32;
 
-/// [`SmithTable::new`] for eq. 9, in lanes (about 30x faster; agrees within 1e-5 relative).
+/// [`SmithTable::new`] for eq. 9, in lanes (1.5-1.9 ms against 17-33 ms; agrees within 1e-5
+/// relative).
 pub(super) fn build(ndf: &TakagiNdf, level: Level) -> SmithTable {
-    let layout = SmithTable::columns_of(ndf);
+    let layout = Columns::of(ndf);
     let columns = (0..=COLUMNS)
         .map(|column| {
             let away = AwayNodes::new(ndf.stretch(), layout.azimuth(column), azimuth_rule());

@@ -6,7 +6,7 @@ use std::ops::{Add, BitAnd, BitOr, Div, Mul, Sub};
 use super::{Sweep, drive_at};
 #[cfg(test)]
 use crate::lanes::gather_one;
-use crate::lanes::{Lanes, gather_by_lane};
+use crate::lanes::{Lanes, gather_by_lane, gather_pair_by_gathers};
 use crate::point::Kernel;
 use crate::soa::ShadingBatch;
 
@@ -473,9 +473,7 @@ impl Lanes for Avx512 {
     #[inline(always)]
     fn gather_pair(table: &[f32], index: Self) -> (Self, Self) {
         if table.len() < 2 || table.len() > i32::MAX as usize {
-            let index = Self::select(index.ge(Self::splat(0.0)), index, Self::splat(0.0));
-            let index = index.min(Self::splat(table.len().saturating_sub(2) as f32));
-            return (Self::gather(table, index), Self::gather(table, index + Self::splat(1.0)));
+            return gather_pair_by_gathers(table, index);
         }
         // SAFETY: AVX-512F detected (see `Lanes`); every index is clamped so that both
         // neighbours lie in `table` (8-byte loads at 4-byte steps need no alignment).
