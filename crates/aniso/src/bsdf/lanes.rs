@@ -13,7 +13,7 @@
 use std::f64::consts::FRAC_PI_2;
 
 use super::{Lobe, Schlick};
-use crate::lane_math::{atan2_positive, exp_m1, floor, horner, ln, ln_1p};
+use crate::lane_math::{atan2_positive, exp, exp_m1, floor, horner, ln, ln_1p};
 use crate::lanes::{Lanes, V3};
 use crate::limits::{IN_RANGE_MAX, IN_RANGE_MIN, PARALLEL_SINE_SQUARED};
 use crate::lobe::{AzimuthTable, BINS};
@@ -487,9 +487,9 @@ impl BsdfLanes {
         let k2 = splat::<S>(a2) * cos_az * cos_az + splat::<S>(b2) * sin_az * sin_az;
         match &self.lobe {
             LobeLanes::Takagi { .. } => {
-                let x = invert_microfacet_cdf(k2, u, ok);
-                let sin = ((splat::<S>(1.0) - x) * (splat::<S>(1.0) + x)).max(zero()).sqrt();
-                let h = V3 { x: sin * cos_az, y: sin * sin_az, z: x };
+                let (y, _) = invert_microfacet_cdf(k2, u, ok);
+                let sin = y.sqrt();
+                let h = V3 { x: sin * cos_az, y: sin * sin_az, z: (splat::<S>(1.0) - y).sqrt() };
                 let eh = e.dot(h);
                 let l = h.scale(eh + eh) - e;
                 (l, ok & eh.gt(zero()) & l.z.gt(zero()))
@@ -524,38 +524,70 @@ fn ohira_frame<S: Lanes>(e: V3<S>) -> LocalFrame<S> {
     LocalFrame { u: v.cross(w), v, w, ok: w.z.ge(w.z) }
 }
 
-/// The `x` in `[0, 1]` with `G(x) = u G(1)` (safeguarded Newton, as the reference, to `2e-6`
-/// of `G(1)` or eight steps); lanes not `ok` are left alone.
+/// `C(y) = G(1) - G(x) = int_x^1 r^2 / (k^2 - m r^2) dr`, `x = sqrt(1 - y)`: the conditional CDF
+/// of the microfacet density counted from the pole, without cancellation near it. With
+/// `D = k^2 y + x + x^2`, `e = y / D`, `t = k^2 e`, `w = m e t`:
+/// `C = e (x + t^2 S(w))`, `1 - w = (k^2 y + x^2) (1 + x)^2 / D^2` (`S` as in [`s_series`]).
+/// Returns `C`, `x` and `k^2 y + x^2 = 1 + m y`.
 #[inline(always)]
-fn invert_microfacet_cdf<S: Lanes>(k2: S, u: S, ok: S::Mask) -> S {
+fn microfacet_partial_from_pole<S: Lanes>(k2: S, m: S, y: S) -> (S, S, S) {
     let one = splat::<S>(1.0);
-    let inverse_k2 = one / k2;
-    let total = i_integral(k2, inverse_k2);
-    let target = u * total;
-    // Start from the inverse of the neighbouring density x / (k^2 - m x^2).
+    let x = (one - y).max(zero()).sqrt();
+    let q = k2 * y + x * x;
+    let inverse_d = one / (k2 * y + x * (one + x));
+    let e = y * inverse_d;
+    let t = k2 * e;
+    let scale = (one + x) * inverse_d;
+    (e * (x + t * t * s_series(m * e * t, q * scale * scale)), x, q)
+}
+
+/// `y = 1 - x^2 = sin^2(theta_h)` with `G(x) = u G(1)`: `C(y) = (1 - u) G(1)` solved for `y`
+/// by safeguarded Halley steps. Solving for `y` keeps the full `f32` resolution of lobes
+/// narrower than the spacing of `f32` near `x = 1`. A lane is done when its residual is below
+/// `2e-6` of `G(1)`, when a step falls below `1e-3` of `min(y, 1 - y)` (the step after it would
+/// be below `1e-9`: Halley's error cubes), or when it reaches the rounding of `y`; at most eight
+/// steps. Lanes not `ok` are left alone. Also returns the number of evaluations of `C` the lanes took together.
+#[inline(always)]
+fn invert_microfacet_cdf<S: Lanes>(k2: S, u: S, ok: S::Mask) -> (S, u32) {
+    let one = splat::<S>(1.0);
     let m = k2 - one;
-    let mut x = inverse_log_cdf(k2, m, ln_k2(k2, m), u).max(zero()).min(one).sqrt();
+    let total = i_integral(k2, one / k2);
+    let target = (one - u) * total;
+    // Start from the density 1 / (2 (1 + m y)), which `sqrt(1 - y)` times it meets at the pole:
+    // `ln(1 + m y) / (2 m) = target`.
+    let two_m_target = (m + m) * target;
+    let mut y =
+        S::select(two_m_target.abs().gt(splat(1e-30)), exp_m1(two_m_target) / m, target + target).max(zero()).min(one);
+    // Near the horizon (or for lobes near the sphere, k^2 ~ 1) start from G(x) ~ x^3 / (3 k^2).
+    let tail_x2 = exp(splat::<S>(2.0 / 3.0) * ln(splat::<S>(3.0) * k2 * u * total));
+    let tail = tail_x2.lt(splat(0.25)) | (m * tail_x2).abs().lt(splat::<S>(0.3) * k2);
+    y = S::select(tail, (one - tail_x2).max(zero()), y);
     let (mut low, mut high) = (zero::<S>(), one);
-    // Lanes stay settled once their residual is small or their step falls to the rounding of
-    // x (near x = 1 a sharp lobe's CDF moves by more than the tolerance per step of f32).
-    let mut settled = S::select(ok, zero(), one).gt(splat(0.5));
-    for _ in 0..8 {
-        let residual = microfacet_partial_with(k2, inverse_k2, x) - target;
-        let done = residual.abs().le(splat::<S>(2e-6) * total) | settled;
+    let mut done = S::select(ok, zero(), one).gt(splat(0.5));
+    let mut evaluations = 0;
+    while evaluations < 8 && !S::all(done) {
+        evaluations += 1;
+        let (partial, x, q) = microfacet_partial_from_pole(k2, m, y);
+        let residual = partial - target;
+        done = done | residual.abs().le(splat::<S>(2e-6) * total);
         if S::all(done) {
             break;
         }
-        high = S::select(residual.gt(zero()), x, high);
-        low = S::select(residual.lt(zero()), x, low);
-        // G'(x) = x^2 / q.
+        high = S::select(residual.gt(zero()), y, high);
+        low = S::select(residual.lt(zero()), y, low);
+        // Halley's step for C' = x / (2q), C'' = -(q + 2 m x^2) / (4 x q^2), q = 1 + m y:
+        // 2 r C' / (2 C'^2 - r C'') = 4 r x^2 q / (2 x^3 + r (q + 2 m x^2)).
         let x2 = x * x;
-        let newton = x - residual * (x2 + k2 * (one - x2)) / x2;
-        let inside = newton.gt(low) & newton.lt(high);
-        let next = S::select(inside, newton, splat::<S>(0.5) * (low + high));
-        settled = done | (next - x).abs().le(splat::<S>(1.2e-7) * x);
-        x = S::select(done, x, next);
+        let step = splat::<S>(4.0) * residual * x2 * q / ((x2 + x2) * x + residual * (q + (m + m) * x2));
+        let halley = y - step;
+        let inside = halley.gt(low) & halley.lt(high);
+        let next = S::select(inside, halley, splat::<S>(0.5) * (low + high));
+        let converged = inside & step.abs().le(splat::<S>(1e-3) * y.min(x2));
+        let at_rounding = (next - y).abs().le(splat::<S>(2.4e-7) * y);
+        y = S::select(done, y, next);
+        done = done | converged | at_rounding;
     }
-    x.max(zero()).min(one)
+    (y.max(zero()).min(one), evaluations)
 }
 
 /// `f` (RGB) per point.
@@ -646,6 +678,67 @@ mod tests {
                 assert_eq!(bin, want, "({a}, {b}) t = {t}");
             }
         }
+    }
+
+    /// `C(y)` in `f64` as `G(1) - G(sqrt(1 - y))` (the reference's form, accurate where `C`
+    /// is not far below `G(1)`).
+    fn partial_from_pole_f64(k2: f64, y: f64) -> f64 {
+        crate::lobe::i_integral(k2) - crate::lobe::microfacet_partial(k2, (1.0 - y).sqrt())
+    }
+
+    #[test]
+    fn the_cdf_from_the_pole_matches_the_f64_reference() {
+        let mut worst = (0.0f64, 0.0, 0.0);
+        for i in 0..=900 {
+            let k2 = 10f64.powf(-3.0 + 9.0 * f64::from(i) / 900.0);
+            for y in [1e-6f64, 1e-4, 0.01, 0.2, 0.5, 0.9, 0.999, 1.0] {
+                let want = partial_from_pole_f64(k2, y);
+                let (got, _, _) = microfacet_partial_from_pole(k2 as f32, (k2 - 1.0) as f32, y as f32);
+                let e = (f64::from(got) - want).abs() / want;
+                if e > worst.0 {
+                    worst = (e, k2, y);
+                }
+            }
+        }
+        assert!(worst.0 < 1e-5, "C: worst relative error {worst:?}");
+    }
+
+    #[test]
+    fn the_conditional_inverse_is_exact_to_3e_6_of_the_cdf() {
+        // The sample's CDF (in f64) against its target: the old inversion in x, at the f32
+        // spacing near x = 1, missed by up to 1e-3 for k^2 = 1.6e5 ((0.1, 4, 40) along u).
+        let mut rng = 0x9e37_79b9_7f4a_7c15u64;
+        let mut uniform = || {
+            rng = rng.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+            (rng >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let (mut steps, mut groups, mut worst_group) = (0u32, 0u32, 0u32);
+        for k2 in [1e-3f32, 0.0625, 0.5, 1.0, 1.0 + 1e-4, 2.0, 100.0, 1600.0, 1.6e5, 1e7] {
+            let total = crate::lobe::i_integral(f64::from(k2));
+            for group in 0..200 {
+                let mut group_steps = 0;
+                for lane in 0..16 {
+                    let u = match (group, lane) {
+                        (0, 0) => 0.0,
+                        (0, 1) => 1.0 - f32::EPSILON / 2.0,
+                        (0, 2) => 1e-7,
+                        _ => uniform(),
+                    };
+                    let (y, n) = invert_microfacet_cdf(k2, u, true);
+                    group_steps = group_steps.max(n);
+                    let got = partial_from_pole_f64(f64::from(k2), f64::from(y));
+                    let want = (1.0 - f64::from(u)) * total;
+                    assert!((got - want).abs() <= 3e-6 * total, "k^2 {k2}, u {u}: y {y}, C {got} vs {want}");
+                }
+                steps += group_steps;
+                groups += 1;
+                worst_group = worst_group.max(group_steps);
+            }
+        }
+        // The two starts (pole and horizon) leave about 2.4 evaluations of C per 16 lanes (when
+        // written; Newton in x took about seven).
+        let mean = f64::from(steps) / f64::from(groups);
+        assert!(mean < 3.0 && worst_group <= 8, "{mean} evaluations per group of 16 lanes, worst {worst_group}");
     }
 
     #[test]
