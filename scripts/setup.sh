@@ -32,6 +32,9 @@ if [ "$arch" = x86_64 ]; then
   have_glob '/usr/lib/gcc/x86_64-linux-gnu/*/libubsan.so' || need_apt+=(libubsan1)
 fi
 [ -f /usr/include/png.h ] || need_apt+=(libpng-dev)
+# The C++ host reads --env files: Radiance .hdr with stb_image, OpenEXR with OpenEXR.
+[ -f /usr/include/stb/stb_image.h ] || need_apt+=(libstb-dev)
+[ -f /usr/include/OpenEXR/ImfInputFile.h ] || need_apt+=(libopenexr-dev)
 [ -f /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ] || need_apt+=(fonts-dejavu-core)
 # Python: Embree's provisioning downloads a wheel with pip; the Python package builds in a venv.
 command -v python3 >/dev/null || need_apt+=(python3)

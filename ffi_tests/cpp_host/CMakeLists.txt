@@ -16,6 +16,12 @@ option(ANISO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 find_package(aniso 0.2 REQUIRED)
 find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
+# --env files: OpenEXR through the OpenEXR library (tiled and scan-line files alike; tinyexr
+# 1.0.1 flips the tiles of the files `image` writes), Radiance .hdr through stb_image (Debian's
+# libstb-dev: the headers and one library with their implementations).
+find_package(OpenEXR 3 REQUIRED CONFIG)
+find_path(STB_INCLUDE_DIR stb/stb_image.h REQUIRED)
+find_library(STB_LIBRARY stb REQUIRED)
 
 # Embree 4: a system CMake package when there is one, else EMBREE_DIR (the project's own
 # provisioning, scripts/provision-embree.sh, passes it).
@@ -35,7 +41,8 @@ endif()
 function(aniso_host name)
   add_executable(${name} main.cpp)
   target_compile_options(${name} PRIVATE -Wall -Wextra -Werror)
-  target_link_libraries(${name} PRIVATE ${ANISO_EMBREE} PNG::PNG Threads::Threads ${CMAKE_DL_LIBS})
+  target_include_directories(${name} PRIVATE ${STB_INCLUDE_DIR})
+  target_link_libraries(${name} PRIVATE ${ANISO_EMBREE} PNG::PNG OpenEXR::OpenEXR ${STB_LIBRARY} Threads::Threads ${CMAKE_DL_LIBS})
   if(ANISO_SANITIZE)
     target_compile_options(${name} PRIVATE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
     target_link_options(${name} PRIVATE -fsanitize=address,undefined)

@@ -11,7 +11,8 @@
 # Path tracing: the host's `--integrator path` and `aniso render --integrator path` draw
 # different random numbers (SplitMix64 in C++, ChaCha8 in Rust), so they are compared
 # statistically: in every 16x16 tile and channel the means differ by at most 4 combined
-# standard errors (each estimated from the pixels' sample variances).
+# standard errors (each estimated from the pixels' sample variances). The same for an
+# environment file, and the host's EXR reader must reproduce the built-in studio exactly.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 cd "$root"
@@ -33,17 +34,41 @@ done
 
 size=64
 spp=64
-for model in microfacet ohira; do
-  build/cpp_host/release/cpp_host --scene scenes/default.scene --model "$model" --integrator path --spp $spp \
-    --width $size --height $size --out "out/cpp_host_${model}_path.png" --tile-stats "build/cpp_host_${model}_tiles.txt" >/dev/null
-done
-cargo run --release -q -p aniso-cli -- render --integrator path --width $size --height $size --spp $spp --out build/path_check >/dev/null
-for model in microfacet ohira; do
-  paste -d ' ' "build/path_check/cylinder_${model}_path_tiles.txt" "build/cpp_host_${model}_tiles.txt" | awk -v m="$model" '
+# agree TILES_RUST TILES_HOST LABEL: every tile's channel means within 4 combined standard errors.
+agree() {
+  paste -d ' ' "$1" "$2" | awk -v m="$3" '
     { for (k = 0; k < 3; k++) {
         d = $(3 + k) - $(11 + k); if (d < 0) d = -d
         bound = 4 * sqrt($(6 + k) ^ 2 + $(14 + k) ^ 2)
         if (d > bound) { printf "cpp_host check: %s path tile (%s, %s) channel %d: rust %s, host %s, 4 SE %g\n", m, $1, $2, k, $(3 + k), $(11 + k), bound > "/dev/stderr"; bad = 1 }
         if (d / bound > worst) worst = d / bound } n++ }
     END { if (bad || n == 0) exit 1; printf "path tracing %s: %d tiles agree with aniso render (largest difference %.2f of 4 SE)\n", m, n, worst }'
+}
+host_path() { # model env out tiles
+  build/cpp_host/release/cpp_host --scene scenes/default.scene --model "$1" --integrator path --spp $spp \
+    --width $size --height $size --env "$2" --out "$3" --tile-stats "$4" >/dev/null
+}
+for model in microfacet ohira; do
+  host_path "$model" studio "out/cpp_host_${model}_path.png" "build/cpp_host_${model}_tiles.txt"
 done
+cargo run --release -q -p aniso-cli -- render --integrator path --width $size --height $size --spp $spp --out build/path_check >/dev/null
+for model in microfacet ohira; do
+  agree "build/path_check/cylinder_${model}_path_tiles.txt" "build/cpp_host_${model}_tiles.txt" "$model"
+done
+
+# Environment files: the studio written by `aniso environment` as OpenEXR (float) must give the
+# host exactly its built-in studio's image; as Radiance .hdr (8-bit mantissas), both renderers
+# read the same file and must agree.
+cargo run --release -q -p aniso-cli -- environment --out build/studio.exr >/dev/null
+cargo run --release -q -p aniso-cli -- environment --out build/studio.hdr >/dev/null
+host_path microfacet build/studio.exr build/cpp_host_exr.png build/cpp_host_exr_tiles.txt
+cmp build/cpp_host_exr_tiles.txt build/cpp_host_microfacet_tiles.txt
+echo "cpp_host: --env studio.exr gives the image of --env studio"
+host_path microfacet build/studio.hdr build/cpp_host_hdr.png build/cpp_host_hdr_tiles.txt
+cargo run --release -q -p aniso-cli -- render --integrator path --model microfacet --width $size --height $size \
+  --spp $spp --env build/studio.hdr --out build/path_check_hdr >/dev/null
+agree build/path_check_hdr/cylinder_microfacet_path_tiles.txt build/cpp_host_hdr_tiles.txt "microfacet (--env studio.hdr)"
+if build/cpp_host/release/cpp_host --integrator path --env build/missing.exr --out build/none.png 2>build/env_error.txt; then
+  echo "cpp_host check: a missing --env file did not fail" >&2; exit 1
+fi
+grep -q "cannot read environment build/missing.exr" build/env_error.txt

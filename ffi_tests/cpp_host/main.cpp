@@ -3,20 +3,27 @@
 // renderer would. The image must match `aniso render` (see ffi_tests/run.sh).
 //
 // With --integrator path it is the reference integration of the BSDFs in a path tracer:
-// aniso_bsdf_sample / _eval / _pdf in SoA batches per bounce, the studio environment sampled
+// aniso_bsdf_sample / _eval / _pdf in SoA batches per bounce, the environment (studio or file) sampled
 // directly and combined with BSDF sampling by MIS, a diffuse ground, Russian roulette, as
 // `aniso render --integrator path` does (compared tile by tile, statistically: check.sh).
 //
 //   cpp_host        --scene FILE --model microfacet|ohira --out FILE.png [--width W --height H] [--threads N]
-//                   [--integrator direct|path] [--spp N] [--max-depth N] [--tile-stats FILE]
+//                   [--integrator direct|path] [--spp N] [--max-depth N] [--env studio|FILE.hdr|FILE.exr]
+//                   [--tile-stats FILE]
 //   cpp_host_plugin --plugin libaniso.so ... (the same options): uses nothing but aniso_plugin()
 #include <aniso.h>
 #include <embree4/rtcore.h>
 #include <png.h>
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfInputFile.h>
+#include <stb/stb_image.h>
 
 #include <dlfcn.h>
 
 #include <algorithm>
+#include <cctype>
 #include <array>
 #include <atomic>
 #include <cstdint>
@@ -340,17 +347,35 @@ struct Distribution1D {
     }
 };
 
-// The built-in studio of `aniso render --integrator path` (crates/aniso-render/src/environment.rs):
-// a lat-long map, theta = acos(d.y), phi = atan2(d.z, d.x), importance-sampled per texel by
-// luminance times sin(theta).
-struct Studio {
-    static constexpr int width = 256, height = 128;
+// The environment of `aniso render --integrator path` (crates/aniso-render/src/environment.rs):
+// a lat-long map, top row the zenith, theta = acos(d.y), phi = atan2(d.z, d.x), importance-
+// sampled per texel by luminance times sin(theta). The built-in studio, or a Radiance .hdr
+// (stb_image) or OpenEXR (the OpenEXR library) file.
+struct Environment {
+    int width = 0, height = 0;
     std::vector<V3> rgb;
     std::vector<Distribution1D> rows;
     Distribution1D marginal{std::vector<float>(1, 1.0f)};
 
-    Studio() {
-        std::vector<float> weights;
+    Environment(int w, int h, std::vector<V3> texels) : width(w), height(h), rgb(std::move(texels)) {
+        std::vector<float> row_integrals;
+        for (int y = 0; y < height; y++) {
+            const float sin_theta = std::sin(kPi * (static_cast<float>(y) + 0.5f) / static_cast<float>(height));
+            std::vector<float> weights(static_cast<size_t>(width));
+            for (int x = 0; x < width; x++) {
+                const V3 c = rgb[static_cast<size_t>(y) * width + x];
+                weights[x] = std::max(0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z, 0.0f) * sin_theta;
+            }
+            rows.emplace_back(std::move(weights));
+            row_integrals.push_back(static_cast<float>(rows.back().integral));
+        }
+        marginal = Distribution1D(row_integrals);
+    }
+
+    // A dim dome, brighter towards the zenith, and three rectangular softboxes.
+    static Environment studio() {
+        const int width = 256, height = 128;
+        std::vector<V3> rgb;
         for (int y = 0; y < height; y++) {
             for (int x = 0; x < width; x++) {
                 const float theta = 180.0f * (static_cast<float>(y) + 0.5f) / height;
@@ -368,18 +393,60 @@ struct Studio {
                 rgb.push_back(dome + light);
             }
         }
-        std::vector<float> row_integrals;
-        for (int y = 0; y < height; y++) {
-            const float sin_theta = std::sin(kPi * (static_cast<float>(y) + 0.5f) / height);
-            std::vector<float> w(width);
-            for (int x = 0; x < width; x++) {
-                const V3 c = rgb[static_cast<size_t>(y) * width + x];
-                w[x] = (0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z) * sin_theta;
+        return Environment(width, height, std::move(rgb));
+    }
+
+    // `studio` or a .hdr / .exr file; every texel must be finite and >= 0.
+    static Environment load(const std::string &name) {
+        if (name == "studio") return studio();
+        auto ends_with = [&](const char *suffix) {
+            const std::string s(suffix);
+            if (name.size() < s.size()) return false;
+            std::string tail = name.substr(name.size() - s.size());
+            std::transform(tail.begin(), tail.end(), tail.begin(), [](unsigned char c) { return std::tolower(c); });
+            return tail == s;
+        };
+        int w = 0, h = 0;
+        std::vector<float> values;  // RGB per texel
+        if (ends_with(".hdr")) {
+            int channels = 0;
+            float *data = stbi_loadf(name.c_str(), &w, &h, &channels, 3);
+            if (!data) fail("cannot read environment " + name + ": " + stbi_failure_reason());
+            values.assign(data, data + static_cast<size_t>(w) * h * 3);
+            stbi_image_free(data);
+        } else if (ends_with(".exr")) {
+            // Any EXR (scan lines or tiles, half or float): R, G, B of the data window as float;
+            // a missing channel reads as 0.
+            try {
+                Imf::InputFile file(name.c_str());
+                const Imath::Box2i window = file.header().dataWindow();
+                w = window.max.x - window.min.x + 1;
+                h = window.max.y - window.min.y + 1;
+                values.assign(static_cast<size_t>(w) * h * 3, 0.0f);
+                Imf::FrameBuffer frame;
+                const size_t pixel = 3 * sizeof(float), row = pixel * static_cast<size_t>(w);
+                const char *channels[] = {"R", "G", "B"};
+                for (size_t k = 0; k < 3; k++)
+                    frame.insert(channels[k], Imf::Slice::Make(Imf::FLOAT, values.data() + k, window, pixel, row));
+                file.setFrameBuffer(frame);
+                file.readPixels(window.min.y, window.max.y);
+            } catch (const std::exception &e) {
+                fail("cannot read environment " + name + ": " + e.what());
             }
-            rows.emplace_back(std::move(w));
-            row_integrals.push_back(static_cast<float>(rows.back().integral));
+        } else {
+            fail("--env must be studio or a .hdr or .exr file, got " + name);
         }
-        marginal = Distribution1D(row_integrals);
+        if (w < 1 || h < 1) fail("environment " + name + " has no texels");
+        std::vector<V3> rgb;
+        for (size_t i = 0; i < values.size(); i += 3) {
+            for (size_t k = 0; k < 3; k++) {
+                if (!(std::isfinite(values[i + k]) && values[i + k] >= 0.0f))
+                    fail("environment " + name + ": texel " + std::to_string(i + k) + " is " +
+                         std::to_string(values[i + k]) + ", not a finite value >= 0");
+            }
+            rgb.push_back({values[i], values[i + 1], values[i + 2]});
+        }
+        return Environment(w, h, std::move(rgb));
     }
     static void coordinates(V3 d, float &u, float &v, float &sin_theta) {
         d = normalize(d);
@@ -391,7 +458,8 @@ struct Studio {
         sin_theta = std::sin(theta);
     }
     V3 texel(float u, float v) const {
-        const int x = std::min(static_cast<int>(u * width), width - 1), y = std::min(static_cast<int>(v * height), height - 1);
+        const int x = std::min(static_cast<int>(u * static_cast<float>(width)), width - 1);
+        const int y = std::min(static_cast<int>(v * static_cast<float>(height)), height - 1);
         return rgb[static_cast<size_t>(y) * width + x];
     }
     V3 radiance(V3 d) const {
@@ -474,7 +542,7 @@ struct Path {
 // One sample of every path of a tile, bounce by bounce: the object's hits go through the C
 // ABI's BSDF batches, the ground's through Lambert's law.
 void trace_paths(const Api &api, const AnisoBsdf *bsdf, const Embree &embree, const std::vector<Segment> &segments,
-                 const AnisoSpunField &field, const Studio &studio, const PathOptions &options, float shadow_offset,
+                 const AnisoSpunField &field, const Environment &environment, const PathOptions &options, float shadow_offset,
                  std::vector<Path> &paths, unsigned long long &rays) {
     for (int depth = 0; depth <= options.max_depth; depth++) {
         struct Hit {
@@ -495,8 +563,8 @@ void trace_paths(const Api &api, const AnisoBsdf *bsdf, const Embree &embree, co
             rays++;
             if (query.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
                 // Escaped: the environment, weighted against its own sampling.
-                const float weight = depth == 0 ? 1.0f : power_heuristic(path.pdf, studio.pdf(path.direction));
-                path.radiance = path.radiance + path.throughput * studio.radiance(path.direction) * weight;
+                const float weight = depth == 0 ? 1.0f : power_heuristic(path.pdf, environment.pdf(path.direction));
+                path.radiance = path.radiance + path.throughput * environment.radiance(path.direction) * weight;
                 path.alive = false;
                 continue;
             }
@@ -531,7 +599,7 @@ void trace_paths(const Api &api, const AnisoBsdf *bsdf, const Embree &embree, co
             const float u1 = path.random.uniform(), u2 = path.random.uniform();
             V3 direction, value;
             float pdf;
-            if (!studio.sample(u1, u2, direction, value, pdf) || dot(direction, hits[k].normal) <= 0.0f) continue;
+            if (!environment.sample(u1, u2, direction, value, pdf) || dot(direction, hits[k].normal) <= 0.0f) continue;
             const V3 start = hits[k].p + hits[k].normal * shadow_offset;
             RTCRay shadow = {start.x, start.y, start.z, 0.0f, direction.x, direction.y, direction.z, 0.0f,
                              INFINITY, 0xffffffffu, 0, 0};
@@ -626,7 +694,7 @@ void trace_paths(const Api &api, const AnisoBsdf *bsdf, const Embree &embree, co
 
 int main(int argc, char **argv) {
     std::string scene_path = "scenes/default.scene", model = "microfacet", out, plugin, integrator = "direct";
-    std::string tile_stats;
+    std::string tile_stats, env = "studio";
     int width = 0, height = 0;
     PathOptions path_options;
     unsigned threads = std::max(1u, std::thread::hardware_concurrency());
@@ -647,6 +715,7 @@ int main(int argc, char **argv) {
         else if (arg == "--spp") path_options.spp = std::atoi(value().c_str());
         else if (arg == "--max-depth") path_options.max_depth = std::atoi(value().c_str());
         else if (arg == "--tile-stats") tile_stats = value();
+        else if (arg == "--env") env = value();
         else fail("unknown option " + arg);
     }
     if (integrator != "direct" && integrator != "path") fail("--integrator must be direct or path");
@@ -725,10 +794,10 @@ int main(int argc, char **argv) {
     };
 
     if (path) {
-        // The path tracer: an aluminium conductor of the model, in the studio, on the ground.
+        // The path tracer: an aluminium conductor of the model, in the environment, on the ground.
         AnisoBsdf *bsdf = nullptr;
         check(api, api.bsdf_new_metal(&specular, ANISO_METAL_ALUMINIUM, &bsdf), "bsdf");
-        const Studio studio;
+        const Environment environment = Environment::load(env);
         std::vector<V3> sum(static_cast<size_t>(width) * height, V3{0, 0, 0}), sum2 = sum;
         std::vector<unsigned long long> rays(tiles_x * tiles_y, 0);
         auto work = [&]() {
@@ -747,7 +816,7 @@ int main(int argc, char **argv) {
                             pixels.push_back(pixel);
                         }
                     }
-                    trace_paths(api, bsdf, embree, segments, field, studio, path_options, shadow_offset, paths,
+                    trace_paths(api, bsdf, embree, segments, field, environment, path_options, shadow_offset, paths,
                                 rays[index]);
                     for (size_t i = 0; i < paths.size(); i++) {
                         V3 value = paths[i].radiance;

@@ -40,8 +40,11 @@ if [ "${ANISO_SANITIZE:-0}" = 1 ]; then
       "$build/sanitize/$host" --plugin "$([ $host = cpp_host_plugin ] && echo "$prefix/lib/libaniso.so")" \
       --scene scenes/default.scene --model ohira --width 96 --height 96 --out "$build/sanitize_$host.png" 2>&1 | sed 's/^/  asan: /' || exit 1
   done
-  # The path integrator once under ASan+UBSan (through the C ABI's BSDF batches).
+  # The path integrator once under ASan+UBSan (through the C ABI's BSDF batches), in the studio
+  # read from an EXR file.
+  cargo run --release -q -p aniso-cli -- environment --out "$build/studio.exr" >/dev/null
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     "$build/sanitize/cpp_host" --scene scenes/default.scene --model microfacet --integrator path --spp 2 \
+    --env "$build/studio.exr" \
     --width 32 --height 32 --out "$build/sanitize_cpp_host_path.png" 2>&1 | sed 's/^/  asan: /' || exit 1
 fi

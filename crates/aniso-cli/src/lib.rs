@@ -8,7 +8,7 @@ use std::process::ExitCode;
 use aniso::glam::Vec3;
 use aniso::{Microfacet, Ohira, Specular};
 use aniso_render::environment::Environment;
-use aniso_render::output::{write_exr, write_png, write_side_by_side};
+use aniso_render::output::{write_exr, write_hdr, write_png, write_side_by_side};
 use aniso_render::path::PathSettings;
 use aniso_render::{Light, ModelKind, Renderer, SceneDescription, SceneKind, Settings, description};
 use clap::builder::TypedValueParser;
@@ -49,6 +49,33 @@ pub enum Command {
     #[command(after_help = "Example:
   aniso compare out/cylinder_microfacet.png out/cpp_host_microfacet.png")]
     Compare(CompareArgs),
+    /// Write the path tracer's built-in studio environment as a lat-long `.hdr` or `.exr` file
+    /// (to edit, or to give another renderer the same light).
+    #[command(after_help = "Example:
+  aniso environment --out studio.exr && aniso render --integrator path --env studio.exr")]
+    Environment(EnvironmentArgs),
+}
+
+/// The options of `aniso environment`.
+#[derive(clap::Args)]
+pub struct EnvironmentArgs {
+    /// The file to write: Radiance RGBE (`.hdr`) or OpenEXR (`.exr`), by its extension.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+/// Writes the built-in studio.
+fn environment(args: EnvironmentArgs) -> Result<(), String> {
+    let image = Environment::studio().to_image();
+    let extension = args.out.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    let written = match extension.as_deref() {
+        Some("hdr") => write_hdr(&image, &args.out),
+        Some("exr") => write_exr(&image, &args.out),
+        _ => return Err(format!("--out {}: the file must end in .hdr or .exr", args.out.display())),
+    };
+    written.map_err(|e| e.to_string())?;
+    say!("wrote {} ({}x{} texels, the studio of --env studio)", args.out.display(), image.width, image.height);
+    Ok(())
 }
 
 /// The options of `aniso figures`.
@@ -464,6 +491,7 @@ where
         Command::Render(args) => render(*args).map(|()| true),
         Command::Figures(args) => figures(args).map(|()| true),
         Command::Compare(args) => compare(args),
+        Command::Environment(args) => environment(args).map(|()| true),
     });
     match result {
         Ok(true) => ExitCode::SUCCESS,

@@ -12,6 +12,7 @@ use std::path::Path;
 
 use aniso::glam::Vec3;
 
+use crate::render::Image;
 use crate::sampling::Distribution2D;
 
 /// Errors loading an environment.
@@ -117,6 +118,12 @@ impl Environment {
         Ok(Self::from_texels(width, height, rgb))
     }
 
+    /// The map as a linear image, top row (the zenith) first: what [`Self::from_file`] reads.
+    pub fn to_image(&self) -> Image {
+        let rgb = self.rgb.iter().flat_map(|c| c.to_array()).collect();
+        Image { width: self.width, height: self.height, rgb }
+    }
+
     fn texel(&self, [u, v]: [f32; 2]) -> Vec3 {
         let x = ((u * self.width as f32) as usize).min(self.width - 1);
         let y = ((v * self.height as f32) as usize).min(self.height - 1);
@@ -180,5 +187,27 @@ mod tests {
             assert!((env.pdf(direction) - pdf).abs() <= 1e-3 * pdf, "{direction}");
             assert_eq!(env.radiance(direction), radiance);
         }
+    }
+
+    #[test]
+    fn the_studio_survives_a_round_trip_through_exr_and_hdr() {
+        let studio = Environment::studio();
+        let folder = std::env::temp_dir().join(format!("aniso-environment-{}", std::process::id()));
+        std::fs::create_dir_all(&folder).unwrap();
+        let (exr, hdr) = (folder.join("studio.exr"), folder.join("studio.hdr"));
+        crate::output::write_exr(&studio.to_image(), &exr).unwrap();
+        crate::output::write_hdr(&studio.to_image(), &hdr).unwrap();
+        let from_exr = Environment::from_file(&exr).unwrap();
+        let from_hdr = Environment::from_file(&hdr).unwrap();
+        std::fs::remove_dir_all(&folder).unwrap();
+        // EXR stores f32: every texel comes back exactly. RGBE keeps 8 bits of mantissa under
+        // the largest channel's exponent.
+        assert_eq!(from_exr.rgb, studio.rgb);
+        assert_eq!((from_hdr.width, from_hdr.height), (studio.width, studio.height));
+        for (got, want) in from_hdr.rgb.iter().zip(&studio.rgb) {
+            assert!((*got - *want).abs().max_element() <= want.max_element() / 128.0, "{got} vs {want}");
+        }
+        let bad = Environment::from_file(&folder.join("missing.exr")).unwrap_err().to_string();
+        assert!(bad.contains("missing.exr"), "{bad}");
     }
 }

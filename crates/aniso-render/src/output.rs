@@ -58,9 +58,18 @@ pub fn tone_mapped(image: &Image, exposure: f32) -> Image {
 
 /// Writes a linear float EXR.
 pub fn write_exr(image: &Image, path: &Path) -> Result<(), WriteError> {
+    write_linear(image, path, image::ImageFormat::OpenExr)
+}
+
+/// Writes a linear Radiance `.hdr` (RGBE: 8-bit mantissas, a shared exponent).
+pub fn write_hdr(image: &Image, path: &Path) -> Result<(), WriteError> {
+    write_linear(image, path, image::ImageFormat::Hdr)
+}
+
+fn write_linear(image: &Image, path: &Path, format: image::ImageFormat) -> Result<(), WriteError> {
     let buffer: ImageBuffer<Rgb<f32>, Vec<f32>> =
         ImageBuffer::from_raw(image.width as u32, image.height as u32, image.rgb.clone()).expect("3 values per pixel");
-    buffer.save_with_format(path, image::ImageFormat::OpenExr).map_err(write_error(path))
+    buffer.save_with_format(path, format).map_err(write_error(path))
 }
 
 /// Draws `text` with the 8x8 public-domain font, `scale` pixels per font pixel.
