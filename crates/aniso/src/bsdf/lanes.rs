@@ -554,14 +554,24 @@ fn invert_microfacet_cdf<S: Lanes>(k2: S, u: S, ok: S::Mask) -> (S, u32) {
     let total = i_integral(k2, one / k2);
     let target = (one - u) * total;
     // Start from the density 1 / (2 (1 + m y)), which `sqrt(1 - y)` times it meets at the pole:
-    // `ln(1 + m y) / (2 m) = target`.
+    // `ln(1 + m y) / (2 m) = target`. Near the horizon (x^2 < 1/4), or everywhere for lobes near
+    // the sphere (|m| < 0.3 k^2), from G(x) ~ x^3 / (3 k^2) instead. Each start is computed only
+    // if a lane needs it.
+    let tail_cube = splat::<S>(3.0) * k2 * u * total;
+    let near_sphere = splat::<S>(0.3) * k2;
+    let tail = tail_cube.lt(splat(0.125)) | m.abs().lt(near_sphere);
+    let pole = tail_cube.ge(splat(0.125)) & m.abs().ge(near_sphere);
     let two_m_target = (m + m) * target;
-    let mut y =
-        S::select(two_m_target.abs().gt(splat(1e-30)), exp_m1(two_m_target) / m, target + target).max(zero()).min(one);
-    // Near the horizon (or for lobes near the sphere, k^2 ~ 1) start from G(x) ~ x^3 / (3 k^2).
-    let tail_x2 = exp(splat::<S>(2.0 / 3.0) * ln(splat::<S>(3.0) * k2 * u * total));
-    let tail = tail_x2.lt(splat(0.25)) | (m * tail_x2).abs().lt(splat::<S>(0.3) * k2);
-    y = S::select(tail, (one - tail_x2).max(zero()), y);
+    let mut y = if S::all(tail) {
+        zero()
+    } else {
+        S::select(two_m_target.abs().gt(splat(1e-30)), exp_m1(two_m_target) / m, target + target)
+    };
+    if !S::all(pole) {
+        let tail_x2 = exp(splat::<S>(2.0 / 3.0) * ln(tail_cube));
+        y = S::select(tail, one - tail_x2, y);
+    }
+    y = y.max(zero()).min(one);
     let (mut low, mut high) = (zero::<S>(), one);
     let mut done = S::select(ok, zero(), one).gt(splat(0.5));
     let mut evaluations = 0;
@@ -578,7 +588,7 @@ fn invert_microfacet_cdf<S: Lanes>(k2: S, u: S, ok: S::Mask) -> (S, u32) {
         // Halley's step for C' = x / (2q), C'' = -(q + 2 m x^2) / (4 x q^2), q = 1 + m y:
         // 2 r C' / (2 C'^2 - r C'') = 4 r x^2 q / (2 x^3 + r (q + 2 m x^2)).
         let x2 = x * x;
-        let step = splat::<S>(4.0) * residual * x2 * q / ((x2 + x2) * x + residual * (q + (m + m) * x2));
+        let step = splat::<S>(4.0) * residual * x2 * q * ((x2 + x2) * x + residual * (q + (m + m) * x2)).fast_recip();
         let halley = y - step;
         let inside = halley.gt(low) & halley.lt(high);
         let next = S::select(inside, halley, splat::<S>(0.5) * (low + high));
@@ -735,7 +745,7 @@ mod tests {
                 worst_group = worst_group.max(group_steps);
             }
         }
-        // The two starts (pole and horizon) leave about 2.4 evaluations of C per 16 lanes (when
+        // The two starts (pole and horizon) leave about 2.6 evaluations of C per 16 lanes (when
         // written; Newton in x took about seven).
         let mean = f64::from(steps) / f64::from(groups);
         assert!(mean < 3.0 && worst_group <= 8, "{mean} evaluations per group of 16 lanes, worst {worst_group}");
