@@ -144,10 +144,11 @@ struct TileOutput {
     rays: u64,
 }
 
-fn better(current: Option<(f32, f32)>, value: f32, theta: f32) -> Option<(f32, f32)> {
+/// `(value, theta)` if `value` beats `current`; `theta` is computed only then.
+fn better(current: Option<(f32, f32)>, value: f32, theta: impl FnOnce() -> f32) -> Option<(f32, f32)> {
     match current {
         Some((best, _)) if best >= value => current,
-        _ if value > 0.0 => Some((value, theta)),
+        _ if value > 0.0 => Some((value, theta())),
         _ => current,
     }
 }
@@ -266,10 +267,10 @@ impl Renderer {
                 image.rgb[start..start + chunk.len()].copy_from_slice(chunk);
             }
             if let Some((value, theta)) = tile.top {
-                top = better(top, value, theta);
+                top = better(top, value, || theta);
             }
             if let Some((value, theta)) = tile.side {
-                side = better(side, value, theta);
+                side = better(side, value, || theta);
             }
             rays += tile.rays;
         }
@@ -320,7 +321,7 @@ impl Renderer {
                 }
                 points.push(normal, self.description.tangent(p, normal), light, -direction);
                 unshadowed.push(towards_light);
-                hits.push((y * width + x, face, p.z.atan2(p.x)));
+                hits.push((y * width + x, face, p));
             }
         }
         let (mut top, mut side) = (None, None);
@@ -343,19 +344,124 @@ impl Renderer {
                     .model()
                     .eval_batch_at(level, &batch, &mut factor)
                     .expect("columns have equal lengths and the level was checked");
-                for (i, &(_, face, theta)) in hits.iter().enumerate() {
+                for (i, &(_, face, p)) in hits.iter().enumerate() {
                     let normal = batch.normal.get(i);
                     if normal.dot(batch.light.get(i)) <= 0.0 || normal.dot(batch.view.get(i)) <= 0.0 {
                         continue;
                     }
                     match face {
-                        Face::Top => top = better(top, factor[i], theta),
-                        Face::Side => side = better(side, factor[i], theta),
+                        Face::Top => top = better(top, factor[i], || p.z.atan2(p.x)),
+                        Face::Side => side = better(side, factor[i], || p.z.atan2(p.x)),
                         Face::Other => {}
                     }
                 }
             }
         }
         TileOutput { x0, y0, width, rgb, top, side, rays }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use aniso::glam::DVec3;
+
+    use super::*;
+    use crate::description::default_scene;
+    use crate::scene::SceneKind;
+
+    /// The nearest hit of a ray with the closed cylinder `x^2 + z^2 <= r^2`, `-1 - g <= y <= g`,
+    /// `r = 1 + g`, in `f64`: `(t, face)` and the hit's distance to the nearest edge (the rims,
+    /// or the silhouette where the ray grazes the side).
+    fn analytic_hit(o: DVec3, d: DVec3, g: f64) -> Option<(f64, Face, f64)> {
+        let radius = 1.0 + g;
+        let mut best: Option<(f64, Face, f64)> = None;
+        let mut keep = |t: f64, face: Face, margin: f64| {
+            if t > 0.0 && best.is_none_or(|(b, ..)| t < b) {
+                best = Some((t, face, margin));
+            }
+        };
+        for (y, face) in [(g, Face::Top), (-1.0 - g, Face::Other)] {
+            let t = (y - o.y) / d.y;
+            let p = o + d * t;
+            let r = p.x.hypot(p.z);
+            if r <= radius {
+                keep(t, face, radius - r);
+            }
+        }
+        // |o_xz + t d_xz|^2 = r^2.
+        let (a, b, c) = (d.x * d.x + d.z * d.z, o.x * d.x + o.z * d.z, o.x * o.x + o.z * o.z - radius * radius);
+        let discriminant = b * b - a * c;
+        if discriminant >= 0.0 {
+            let t = (-b - discriminant.sqrt()) / a;
+            let y = o.y + d.y * t;
+            // The ray's closest approach to the axis, against the radius: the silhouette.
+            let closest = (c + radius * radius - b * b / a).max(0.0).sqrt();
+            if (-1.0 - g..=g).contains(&y) {
+                keep(t, Face::Side, (radius - closest).min(g - y).min(1.0 + g + y));
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn camera_rays_hit_the_face_of_the_analytic_cylinder_and_never_slip_between_triangles() {
+        // Every pixel of the default 512^2 view and of a 1024^2 one: away from the edges (by
+        // 0.25 px) Embree's hit must be on the analytic face, at the analytic distance within
+        // the tessellation's sagitta. A ray slipping through a shared edge would hit the far
+        // side or miss.
+        let renderer = Renderer::new(SceneDescription::new(SceneKind::Cylinder)).unwrap();
+        let segments = renderer.description.constants.segments as f64;
+        let sagitta = 1.0 - (std::f64::consts::PI / segments).cos();
+        for size in [512, 1024] {
+            let mut settings = default_scene().settings;
+            settings.width = size;
+            settings.height = size;
+            let camera = renderer.camera(&settings).unwrap();
+            // Object-space length of a pixel at the object.
+            let pixel = 2.0 * f64::from(camera.tan_half) * f64::from(settings.camera.distance) * 1.12 / size as f64;
+            let (mut checked, mut wrong) = (0, Vec::new());
+            for y in 0..size {
+                for x in 0..size {
+                    let d = camera.direction(x, y, size, size);
+                    let hit = renderer.scene.intersect(camera.origin.to_array(), d.to_array(), f32::INFINITY);
+                    let (o, d64) = (camera.origin.as_dvec3(), d.as_dvec3());
+                    let want = analytic_hit(o, d64, 0.0);
+                    let edge = 0.25 * pixel + sagitta;
+                    let near_edge = match want {
+                        Some((.., margin)) => margin < edge,
+                        None => analytic_hit(o, d64, edge).is_some(),
+                    };
+                    if near_edge {
+                        continue;
+                    }
+                    checked += 1;
+                    let got = hit.map(|(t, g)| (f64::from(t), renderer.description.surfaces[g as usize].1));
+                    let agrees = match (got, want) {
+                        (None, None) => true,
+                        (Some((t, face)), Some((t0, face0, _))) => {
+                            // The mesh lies within the sagitta inside the circle: along the ray
+                            // that is sagitta / cos(incidence).
+                            let p = o + d64 * t0;
+                            let normal = match face0 {
+                                Face::Side => DVec3::new(p.x, 0.0, p.z).normalize(),
+                                _ => DVec3::Y,
+                            };
+                            face == face0 && (t - t0).abs() <= 2.0 * sagitta / d64.dot(normal).abs() + 1e-4
+                        }
+                        _ => false,
+                    };
+                    if !agrees {
+                        wrong.push((x, y, got, want));
+                    }
+                }
+            }
+            assert!(checked > size * size / 2, "{checked} pixels checked");
+            assert!(
+                wrong.is_empty(),
+                "{size}^2: {} of {checked} rays disagree, first {:?}",
+                wrong.len(),
+                &wrong[..wrong.len().min(5)]
+            );
+        }
     }
 }
