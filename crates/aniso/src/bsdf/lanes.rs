@@ -487,9 +487,9 @@ impl BsdfLanes {
         let k2 = splat::<S>(a2) * cos_az * cos_az + splat::<S>(b2) * sin_az * sin_az;
         match &self.lobe {
             LobeLanes::Takagi { .. } => {
-                let (y, _) = invert_microfacet_cdf(k2, u, ok);
+                let (y, x, _) = invert_microfacet_cdf(k2, u, ok);
                 let sin = y.sqrt();
-                let h = V3 { x: sin * cos_az, y: sin * sin_az, z: (splat::<S>(1.0) - y).sqrt() };
+                let h = V3 { x: sin * cos_az, y: sin * sin_az, z: x };
                 let eh = e.dot(h);
                 let l = h.scale(eh + eh) - e;
                 (l, ok & eh.gt(zero()) & l.z.gt(zero()))
@@ -541,63 +541,99 @@ fn microfacet_partial_from_pole<S: Lanes>(k2: S, m: S, y: S) -> (S, S, S) {
     (e * (x + t * t * s_series(m * e * t, q * scale * scale)), x, q)
 }
 
-/// `y = 1 - x^2 = sin^2(theta_h)` with `G(x) = u G(1)`: `C(y) = (1 - u) G(1)` solved for `y`
-/// by safeguarded Halley steps. Solving for `y` keeps the full `f32` resolution of lobes
-/// narrower than the spacing of `f32` near `x = 1`. A lane is done when its residual is below
-/// `2e-6` of `G(1)`, when a step falls below `1e-3` of `min(y, 1 - y)` (the step after it would
-/// be below `1e-9`: Halley's error cubes), or when it reaches the rounding of `y`; at most eight
-/// steps. Lanes not `ok` are left alone. Also returns the number of evaluations of `C` the lanes took together.
+/// A pole lane's residual `C(y) - target`, Halley step for `y` and the scale its step is
+/// compared with (`min(y, 1 - y)`): `C' = x / (2q)`, `C'' = -(q + 2 m x^2) / (4 x q^2)`,
+/// `q = 1 + m y`, so `2 r C' / (2 C'^2 - r C'') = 4 r x^2 q / (2 x^3 + r (q + 2 m x^2))`.
 #[inline(always)]
-fn invert_microfacet_cdf<S: Lanes>(k2: S, u: S, ok: S::Mask) -> (S, u32) {
+fn pole_step<S: Lanes>(k2: S, m: S, y: S, target: S) -> (S, S, S) {
+    let (partial, x, q) = microfacet_partial_from_pole(k2, m, y);
+    let residual = partial - target;
+    let x2 = x * x;
+    let step = splat::<S>(4.0) * residual * x2 * q * ((x2 + x2) * x + residual * (q + (m + m) * x2)).fast_recip();
+    (residual, step, y.min(x2))
+}
+
+/// A horizon lane's residual `G(x) - target`, Halley step for `x` and its scale `x`:
+/// `G' = x^2 / q`, `G'' = 2 x k^2 / q^2`, `q = k^2 - m x^2`, so the step is
+/// `r x q / (x^3 - r k^2)`.
+#[inline(always)]
+fn horizon_step<S: Lanes>(k2: S, inverse_k2: S, x: S, target: S) -> (S, S, S) {
+    let residual = microfacet_partial_with(k2, inverse_k2, x) - target;
+    let x2 = x * x;
+    let q = x2 + k2 * (splat::<S>(1.0) - x2);
+    let step = residual * x * q * (x2 * x - residual * k2).fast_recip();
+    (residual, step, x)
+}
+
+/// `(sin^2, cos)` of `theta_h` with `G(x) = u G(1)`, `x = cos(theta_h)`, by safeguarded Halley
+/// steps, each lane in the variable that keeps its `f32` resolution: `y = 1 - x^2` with
+/// `C(y) = (1 - u) G(1)` (sharp lobes are narrower than the spacing of `f32` near `x = 1`),
+/// except near the horizon (`x^2 < 0.01`, or `x^2 < 1/4` for `k^2 < 1`, lobes flattened
+/// towards the horizon) `x` with `G(x) = u G(1)`. A lane is done when its residual is below `2e-6`
+/// of `G(1)`, when a step falls below `1e-3` of its scale (the step after it would be below
+/// `1e-9`: Halley's error cubes), or when it reaches the rounding of its variable; at most
+/// eight steps. Lanes not `ok` are left alone. Also returns the number of evaluations of the
+/// CDF the lanes took together.
+#[inline(always)]
+fn invert_microfacet_cdf<S: Lanes>(k2: S, u: S, ok: S::Mask) -> (S, S, u32) {
     let one = splat::<S>(1.0);
     let m = k2 - one;
-    let total = i_integral(k2, one / k2);
-    let target = (one - u) * total;
-    // Start from the density 1 / (2 (1 + m y)), which `sqrt(1 - y)` times it meets at the pole:
-    // `ln(1 + m y) / (2 m) = target`. Near the horizon (x^2 < 1/4), or everywhere for lobes near
-    // the sphere (|m| < 0.3 k^2), from G(x) ~ x^3 / (3 k^2) instead. Each start is computed only
-    // if a lane needs it.
+    let inverse_k2 = one / k2;
+    let total = i_integral(k2, inverse_k2);
+    // G(x) ~ x^3 / (3 k^2) near the horizon: x^3 ~ tail_cube.
     let tail_cube = splat::<S>(3.0) * k2 * u * total;
+    let horizon = tail_cube.lt(splat(1e-3)) | (tail_cube.lt(splat(0.125)) & k2.lt(one));
+    let pole = tail_cube.ge(splat(0.125)) | (tail_cube.ge(splat(1e-3)) & k2.ge(one));
+    let target = S::select(horizon, u * total, (one - u) * total);
+    // Starts: from G(x) ~ x^3 / (3 k^2) where x^2 < 1/4 or the lobe is near the sphere
+    // (|m| < 0.3 k^2); elsewhere from the density 1 / (2 (1 + m y)), which `sqrt(1 - y)` times
+    // it meets at the pole (`ln(1 + m y) / (2 m) = target`). Each is computed only if a lane
+    // needs it.
     let near_sphere = splat::<S>(0.3) * k2;
-    let tail = tail_cube.lt(splat(0.125)) | m.abs().lt(near_sphere);
-    let pole = tail_cube.ge(splat(0.125)) & m.abs().ge(near_sphere);
-    let two_m_target = (m + m) * target;
-    let mut y = if S::all(tail) {
-        zero()
-    } else {
-        S::select(two_m_target.abs().gt(splat(1e-30)), exp_m1(two_m_target) / m, target + target)
-    };
-    if !S::all(pole) {
-        let tail_x2 = exp(splat::<S>(2.0 / 3.0) * ln(tail_cube));
-        y = S::select(tail, one - tail_x2, y);
+    let from_horizon = tail_cube.lt(splat(0.125)) | m.abs().lt(near_sphere);
+    let from_pole = tail_cube.ge(splat(0.125)) & m.abs().ge(near_sphere);
+    let mut v = zero::<S>();
+    if !S::all(from_horizon) {
+        let two_m_target = (m + m) * target;
+        v = S::select(two_m_target.abs().gt(splat(1e-30)), exp_m1(two_m_target) / m, target + target);
     }
-    y = y.max(zero()).min(one);
+    if !S::all(from_pole) {
+        let x = exp(splat::<S>(1.0 / 3.0) * ln(tail_cube));
+        v = S::select(from_horizon, S::select(horizon, x, one - x * x), v);
+    }
+    v = v.max(zero()).min(one);
     let (mut low, mut high) = (zero::<S>(), one);
     let mut done = S::select(ok, zero(), one).gt(splat(0.5));
     let mut evaluations = 0;
     while evaluations < 8 && !S::all(done) {
         evaluations += 1;
-        let (partial, x, q) = microfacet_partial_from_pole(k2, m, y);
-        let residual = partial - target;
+        let (residual, step, scale) = if S::all(pole) {
+            pole_step(k2, m, v, target)
+        } else if S::all(horizon) {
+            horizon_step(k2, inverse_k2, v, target)
+        } else {
+            let (r0, s0, c0) = pole_step(k2, m, v, target);
+            let (r1, s1, c1) = horizon_step(k2, inverse_k2, v, target);
+            (S::select(horizon, r1, r0), S::select(horizon, s1, s0), S::select(horizon, c1, c0))
+        };
         done = done | residual.abs().le(splat::<S>(2e-6) * total);
         if S::all(done) {
             break;
         }
-        high = S::select(residual.gt(zero()), y, high);
-        low = S::select(residual.lt(zero()), y, low);
-        // Halley's step for C' = x / (2q), C'' = -(q + 2 m x^2) / (4 x q^2), q = 1 + m y:
-        // 2 r C' / (2 C'^2 - r C'') = 4 r x^2 q / (2 x^3 + r (q + 2 m x^2)).
-        let x2 = x * x;
-        let step = splat::<S>(4.0) * residual * x2 * q * ((x2 + x2) * x + residual * (q + (m + m) * x2)).fast_recip();
-        let halley = y - step;
+        high = S::select(residual.gt(zero()), v, high);
+        low = S::select(residual.lt(zero()), v, low);
+        let halley = v - step;
         let inside = halley.gt(low) & halley.lt(high);
         let next = S::select(inside, halley, splat::<S>(0.5) * (low + high));
-        let converged = inside & step.abs().le(splat::<S>(1e-3) * y.min(x2));
-        let at_rounding = (next - y).abs().le(splat::<S>(2.4e-7) * y);
-        y = S::select(done, y, next);
+        let converged = inside & step.abs().le(splat::<S>(1e-3) * scale);
+        let at_rounding = (next - v).abs().le(splat::<S>(2.4e-7) * v);
+        v = S::select(done, v, next);
         done = done | converged | at_rounding;
     }
-    (y.max(zero()).min(one), evaluations)
+    let v = v.max(zero()).min(one);
+    let y = S::select(horizon, (one - v) * (one + v), v);
+    let x = S::select(horizon, v, (one - v).sqrt());
+    (y, x, evaluations)
 }
 
 /// `f` (RGB) per point.
@@ -722,9 +758,15 @@ mod tests {
             rng = rng.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
             (rng >> 40) as f32 / (1u64 << 24) as f32
         };
+        // For k^2 in [1e-12, 1e7] (c/a and c/b up to 3000; the paper's regime a <= b <= c is
+        // k^2 >= 1) to 3e-6; beyond, where the f64 reference itself cannot resolve the lobe,
+        // only in range.
         let (mut steps, mut groups, mut worst_group) = (0u32, 0u32, 0u32);
-        for k2 in [1e-3f32, 0.0625, 0.5, 1.0, 1.0 + 1e-4, 2.0, 100.0, 1600.0, 1.6e5, 1e7] {
+        for k2 in
+            [1e-12f32, 1e-8, 1e-6, 1e-4, 1e-3, 0.0625, 0.5, 1.0, 1.0 + 1e-4, 2.0, 100.0, 1600.0, 1.6e5, 1e7, 1e12, 1e30]
+        {
             let total = crate::lobe::i_integral(f64::from(k2));
+            let within = k2 <= 1e7;
             for group in 0..200 {
                 let mut group_steps = 0;
                 for lane in 0..16 {
@@ -734,21 +776,34 @@ mod tests {
                         (0, 2) => 1e-7,
                         _ => uniform(),
                     };
-                    let (y, n) = invert_microfacet_cdf(k2, u, true);
+                    let (y, x, n) = invert_microfacet_cdf(k2, u, true);
+                    let (x, y64) = (f64::from(x), f64::from(y));
+                    assert!((x * x + y64 - 1.0).abs() <= 3e-7, "k^2 {k2}, u {u}: x {x}, y {y}");
                     group_steps = group_steps.max(n);
-                    let got = partial_from_pole_f64(f64::from(k2), f64::from(y));
-                    let want = (1.0 - f64::from(u)) * total;
-                    assert!((got - want).abs() <= 3e-6 * total, "k^2 {k2}, u {u}: y {y}, C {got} vs {want}");
+                    assert!((0.0..=1.0).contains(&y), "k^2 {k2}, u {u}: y {y}");
+                    // The sample's CDF from whichever of cos and sin^2 is the more precise.
+                    let k2 = f64::from(k2);
+                    let (got, want) = if x < 0.5 {
+                        (crate::lobe::microfacet_partial(k2, x), f64::from(u) * total)
+                    } else {
+                        (partial_from_pole_f64(k2, y64), (1.0 - f64::from(u)) * total)
+                    };
+                    assert!(
+                        !within || (got - want).abs() <= 3e-6 * total,
+                        "k^2 {k2}, u {u}: y {y}, x {x}: {got} vs {want}"
+                    );
                 }
-                steps += group_steps;
-                groups += 1;
-                worst_group = worst_group.max(group_steps);
+                if within {
+                    steps += group_steps;
+                    groups += 1;
+                    worst_group = worst_group.max(group_steps);
+                }
             }
         }
-        // The two starts (pole and horizon) leave about 2.6 evaluations of C per 16 lanes (when
+        // The two starts (pole and horizon) leave about 2.5 evaluations per 16 lanes, at most 4 (when
         // written; Newton in x took about seven).
         let mean = f64::from(steps) / f64::from(groups);
-        assert!(mean < 3.0 && worst_group <= 8, "{mean} evaluations per group of 16 lanes, worst {worst_group}");
+        assert!(mean < 3.0 && worst_group <= 6, "{mean} evaluations per group of 16 lanes, worst {worst_group}");
     }
 
     #[test]
