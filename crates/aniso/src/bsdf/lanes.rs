@@ -38,10 +38,11 @@ pub(crate) struct AzimuthLanes {
     a: f32,
     b: f32,
     cdf: Vec<f32>,
-    mass: Vec<f32>,
+    /// Per bin, side by side for one 64-bit gather each: `(cdf, mass)` and the `(cos, sin)` of
+    /// the bin's starting angle.
+    start_mass: Vec<f32>,
+    start_trig: Vec<f32>,
     density: Vec<f32>,
-    start_cos: Vec<f32>,
-    start_sin: Vec<f32>,
     /// A guide table: `guide[j]` is the last bin starting at or below `j / BINS`, so the bin
     /// of any `t` lies at most `guide_steps` bins after `guide[floor(t BINS)]`.
     guide: Vec<f32>,
@@ -71,11 +72,10 @@ impl AzimuthLanes {
         Self {
             a: a as f32,
             b: b as f32,
+            start_mass: (0..BINS).flat_map(|i| [cdf[i], mass[i]]).collect(),
+            start_trig: (0..BINS).flat_map(|i| [start(i).cos() as f32, start(i).sin() as f32]).collect(),
             cdf,
-            mass,
             density,
-            start_cos: (0..BINS).map(|i| start(i).cos() as f32).collect(),
-            start_sin: (0..BINS).map(|i| start(i).sin() as f32).collect(),
             guide: guide.iter().map(|&g| g as f32).collect(),
             guide_steps,
         }
@@ -96,14 +96,14 @@ impl AzimuthLanes {
             let candidate = (bin + splat(1.0)).min(splat((BINS - 1) as f32));
             bin = S::select(S::gather(&self.cdf, candidate).le(target), candidate, bin);
         }
-        let (start, mass) = (S::gather(&self.cdf, bin), S::gather(&self.mass, bin));
+        let (start, mass) = S::gather_pair(&self.start_mass, bin + bin);
         let within = S::select(mass.gt(zero()), ((target - start) / mass).max(zero()).min(splat(1.0)), splat(0.5));
         // psi = start + delta, delta < 6.2e-3: its cosine and sine to f32 precision by Taylor.
         let delta = within * splat(BIN_WIDTH as f32);
         let d2 = delta * delta;
         let cos_delta = splat::<S>(1.0) - d2 * (splat::<S>(0.5) - d2 * splat(1.0 / 24.0));
         let sin_delta = delta * (splat::<S>(1.0) - d2 * (splat::<S>(1.0 / 6.0) - d2 * splat(1.0 / 120.0)));
-        let (c0, s0) = (S::gather(&self.start_cos, bin), S::gather(&self.start_sin, bin));
+        let (c0, s0) = S::gather_pair(&self.start_trig, bin + bin);
         let (cos_psi, sin_psi) = (c0 * cos_delta - s0 * sin_delta, s0 * cos_delta + c0 * sin_delta);
         // tan(az) = (A/B) tan(psi).
         let (x, y) = (splat::<S>(self.b) * cos_psi, splat::<S>(self.a) * sin_psi);
