@@ -6,7 +6,9 @@
 //! Same formulas as the reference, with the tables in `f32`: Smith's `T` (bilinear), the
 //! azimuth CDF normalized to 1 (searched through a guide table) and its per-bin density; `I(k)`,
 //! `J(k)` and the conditional CDFs in closed form through `ln`, `exp` and `atan` polynomials
-//! (`crate::lane_math`). The sampler returns `f` and `pdf` of the very light direction it
+//! (`crate::lane_math`); the microfacet conditional is inverted for `sin^2(theta_h)` (or, near
+//! the horizon, `cos`) rather than `cos`, which `f32` cannot resolve inside sharp lobes
+//! ([`invert_microfacet_cdf`]). The sampler returns `f` and `pdf` of the very light direction it
 //! stores, by the same operations as the `eval` and `pdf` batches, so `pdf` from the sample
 //! equals the `pdf` batch at that direction bit for bit at the same level.
 
