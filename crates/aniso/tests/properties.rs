@@ -113,11 +113,23 @@ proptest! {
         for model in [Specular::Microfacet(microfacet), Specular::Ohira(Ohira::matched_to(&microfacet).unwrap())] {
             let before = model.eval(n, t, l, v);
             let after = model.eval(turn * n, turn * t, turn * l, turn * v);
-            // Rounding of the rotated inputs (about 1e-7) is amplified at most c/a times.
-            let tolerance = 2.0 * model.peak() * 2e-7 * (microfacet.c() / microfacet.a()) + 1e-5 * before;
+            // Rounding of the rotated inputs (about 1e-7) is amplified at most c/a times, and by
+            // the geometry (see `amplification`).
+            let tolerance =
+                2.0 * model.peak() * 2e-7 * (microfacet.c() / microfacet.a()) * amplification(n, t, l, v) + 1e-5 * before;
             prop_assert!((before - after).abs() <= tolerance, "{before} vs {after}");
         }
     }
+}
+
+/// How much the geometry amplifies a rounding of 1e-7 in the unit inputs: projecting a
+/// tangent at angle `s` to the normal into the tangent plane turns the brush direction by
+/// about `1e-7 / sin(s)`, and a light nearly opposite the eye turns `H = L + E` by about
+/// `2e-7 / |L + E|`.
+fn amplification(n: Vec3, t: Vec3, l: Vec3, v: Vec3) -> f32 {
+    let sine = n.normalize().cross(t.normalize()).length();
+    let half = (l.normalize() + v.normalize()).length();
+    (1.0 / sine).max(2.0 / half).max(1.0)
 }
 
 proptest! {
@@ -125,7 +137,8 @@ proptest! {
 
     /// The production form (squared lengths multiplied through, `eval`), the textbook form
     /// (`eval_in_frame`) and `f64` all agree, within what `f32` rounding allows: a rotation of
-    /// about 1e-7 in `H` moves `phi` by up to `(c/a)` times that, relative to its peak.
+    /// about 1e-7 in `H` moves `phi` by up to `(c/a)` times that, relative to its peak, times
+    /// the geometry's [`amplification`].
     #[test]
     fn production_form_matches_textbook_form_and_f64(
         microfacet in paper_microfacet(), n in unit_vector(), t in unit_vector(), l in unit_vector(), v in unit_vector(),
@@ -140,9 +153,10 @@ proptest! {
             let production = model.eval(ns, ts, ls, vs);
             let textbook = model.eval_in_frame(&frame, l, v);
             let exact = truth(&model, n, t, l, v);
-            let tolerance = (model.peak() * 4e-7 * (microfacet.c() / microfacet.a())) as f64 + 1e-5 * exact;
+            let rounding = f64::from(model.peak() * 4e-7 * (microfacet.c() / microfacet.a()) * amplification(n, t, l, v));
+            let tolerance = rounding + 1e-5 * exact;
             let scaled_exact = truth(&model, ns, ts, ls, vs);
-            let scaled_tolerance = (model.peak() * 4e-7 * (microfacet.c() / microfacet.a())) as f64 + 1e-5 * scaled_exact;
+            let scaled_tolerance = rounding + 1e-5 * scaled_exact;
             prop_assert!(
                 (production as f64 - scaled_exact).abs() <= scaled_tolerance,
                 "production {production} vs {scaled_exact} at scales {scales:?}"
@@ -180,6 +194,11 @@ proptest! {
         }
         let ohira = Specular::Ohira(Ohira::matched_to(&microfacet).unwrap());
         let exact = truth(&ohira, n, t, l, -l);
-        prop_assert!((ohira.eval(n, t, l, -l * scale) as f64 - exact).abs() <= 1e-5 * 2.0 * ohira.peak() as f64);
+        // Rounding as in `production_form_matches_textbook_form_and_f64`: amplified by the lobe's
+        // sharpness and by a tangent nearly along the normal.
+        let sine = n.as_dvec3().cross(t.as_dvec3()).length();
+        let rounding = 4e-7 * f64::from(microfacet.c() / microfacet.a()) / sine.min(1.0);
+        let got = f64::from(ohira.eval(n, t, l, -l * scale));
+        prop_assert!((got - exact).abs() <= (1e-5 + rounding) * 2.0 * f64::from(ohira.peak()), "{got} vs {exact}");
     }
 }
