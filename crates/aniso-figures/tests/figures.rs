@@ -8,15 +8,17 @@ use aniso::cylinder::{self, Face};
 use aniso_figures::plots;
 use aniso_figures::{Options, generate};
 
-fn out_dir() -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("aniso-figures-test-{}", std::process::id()));
+/// A fresh folder for one test (tests run in parallel threads of one process: each removes
+/// only its own).
+fn out_dir(test: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("aniso-figures-test-{}-{test}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     dir
 }
 
 #[test]
 fn index_names_every_figure_and_every_file_decodes_at_its_size() {
-    let out = out_dir();
+    let out = out_dir("index");
     let options = Options { size: 64, exr: true, samples: 720, path_spp: 2 };
     let mut steps = 0;
     let figures = generate(&out, &options, &mut |_| steps += 1).expect("figures are written");
@@ -59,7 +61,7 @@ fn index_names_every_figure_and_every_file_decodes_at_its_size() {
 
 #[test]
 fn grazing_pair_differs() {
-    let out = out_dir().with_extension("grazing");
+    let out = out_dir("grazing");
     let options = Options { size: 96, exr: false, samples: 360, path_spp: 2 };
     std::fs::create_dir_all(&out).unwrap();
     let figures = aniso_figures::renders::figures_15_16(&out, &options).unwrap();
