@@ -14,7 +14,6 @@
 #include <aniso.h>
 #include <embree4/rtcore.h>
 #include <png.h>
-#include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
 #include <OpenEXR/ImfInputFile.h>

@@ -349,9 +349,10 @@ impl Renderer {
                     if normal.dot(batch.light.get(i)) <= 0.0 || normal.dot(batch.view.get(i)) <= 0.0 {
                         continue;
                     }
+                    let theta = || p.z.atan2(p.x);
                     match face {
-                        Face::Top => top = better(top, factor[i], || p.z.atan2(p.x)),
-                        Face::Side => side = better(side, factor[i], || p.z.atan2(p.x)),
+                        Face::Top => top = better(top, factor[i], theta),
+                        Face::Side => side = better(side, factor[i], theta),
                         Face::Other => {}
                     }
                 }
@@ -418,7 +419,8 @@ mod tests {
             settings.height = size;
             let camera = renderer.camera(&settings).unwrap();
             // Object-space length of a pixel at the object.
-            let pixel = 2.0 * f64::from(camera.tan_half) * f64::from(settings.camera.distance) * 1.12 / size as f64;
+            let radius = f64::from(renderer.description.radius);
+            let pixel = 2.0 * f64::from(camera.tan_half) * f64::from(settings.camera.distance) * radius / size as f64;
             let (mut checked, mut wrong) = (0, Vec::new());
             for y in 0..size {
                 for x in 0..size {

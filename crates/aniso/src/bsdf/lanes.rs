@@ -243,7 +243,7 @@ fn i_integral<S: Lanes>(k2: S, inverse_k2: S) -> S {
 }
 
 /// `x^2` with `ln(1 - w x^2) / ln(1 - w) = u`, `w = m / k^2`: the inverse CDF of the density
-/// `x / (k^2 - m x^2)` (Ohira's conditional, and the start of the microfacet Newton steps).
+/// `x / (k^2 - m x^2)` (Ohira's conditional).
 #[inline(always)]
 fn inverse_log_cdf<S: Lanes>(k2: S, m: S, log_k2: S, u: S) -> S {
     S::select(m.abs().gt(zero()), negate(exp_m1(negate(u) * log_k2)) * k2 / m, u)
@@ -255,6 +255,12 @@ pub(crate) fn microfacet_partial_with<S: Lanes>(k2: S, inverse_k2: S, x: S) -> S
     let x2 = x * x;
     let q = x2 + k2 * (splat::<S>(1.0) - x2);
     x2 * x * inverse_k2 * s_series((k2 - splat(1.0)) * x2 * inverse_k2, q * inverse_k2)
+}
+
+/// The lanes `mask` does not select.
+#[inline(always)]
+fn not<S: Lanes>(mask: S::Mask) -> S::Mask {
+    S::select(mask, zero(), splat(1.0)).gt(splat(0.5))
 }
 
 /// Whether the lanes are finite (not NaN, not infinite).
@@ -585,7 +591,7 @@ fn invert_microfacet_cdf<S: Lanes>(k2: S, u: S, ok: S::Mask) -> (S, S, u32) {
     // G(x) ~ x^3 / (3 k^2) near the horizon: x^3 ~ tail_cube.
     let tail_cube = splat::<S>(3.0) * k2 * u * total;
     let horizon = tail_cube.lt(splat(1e-3)) | (tail_cube.lt(splat(0.125)) & k2.lt(one));
-    let pole = tail_cube.ge(splat(0.125)) | (tail_cube.ge(splat(1e-3)) & k2.ge(one));
+    let pole = not::<S>(horizon);
     let target = S::select(horizon, u * total, (one - u) * total);
     // Starts: from G(x) ~ x^3 / (3 k^2) where x^2 < 1/4 or the lobe is near the sphere
     // (|m| < 0.3 k^2); elsewhere from the density 1 / (2 (1 + m y)), which `sqrt(1 - y)` times
@@ -593,7 +599,7 @@ fn invert_microfacet_cdf<S: Lanes>(k2: S, u: S, ok: S::Mask) -> (S, S, u32) {
     // needs it.
     let near_sphere = splat::<S>(0.3) * k2;
     let from_horizon = tail_cube.lt(splat(0.125)) | m.abs().lt(near_sphere);
-    let from_pole = tail_cube.ge(splat(0.125)) & m.abs().ge(near_sphere);
+    let from_pole = not::<S>(from_horizon);
     let mut v = zero::<S>();
     if !S::all(from_horizon) {
         let two_m_target = (m + m) * target;
@@ -605,7 +611,7 @@ fn invert_microfacet_cdf<S: Lanes>(k2: S, u: S, ok: S::Mask) -> (S, S, u32) {
     }
     v = v.max(zero()).min(one);
     let (mut low, mut high) = (zero::<S>(), one);
-    let mut done = S::select(ok, zero(), one).gt(splat(0.5));
+    let mut done = not::<S>(ok);
     let mut evaluations = 0;
     while evaluations < 8 && !S::all(done) {
         evaluations += 1;
