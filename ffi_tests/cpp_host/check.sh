@@ -8,11 +8,12 @@
 # operations; only the tangent's length (unit from the C ABI, raw in Rust) and libm's last
 # bits differ, so pixels move by rounding only. Highlight centres: within 0.2 degrees.
 #
-# Path tracing: the host's `--integrator path` and `aniso render --integrator path` draw
-# different random numbers (SplitMix64 in C++, ChaCha8 in Rust), so they are compared
-# statistically: in every 16x16 tile and channel the means differ by at most 4 combined
-# standard errors (each estimated from the pixels' sample variances). The same for an
-# environment file, and the host's EXR reader must reproduce the built-in studio exactly.
+# Path tracing: the host's `--integrator path` draws exactly the random numbers of `aniso render
+# --integrator path` (the same counter-based SplitMix64, the same dimensions in the same order),
+# so the two images must pass the direct comparison's rule above; as a second, statistical
+# test, in every 16x16 tile and channel the means differ by at most 4 combined standard errors
+# (each estimated from the pixels' sample variances). The same for an environment file, and
+# the host's EXR reader must reproduce the built-in studio exactly.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 cd "$root"
@@ -53,6 +54,8 @@ for model in microfacet ohira; do
 done
 cargo run --release -q -p aniso-cli -- render --integrator path --width $size --height $size --spp $spp --out build/path_check >/dev/null
 for model in microfacet ohira; do
+  cargo run --release -q -p aniso-cli -- compare --max-diff 8 "build/path_check/cylinder_${model}_path.png" \
+    "out/cpp_host_${model}_path.png"
   agree "build/path_check/cylinder_${model}_path_tiles.txt" "build/cpp_host_${model}_tiles.txt" "$model"
 done
 
@@ -67,6 +70,8 @@ echo "cpp_host: --env studio.exr gives the image of --env studio"
 host_path microfacet build/studio.hdr build/cpp_host_hdr.png build/cpp_host_hdr_tiles.txt
 cargo run --release -q -p aniso-cli -- render --integrator path --model microfacet --width $size --height $size \
   --spp $spp --env build/studio.hdr --out build/path_check_hdr >/dev/null
+cargo run --release -q -p aniso-cli -- compare --max-diff 8 build/path_check_hdr/cylinder_microfacet_path.png \
+  build/cpp_host_hdr.png
 agree build/path_check_hdr/cylinder_microfacet_path_tiles.txt build/cpp_host_hdr_tiles.txt "microfacet (--env studio.hdr)"
 if build/cpp_host/release/cpp_host --integrator path --env build/missing.exr --out build/none.png 2>build/env_error.txt; then
   echo "cpp_host check: a missing --env file did not fail" >&2; exit 1

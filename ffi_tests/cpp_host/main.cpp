@@ -298,20 +298,28 @@ struct Columns {
 
 constexpr float kPi = 3.14159265f;
 
-// Counter-based random numbers: SplitMix64 of (pixel, sample, dimension), so that an image
-// does not depend on the thread count.
+// Counter-based random numbers, exactly `aniso render`'s: SplitMix64 (Vigna's reference
+// generator), whose d-th output hashes key + d * golden, keyed by the first output of a
+// SplitMix64 seeded with base ^ (pixel << 32 | sample), base the first output of one seeded
+// with the seed. An image does not depend on the
+// thread count.
 struct Random {
-    std::uint64_t key;
-    std::uint64_t dimension = 0;
-    static std::uint64_t mix(std::uint64_t z) {
+    static constexpr std::uint64_t kGolden = 0x9E3779B97F4A7C15ull;
+    static constexpr std::uint64_t kSeed = 0x00616e69736full;  // `PathSettings::default().seed`
+    std::uint64_t state;
+    static std::uint64_t next(std::uint64_t &x) {
+        std::uint64_t z = (x += kGolden);
         z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
         z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
         return z ^ (z >> 31);
     }
-    Random(std::uint64_t pixel, std::uint32_t sample) : key(mix(pixel * 0x9E3779B97F4A7C15ull + sample)) {}
-    float uniform() {
-        return static_cast<float>(mix(key + 0x9E3779B97F4A7C15ull * ++dimension) >> 40) * (1.0f / 16777216.0f);
+    Random(std::uint64_t pixel, std::uint32_t sample) {
+        std::uint64_t base = kSeed;
+        base = next(base);
+        state = base ^ (pixel << 32 | sample);
+        state = next(state);
     }
+    float uniform() { return static_cast<float>(next(state) >> 40) * (1.0f / 16777216.0f); }
 };
 
 // A piecewise-constant density over [0, 1) proportional to the weights, and its inversion.

@@ -17,7 +17,7 @@ use rayon::prelude::*;
 use crate::embree::{Scene, TriangleMesh};
 use crate::environment::Environment;
 use crate::render::{Image, PrimaryRays, RenderError, Renderer, TILE};
-use crate::sampling::{Counter, cosine_hemisphere, power_heuristic};
+use crate::sampling::{Counter, cosine_hemisphere_up, power_heuristic};
 use crate::settings::Settings;
 
 /// Which estimator of direct light from the environment a render uses.
@@ -486,7 +486,7 @@ impl Context<'_> {
                     u2s.push(u2);
                 }
                 Hit::Ground { p: point } => {
-                    let (direction, pdf) = cosine_hemisphere(Vec3::Y, u1, u2);
+                    let (direction, pdf) = cosine_hemisphere_up(u1, u2);
                     p.throughput *= self.path.ground_albedo;
                     p.origin = point + Vec3::Y * constants.shadow_offset;
                     p.direction = direction;

@@ -5,33 +5,32 @@
 use std::f32::consts::PI;
 
 use aniso::glam::Vec3;
-use rand_chacha::ChaCha8Rng;
-use rand_chacha::rand_core::{RngCore, SeedableRng};
+use rand_xoshiro::SplitMix64;
+use rand_xoshiro::rand_core::{RngCore, SeedableRng};
 
-/// Random numbers that depend only on `(pixel, sample, dimension)`: a ChaCha8 stream per
-/// pixel, positioned at the sample's block, so an image is the same whatever the number of
-/// threads and the order of the tiles.
+/// Random numbers that depend only on `(pixel, sample, dimension)`: SplitMix64 (Vigna's
+/// reference generator), whose `d`-th output is a hash of `key + d * 0x9E37_79B9_7F4A_7C15`, a
+/// counter, keyed by the first output of a SplitMix64 seeded with `base ^ (pixel << 32 |
+/// sample)`, where `base` is the first output of one seeded with `seed` (so that seeds do not
+/// share samples). An image is therefore the same whatever the number of
+/// threads and the order of the tiles; the C++ host draws exactly these numbers.
 pub struct Counter {
-    rng: ChaCha8Rng,
+    rng: SplitMix64,
 }
 
-/// Words of the stream reserved for one sample (dimensions beyond it would overlap the next
-/// sample's; a path of depth `d` uses `6 + 6 d`).
-pub const WORDS_PER_SAMPLE: u64 = 1 << 10;
-
 impl Counter {
-    /// The stream of `pixel` at the start of `sample`.
+    /// The numbers of `pixel`'s `sample`.
+    #[inline]
     pub fn new(seed: u64, pixel: u64, sample: u32) -> Self {
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        rng.set_stream(pixel);
-        rng.set_word_pos(u128::from(sample) * u128::from(WORDS_PER_SAMPLE));
-        Self { rng }
+        let base = SplitMix64::seed_from_u64(seed).next_u64();
+        let key = SplitMix64::seed_from_u64(base ^ (pixel << 32 | u64::from(sample))).next_u64();
+        Self { rng: SplitMix64::seed_from_u64(key) }
     }
 
-    /// The next dimension, uniform in `[0, 1)`.
+    /// The next dimension, uniform in `[0, 1)` (the output's top 24 bits).
     #[inline]
     pub fn uniform(&mut self) -> f32 {
-        (self.rng.next_u32() >> 8) as f32 * (1.0 / (1u32 << 24) as f32)
+        (self.rng.next_u64() >> 40) as f32 * (1.0 / (1u32 << 24) as f32)
     }
 }
 
@@ -142,14 +141,14 @@ impl Distribution2D {
     }
 }
 
-/// A direction about `normal` with density `cos / pi`, and that density.
-pub fn cosine_hemisphere(normal: Vec3, u1: f32, u2: f32) -> (Vec3, f32) {
+/// A direction about `+y` (the ground's normal) with density `cos / pi` (Malley's method:
+/// the unit disc's uniform point `(r cos phi, r sin phi)` lifted to `(x, sqrt(1 - r^2), z)`),
+/// and that density.
+pub fn cosine_hemisphere_up(u1: f32, u2: f32) -> (Vec3, f32) {
     let r = u1.sqrt();
-    let phi = 2.0 * PI * u2;
-    let (x, y) = (r * phi.cos(), r * phi.sin());
-    let z = (1.0 - u1).max(0.0).sqrt();
-    let (t, b) = normal.any_orthonormal_pair();
-    ((t * x + b * y + normal * z).normalize(), z / PI)
+    let (sin, cos) = (2.0 * PI * u2).sin_cos();
+    let direction = Vec3::new(r * cos, (1.0 - u1).max(0.0).sqrt(), r * sin).normalize();
+    (direction, direction.y / PI)
 }
 
 /// Veach's power heuristic (exponent 2) for `a` samples of density `pdf_a` against one of

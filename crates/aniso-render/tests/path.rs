@@ -71,6 +71,13 @@ fn bsdf_sampling_light_sampling_and_mis_agree_in_every_tile() {
     }
 }
 
+/// The furnace test's bounds, Sidak-corrected for a 1% chance of a false alarm in the whole
+/// test: per pixel over about 150 pixels (two-sided `z` 3.9; a plain 3 SE per pixel fails
+/// by chance for about one seed in three), per case for the sum over the pixels (4 cases:
+/// 3.0).
+const PIXEL_Z: f64 = 4.0;
+const SUM_Z: f64 = 3.0;
+
 #[test]
 fn a_white_furnace_gives_the_directional_albedo() {
     let environment = Environment::uniform(Vec3::ONE);
@@ -88,7 +95,7 @@ fn a_white_furnace_gives_the_directional_albedo() {
             };
             let output = render(&renderer, model, &settings, &path, &environment);
             let bsdf = aniso::Bsdf::conductor(settings.models.get(model), Vec3::ONE).unwrap();
-            let mut checked = 0;
+            let (mut checked, mut sum, mut variance) = (0, 0.0, 0.0);
             for y in (1..settings.height).step_by(3) {
                 for x in (1..settings.width).step_by(3) {
                     let Some([normal, tangent, view]) = renderer.shading_point(&settings, x, y).unwrap() else {
@@ -97,14 +104,17 @@ fn a_white_furnace_gives_the_directional_albedo() {
                     let albedo = bsdf.albedo(normal, tangent, view).x;
                     let at = 3 * (y * settings.width + x);
                     let (value, error) = (f64::from(output.image.rgb[at]), f64::from(output.variance.rgb[at]).sqrt());
-                    assert!(value <= 1.0 + 3.0 * error, "{name} {model:?} pixel ({x}, {y}): {value} > 1 + 3 SE");
+                    assert!(value <= 1.0 + PIXEL_Z * error, "{name} {model:?} pixel ({x}, {y}): {value} > 1 + {PIXEL_Z} SE");
                     assert!(
-                        (value - albedo).abs() <= 3.0 * error + 1e-4,
+                        (value - albedo).abs() <= PIXEL_Z * error + 1e-4,
                         "{name} {model:?} pixel ({x}, {y}): furnace {value} +- {error} vs albedo {albedo}"
                     );
-                    checked += 1;
+                    (checked, sum, variance) = (checked + 1, sum + value - albedo, variance + error * error);
                 }
             }
+            // A bias too small for one pixel shows in the sum over all of them.
+            let z = sum / variance.sqrt();
+            assert!(z.abs() <= SUM_Z, "{name} {model:?}: the pixels' differences sum to {z} SE");
             assert!(checked > 20, "{name} {model:?}: only {checked} pixels on the object");
         }
     }
