@@ -23,6 +23,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cfloat>
 #include <array>
 #include <atomic>
 #include <cstdint>
@@ -322,35 +323,33 @@ struct Random {
     float uniform() { return static_cast<float>(next(state) >> 40) * (1.0f / 16777216.0f); }
 };
 
-// A piecewise-constant density over [0, 1) proportional to the weights, and its inversion.
+// A piecewise-constant density over [0, 1) proportional to the weights, and its inversion
+// (the normalized CDF in double; weights all zero are sampled uniformly, with integral 0).
 struct Distribution1D {
-    std::vector<float> weights;
+    std::vector<float> density;
     std::vector<double> cdf;
     double integral = 0.0;
-    explicit Distribution1D(std::vector<float> w) : weights(std::move(w)), cdf(weights.size() + 1, 0.0) {
+    explicit Distribution1D(const std::vector<float> &weights) : density(weights.size(), 1.0f), cdf(weights.size() + 1, 0.0) {
         const double n = static_cast<double>(weights.size());
         for (size_t i = 0; i < weights.size(); i++) cdf[i + 1] = cdf[i] + std::max(weights[i], 0.0f) / n;
         integral = cdf.back();
-        if (integral <= 0.0) {
-            std::fill(weights.begin(), weights.end(), 1.0f);
-            for (size_t i = 0; i <= weights.size(); i++) cdf[i] = static_cast<double>(i) / n;
-            integral = 1.0;
-        }
+        for (size_t i = 0; i <= weights.size(); i++) cdf[i] = integral > 0.0 ? cdf[i] / integral : static_cast<double>(i) / n;
+        if (integral > 0.0)
+            for (size_t i = 0; i < weights.size(); i++) density[i] = static_cast<float>(std::max(weights[i], 0.0f) / integral);
     }
-    float density(size_t bin) const { return static_cast<float>(std::max(weights[bin], 0.0f) / integral); }
     size_t bin_of(float x) const {
-        return std::min(static_cast<size_t>(x * static_cast<float>(weights.size())), weights.size() - 1);
+        return std::min(static_cast<size_t>(x * static_cast<float>(density.size())), density.size() - 1);
     }
     // x in [0, 1), its density and its bin.
     float sample(float u, float &pdf, size_t &bin) const {
-        const double target = static_cast<double>(u) * integral;
+        const double target = static_cast<double>(std::clamp(u, 0.0f, 1.0f));
         bin = static_cast<size_t>(std::upper_bound(cdf.begin(), cdf.end(), target) - cdf.begin());
-        bin = std::min(std::max(bin, size_t{1}), weights.size()) - 1;
+        bin = std::min(std::max(bin, size_t{1}), density.size()) - 1;
         const double mass = cdf[bin + 1] - cdf[bin];
         const double within = mass > 0.0 ? std::clamp((target - cdf[bin]) / mass, 0.0, 1.0) : 0.5;
-        pdf = density(bin);
-        return static_cast<float>(std::min((static_cast<double>(bin) + within) / static_cast<double>(weights.size()),
-                                           1.0 - 1e-16));
+        pdf = density[bin];
+        return static_cast<float>(std::min((static_cast<double>(bin) + within) / static_cast<double>(density.size()),
+                                           1.0 - DBL_EPSILON));
     }
 };
 
@@ -455,42 +454,29 @@ struct Environment {
         }
         return Environment(w, h, std::move(rgb));
     }
-    static void coordinates(V3 d, float &u, float &v, float &sin_theta) {
+    // The radiance from direction d and the solid-angle density with which `sample` draws it.
+    V3 lookup(V3 d, float &pdf) const {
         d = normalize(d);
         const float theta = std::acos(std::clamp(d.y, -1.0f, 1.0f));
         float phi = std::atan2(d.z, d.x);
         if (phi < 0.0f) phi += 2.0f * kPi;
-        u = phi / (2.0f * kPi);
-        v = theta / kPi;
-        sin_theta = std::sin(theta);
-    }
-    V3 texel(float u, float v) const {
-        const int x = std::min(static_cast<int>(u * static_cast<float>(width)), width - 1);
-        const int y = std::min(static_cast<int>(v * static_cast<float>(height)), height - 1);
-        return rgb[static_cast<size_t>(y) * width + x];
-    }
-    V3 radiance(V3 d) const {
-        float u, v, s;
-        coordinates(d, u, v, s);
-        return texel(u, v);
-    }
-    float pdf(V3 d) const {
-        float u, v, s;
-        coordinates(d, u, v, s);
-        if (s <= 0.0f) return 0.0f;
-        const size_t row = marginal.bin_of(v);
-        return marginal.density(row) * rows[row].density(rows[row].bin_of(u)) / (2.0f * kPi * kPi * s);
+        const float u = phi / (2.0f * kPi), v = theta / kPi;
+        const size_t row = std::min(static_cast<size_t>(v * static_cast<float>(height)), static_cast<size_t>(height) - 1);
+        const size_t column = std::min(static_cast<size_t>(u * static_cast<float>(width)), static_cast<size_t>(width) - 1);
+        const float s = std::sqrt(d.x * d.x + d.z * d.z);
+        pdf = s > 0.0f ? marginal.density[row] * rows[row].density[column] / (2.0f * kPi * kPi * s) : 0.0f;
+        return rgb[row * static_cast<size_t>(width) + column];
     }
     // A direction, its radiance and its solid-angle density; false at the poles.
     bool sample(float u1, float u2, V3 &direction, V3 &value, float &pdf) const {
         float pdf_v, pdf_u;
-        size_t row, bin;
+        size_t row, column;
         const float v = marginal.sample(u1, pdf_v, row);
-        const float u = rows[row].sample(u2, pdf_u, bin);
+        const float u = rows[row].sample(u2, pdf_u, column);
         const float theta = v * kPi, phi = u * 2.0f * kPi, s = std::sin(theta);
         if (!(s > 0.0f && pdf_v * pdf_u > 0.0f)) return false;
         direction = {s * std::cos(phi), std::cos(theta), s * std::sin(phi)};
-        value = texel(u, v);
+        value = rgb[row * static_cast<size_t>(width) + column];
         pdf = pdf_v * pdf_u / (2.0f * kPi * kPi * s);
         return true;
     }
@@ -570,8 +556,10 @@ void trace_paths(const Api &api, const AnisoBsdf *bsdf, const Embree &embree, co
             rays++;
             if (query.hit.geomID == RTC_INVALID_GEOMETRY_ID) {
                 // Escaped: the environment, weighted against its own sampling.
-                const float weight = depth == 0 ? 1.0f : power_heuristic(path.pdf, environment.pdf(path.direction));
-                path.radiance = path.radiance + path.throughput * environment.radiance(path.direction) * weight;
+                float light_pdf;
+                const V3 radiance = environment.lookup(path.direction, light_pdf);
+                const float weight = depth == 0 ? 1.0f : power_heuristic(path.pdf, light_pdf);
+                path.radiance = path.radiance + path.throughput * radiance * weight;
                 path.alive = false;
                 continue;
             }

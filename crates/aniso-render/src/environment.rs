@@ -3,7 +3,7 @@
 //! a piecewise-constant 2D distribution over its texels with the exact density.
 //!
 //! Mapping: `theta = acos(d.y)` from the zenith, `phi = atan2(d.z, d.x)` in `[0, 2 pi)`;
-//! texel `(phi / 2 pi, theta / pi)`. Radiance is constant per texel (nearest lookup), so the
+//! texel `(phi / 2 pi, theta / pi)`, `sin theta = |(d.x, d.z)|`. Radiance is constant per texel (nearest lookup), so the
 //! sampled density `p(u, v) / (2 pi^2 sin theta)` is exactly proportional to the map where
 //! the weights are `luminance sin theta`.
 
@@ -44,8 +44,17 @@ pub enum EnvironmentError {
 pub struct Environment {
     width: usize,
     height: usize,
-    rgb: Vec<Vec3>,
+    /// Per texel, row by row: its radiance and its sampling density, side by side (one load).
+    texels: Vec<Texel>,
     distribution: Distribution2D,
+}
+
+/// One texel's radiance and the density over `(u, v)` with which the map is sampled there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C, align(16))]
+struct Texel {
+    radiance: Vec3,
+    density: f32,
 }
 
 /// Luminance of linear sRGB (Rec. 709 weights).
@@ -64,7 +73,9 @@ impl Environment {
             })
             .collect();
         let distribution = Distribution2D::new(&weights, width, height);
-        Self { width, height, rgb, distribution }
+        let texels =
+            rgb.into_iter().enumerate().map(|(i, radiance)| Texel { radiance, density: distribution.cell_density(i) });
+        Self { width, height, texels: texels.collect(), distribution }
     }
 
     /// Radiance `value` from every direction (the white furnace).
@@ -120,45 +131,47 @@ impl Environment {
 
     /// The map as a linear image, top row (the zenith) first: what [`Self::from_file`] reads.
     pub fn to_image(&self) -> Image {
-        let rgb = self.rgb.iter().flat_map(|c| c.to_array()).collect();
+        let rgb = self.texels.iter().flat_map(|t| t.radiance.to_array()).collect();
         Image { width: self.width, height: self.height, rgb }
     }
 
-    fn texel(&self, [u, v]: [f32; 2]) -> Vec3 {
-        let x = ((u * self.width as f32) as usize).min(self.width - 1);
-        let y = ((v * self.height as f32) as usize).min(self.height - 1);
-        self.rgb[y * self.width + x]
-    }
-
-    fn coordinates(direction: Vec3) -> ([f32; 2], f32) {
+    /// The radiance arriving from `direction` (towards the environment) and the solid-angle
+    /// density with which [`Self::sample`] draws it: `p(u, v) / (2 pi^2 sin theta)`.
+    #[inline]
+    pub fn lookup(&self, direction: Vec3) -> (Vec3, f32) {
         let d = direction.normalize();
         let theta = d.y.clamp(-1.0, 1.0).acos();
         let phi = d.z.atan2(d.x).rem_euclid(2.0 * PI);
-        ([phi / (2.0 * PI), theta / PI], theta.sin())
+        let (u, v) = (phi / (2.0 * PI), theta / PI);
+        let x = ((u * self.width as f32) as usize).min(self.width - 1);
+        let y = ((v * self.height as f32) as usize).min(self.height - 1);
+        let texel = self.texels[y * self.width + x];
+        let sin = (d.x * d.x + d.z * d.z).sqrt();
+        (texel.radiance, if sin > 0.0 { texel.density / (2.0 * PI * PI * sin) } else { 0.0 })
     }
 
     /// The radiance arriving from `direction` (towards the environment).
     pub fn radiance(&self, direction: Vec3) -> Vec3 {
-        self.texel(Self::coordinates(direction).0)
+        self.lookup(direction).0
     }
 
     /// The solid-angle density with which [`Self::sample`] draws `direction`.
     pub fn pdf(&self, direction: Vec3) -> f32 {
-        let (uv, sin) = Self::coordinates(direction);
-        if sin <= 0.0 { 0.0 } else { self.distribution.pdf(uv) / (2.0 * PI * PI * sin) }
+        self.lookup(direction).1
     }
 
     /// A direction drawn in proportion to radiance times `sin theta` per texel: the direction,
     /// its radiance and its solid-angle density (`None` at the poles).
+    #[inline]
     pub fn sample(&self, u1: f32, u2: f32) -> Option<(Vec3, Vec3, f32)> {
-        let (uv, pdf_uv) = self.distribution.sample(u1, u2);
-        let (theta, phi) = (uv[1] * PI, uv[0] * 2.0 * PI);
+        let ([u, v], pdf_uv, cell) = self.distribution.sample(u1, u2);
+        let (theta, phi) = (v * PI, u * 2.0 * PI);
         let sin = theta.sin();
         if !(sin > 0.0 && pdf_uv > 0.0) {
             return None;
         }
         let direction = Vec3::new(sin * phi.cos(), theta.cos(), sin * phi.sin());
-        Some((direction, self.texel(uv), pdf_uv / (2.0 * PI * PI * sin)))
+        Some((direction, self.texels[cell].radiance, pdf_uv / (2.0 * PI * PI * sin)))
     }
 }
 
@@ -202,10 +215,11 @@ mod tests {
         std::fs::remove_dir_all(&folder).unwrap();
         // EXR stores f32: every texel comes back exactly. RGBE keeps 8 bits of mantissa under
         // the largest channel's exponent.
-        assert_eq!(from_exr.rgb, studio.rgb);
+        assert_eq!(from_exr.texels, studio.texels);
         assert_eq!((from_hdr.width, from_hdr.height), (studio.width, studio.height));
-        for (got, want) in from_hdr.rgb.iter().zip(&studio.rgb) {
-            assert!((*got - *want).abs().max_element() <= want.max_element() / 128.0, "{got} vs {want}");
+        for (got, want) in from_hdr.texels.iter().zip(&studio.texels) {
+            let (got, want) = (got.radiance, want.radiance);
+            assert!((got - want).abs().max_element() <= want.max_element() / 128.0, "{got} vs {want}");
         }
         let bad = Environment::from_file(&folder.join("missing.exr")).unwrap_err().to_string();
         assert!(bad.contains("missing.exr"), "{bad}");

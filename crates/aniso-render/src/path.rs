@@ -377,12 +377,13 @@ impl Context<'_> {
         // Escaped paths see the environment.
         for (p, hit) in paths.iter_mut().zip(&hits) {
             if p.alive && hit.is_none() {
+                let (radiance, light_pdf) = self.environment.lookup(p.direction);
                 let weight = match (depth, self.path.strategy) {
                     (0, _) | (_, Strategy::Bsdf) => 1.0,
                     (_, Strategy::Light) => 0.0,
-                    (_, Strategy::Mis) => power_heuristic(p.pdf, self.environment.pdf(p.direction)),
+                    (_, Strategy::Mis) => power_heuristic(p.pdf, light_pdf),
                 };
-                p.radiance += p.throughput * self.environment.radiance(p.direction) * weight;
+                p.radiance += p.throughput * radiance * weight;
                 p.alive = false;
             }
         }

@@ -34,61 +34,47 @@ impl Counter {
     }
 }
 
-/// A piecewise-constant density over `[0, 1)` proportional to `weights` (each bin `1/n`
-/// wide), and its inversion.
-#[derive(Debug, Clone)]
-pub struct Distribution1D {
-    weights: Vec<f32>,
-    cdf: Vec<f64>,
-    integral: f64,
-    /// `guide[j]`: the last bin whose CDF is at most `j / n` of the total, where the search
-    /// for a target in `[j / n, (j + 1) / n)` starts (then it steps forward).
-    guide: Vec<u32>,
+/// A piecewise-constant density over `[0, 1)` with `n` bins, each `1/n` wide, read from
+/// slices: the normalized CDF (`n + 1` values from 0 to 1), the density per bin and a guide
+/// table. [`Distribution1D`] owns one; [`Distribution2D`] keeps its rows side by side.
+#[derive(Debug, Clone, Copy)]
+struct Piecewise<'a> {
+    cdf: &'a [f64],
+    density: &'a [f32],
+    /// `guide[j]`: the last bin whose CDF is at most `j / n`, where the search for a `u` in
+    /// `[j / n, (j + 1) / n)` starts (then it steps forward).
+    guide: &'a [u32],
 }
 
-impl Distribution1D {
-    /// The distribution of non-negative `weights`; all zero is uniform.
-    pub fn new(weights: Vec<f32>) -> Self {
-        let n = weights.len().max(1);
-        let mut cdf = Vec::with_capacity(n + 1);
-        let mut total = 0.0f64;
-        cdf.push(0.0);
-        for &w in &weights {
-            total += f64::from(w.max(0.0)) / n as f64;
-            cdf.push(total);
-        }
-        let (weights, integral) = if total <= 0.0 {
-            cdf = (0..=n).map(|i| i as f64 / n as f64).collect();
-            (vec![1.0; n], 1.0)
-        } else {
-            (weights, total)
-        };
-        let guide = (0..n)
-            .map(|j| (cdf[..n].partition_point(|&c| c <= integral * j as f64 / n as f64).max(1) - 1) as u32)
-            .collect();
-        Self { weights, cdf, integral, guide }
+/// What [`Piecewise`] is built from: `weights` as `(cdf, density, guide, integral)`; all zero
+/// (or none) is uniform, with `integral` 0.
+fn tabulate(weights: &[f32]) -> (Vec<f64>, Vec<f32>, Vec<u32>, f64) {
+    let n = weights.len().max(1);
+    let mut cdf = Vec::with_capacity(n + 1);
+    let mut total = 0.0f64;
+    cdf.push(0.0);
+    for &w in weights {
+        total += f64::from(w.max(0.0)) / n as f64;
+        cdf.push(total);
     }
+    let density: Vec<f32> = if total > 0.0 {
+        cdf.iter_mut().for_each(|c| *c /= total);
+        weights.iter().map(|&w| (f64::from(w.max(0.0)) / total) as f32).collect()
+    } else {
+        cdf = (0..=n).map(|i| i as f64 / n as f64).collect();
+        vec![1.0; n]
+    };
+    let guide = (0..n).map(|j| (cdf[..n].partition_point(|&c| c <= j as f64 / n as f64).max(1) - 1) as u32).collect();
+    (cdf, density, guide, total)
+}
 
-    /// `int_0^1` of the weights (bin value times width, summed).
-    pub fn integral(&self) -> f64 {
-        self.integral
-    }
-
-    /// Number of bins.
-    pub fn len(&self) -> usize {
-        self.weights.len()
-    }
-
-    /// Whether there are no bins (never: an empty list becomes one uniform bin).
-    pub fn is_empty(&self) -> bool {
-        self.weights.is_empty()
-    }
-
+impl Piecewise<'_> {
     /// `x` in `[0, 1)` for uniform `u`, with its density and bin.
-    pub fn sample(&self, u: f32) -> (f32, f32, usize) {
-        let n = self.weights.len();
+    #[inline]
+    fn sample(self, u: f32) -> (f32, f32, usize) {
+        let n = self.density.len();
         let u = u.clamp(0.0, 1.0);
-        let target = f64::from(u) * self.integral;
+        let target = f64::from(u);
         let mut bin = self.guide[((u * n as f32) as usize).min(n - 1)] as usize;
         while bin + 1 < n && self.cdf[bin + 1] <= target {
             bin += 1;
@@ -96,48 +82,127 @@ impl Distribution1D {
         let mass = self.cdf[bin + 1] - self.cdf[bin];
         let within = if mass > 0.0 { ((target - self.cdf[bin]) / mass).clamp(0.0, 1.0) } else { 0.5 };
         let x = ((bin as f64 + within) / n as f64).min(1.0 - f64::EPSILON) as f32;
-        (x, self.density(bin), bin)
+        (x, self.density[bin], bin)
+    }
+
+    /// The bin of `x` in `[0, 1]`.
+    #[inline]
+    fn bin(self, x: f32) -> usize {
+        ((x * self.density.len() as f32) as usize).min(self.density.len() - 1)
+    }
+}
+
+/// A piecewise-constant density over `[0, 1)` proportional to `weights` (each bin `1/n`
+/// wide), and its inversion.
+#[derive(Debug, Clone)]
+pub struct Distribution1D {
+    cdf: Vec<f64>,
+    density: Vec<f32>,
+    guide: Vec<u32>,
+    integral: f64,
+}
+
+impl Distribution1D {
+    /// The distribution of non-negative `weights`; all zero is uniform.
+    pub fn new(weights: &[f32]) -> Self {
+        let (cdf, density, guide, integral) = tabulate(weights);
+        Self { cdf, density, guide, integral }
+    }
+
+    fn piecewise(&self) -> Piecewise<'_> {
+        Piecewise { cdf: &self.cdf, density: &self.density, guide: &self.guide }
+    }
+
+    /// `int_0^1` of the weights (bin value times width, summed; 0 for weights all zero).
+    pub fn integral(&self) -> f64 {
+        self.integral
+    }
+
+    /// Number of bins.
+    pub fn len(&self) -> usize {
+        self.density.len()
+    }
+
+    /// Whether there are no bins (never: an empty list becomes one uniform bin).
+    pub fn is_empty(&self) -> bool {
+        self.density.is_empty()
+    }
+
+    /// `x` in `[0, 1)` for uniform `u`, with its density and bin.
+    pub fn sample(&self, u: f32) -> (f32, f32, usize) {
+        self.piecewise().sample(u)
     }
 
     /// The density in bin `bin`.
     pub fn density(&self, bin: usize) -> f32 {
-        (f64::from(self.weights[bin].max(0.0)) / self.integral) as f32
+        self.density[bin]
     }
 
     /// The bin of `x` in `[0, 1]`.
     pub fn bin(&self, x: f32) -> usize {
-        ((x * self.weights.len() as f32) as usize).min(self.weights.len() - 1)
+        self.piecewise().bin(x)
     }
 }
 
 /// A piecewise-constant density over `[0, 1)^2` on a `width x height` grid of weights (rows
-/// top to bottom): the marginal over rows, then the row's conditional.
+/// top to bottom): the marginal over rows, then the row's conditional, the rows' tables side
+/// by side in three flat arrays.
 #[derive(Debug, Clone)]
 pub struct Distribution2D {
-    rows: Vec<Distribution1D>,
+    width: usize,
     marginal: Distribution1D,
+    cdf: Vec<f64>,
+    density: Vec<f32>,
+    guide: Vec<u32>,
 }
 
 impl Distribution2D {
     /// The distribution of `weights` (`width * height`, row-major).
     pub fn new(weights: &[f32], width: usize, height: usize) -> Self {
-        let rows: Vec<Distribution1D> =
-            (0..height).map(|y| Distribution1D::new(weights[y * width..(y + 1) * width].to_vec())).collect();
-        let marginal = Distribution1D::new(rows.iter().map(|row| row.integral() as f32).collect());
-        Self { rows, marginal }
+        assert!(width > 0 && height > 0 && weights.len() == width * height, "a weight per cell");
+        let (mut cdf, mut density, mut guide) = (Vec::new(), Vec::new(), Vec::new());
+        let mut integrals = Vec::with_capacity(height);
+        for row in weights.chunks_exact(width) {
+            let (c, d, g, integral) = tabulate(row);
+            cdf.extend(c);
+            density.extend(d);
+            guide.extend(g);
+            integrals.push(integral as f32);
+        }
+        Self { width, marginal: Distribution1D::new(&integrals), cdf, density, guide }
     }
 
-    /// `(u, v)` and its density for two uniform numbers.
-    pub fn sample(&self, u1: f32, u2: f32) -> ([f32; 2], f32) {
+    fn row(&self, row: usize) -> Piecewise<'_> {
+        let w = self.width;
+        Piecewise {
+            cdf: &self.cdf[row * (w + 1)..(row + 1) * (w + 1)],
+            density: &self.density[row * w..(row + 1) * w],
+            guide: &self.guide[row * w..(row + 1) * w],
+        }
+    }
+
+    /// `(u, v)`, its density and its cell (`row * width + column`) for two uniform numbers.
+    #[inline]
+    pub fn sample(&self, u1: f32, u2: f32) -> ([f32; 2], f32, usize) {
         let (v, pdf_v, row) = self.marginal.sample(u1);
-        let (u, pdf_u, _) = self.rows[row].sample(u2);
-        ([u, v], pdf_v * pdf_u)
+        let (u, pdf_u, column) = self.row(row).sample(u2);
+        ([u, v], pdf_v * pdf_u, row * self.width + column)
+    }
+
+    /// The density of cell `cell` (what [`Self::sample`] returns for a point in it).
+    pub fn cell_density(&self, cell: usize) -> f32 {
+        self.marginal.density(cell / self.width) * self.density[cell]
+    }
+
+    /// The cell of `(u, v)` in `[0, 1]^2`.
+    pub fn cell(&self, [u, v]: [f32; 2]) -> usize {
+        let row = self.marginal.bin(v);
+        row * self.width + self.row(row).bin(u)
     }
 
     /// The density at `(u, v)`.
-    pub fn pdf(&self, [u, v]: [f32; 2]) -> f32 {
-        let row = self.marginal.bin(v);
-        self.marginal.density(row) * self.rows[row].density(self.rows[row].bin(u))
+    pub fn pdf(&self, uv: [f32; 2]) -> f32 {
+        self.cell_density(self.cell(uv))
     }
 }
 
@@ -172,7 +237,8 @@ mod tests {
     #[test]
     fn the_2d_density_integrates_to_one_and_matches_its_sampling() {
         let (w, h) = (8, 4);
-        let weights: Vec<f32> = (0..w * h).map(|i| ((i * 7) % 5) as f32).collect();
+        // Row 2 is black: it must never be drawn.
+        let weights: Vec<f32> = (0..w * h).map(|i| if i / w == 2 { 0.0 } else { ((i * 7) % 5) as f32 }).collect();
         let d = Distribution2D::new(&weights, w, h);
         // Exact: the density is constant per cell.
         let total: f32 = (0..w * h)
@@ -182,9 +248,10 @@ mod tests {
         assert!((total - 1.0).abs() < 1e-5, "{total}");
         for i in 0..500 {
             let (u1, u2) = ((i as f32 * 0.618_034) % 1.0, (i as f32 * 0.414_213_5) % 1.0);
-            let (uv, pdf) = d.sample(u1, u2);
+            let (uv, pdf, cell) = d.sample(u1, u2);
             assert!((d.pdf(uv) - pdf).abs() <= 1e-5 * pdf, "{uv:?}: {pdf} vs {}", d.pdf(uv));
-            let cell = (uv[1] * h as f32) as usize * w + (uv[0] * w as f32) as usize;
+            assert_eq!(cell, (uv[1] * h as f32) as usize * w + (uv[0] * w as f32) as usize);
+            assert_eq!(d.cell_density(cell), pdf);
             assert!(weights[cell] > 0.0, "sampled a cell of weight 0");
         }
     }
@@ -202,11 +269,10 @@ mod tests {
                 }
             })
             .collect();
-        let d = Distribution1D::new(weights);
+        let d = Distribution1D::new(&weights);
         for i in 0..100_000 {
             let u = i as f32 / 100_000.0;
-            let target = f64::from(u) * d.integral;
-            let want = d.cdf.partition_point(|&c| c <= target).clamp(1, 300) - 1;
+            let want = d.cdf.partition_point(|&c| c <= f64::from(u)).clamp(1, 300) - 1;
             assert_eq!(d.sample(u).2, want, "u = {u}");
         }
     }
