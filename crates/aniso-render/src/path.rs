@@ -191,6 +191,46 @@ struct TileSums {
     busy: Duration,
 }
 
+/// A light sample and its shadow ray.
+struct Shadow {
+    path: usize,
+    hit: Hit,
+    origin: Vec3,
+    direction: Vec3,
+    distance: f32,
+    /// `Le / pdf_light` (the light's radiance for a delta light).
+    radiance: Vec3,
+    /// The light's density (0 for a delta light: nothing to weigh against).
+    pdf: f32,
+}
+
+/// The buffers of one tile's wavefront, reused from bounce to bounce and sample to sample.
+#[derive(Default)]
+struct Wavefront {
+    paths: Vec<PathState>,
+    /// Per path: Embree's hit (distance, geometry), then where the segment ended.
+    found: Vec<Option<(f32, u32)>>,
+    hits: Vec<Option<Hit>>,
+    shadows: Vec<Shadow>,
+    visible: Vec<bool>,
+    /// The object's visible light samples: the BSDF's inputs, and per sample the path, `Le /
+    /// pdf_light` and `pdf_light`.
+    shading: ShadingBuf,
+    pending: Vec<(usize, Vec3, f32)>,
+    f: Soa3Buf,
+    pdf: Vec<f32>,
+    /// The object's continuations: per sample the path, point and normal, then the inputs
+    /// and outputs of the BSDF's sampling.
+    object: Vec<(usize, Vec3, Vec3)>,
+    normal: Soa3Buf,
+    tangent: Soa3Buf,
+    view: Soa3Buf,
+    u1: Vec<f32>,
+    u2: Vec<f32>,
+    light: Soa3Buf,
+    weight: Soa3Buf,
+}
+
 impl Renderer {
     /// The scene's meshes, with the ground (a large square just below the object) last.
     fn path_scene(&self, ground: bool) -> Result<(Scene, Option<u32>, f32), RenderError> {
@@ -302,33 +342,33 @@ impl Context<'_> {
             embree: Duration::ZERO,
             busy: Duration::ZERO,
         };
+        let mut wavefront = Wavefront::default();
         for sample in 0..self.path.spp {
-            let mut paths: Vec<PathState> = (0..width * height)
-                .map(|i| {
-                    let (x, y) = (x0 + i % width, y0 + i / width);
-                    let mut rng = Counter::new(self.path.seed, (y * settings.width + x) as u64, sample);
-                    let (jx, jy) = (rng.uniform(), rng.uniform());
-                    let (jx, jy) = if self.path.jitter { (jx, jy) } else { (0.5, 0.5) };
-                    let direction = camera.direction_at(x as f32 + jx, y as f32 + jy, settings.width, settings.height);
-                    PathState {
-                        pixel: i,
-                        origin: camera.origin,
-                        direction,
-                        throughput: Vec3::ONE,
-                        radiance: Vec3::ZERO,
-                        pdf: 0.0,
-                        rng,
-                        alive: true,
-                    }
-                })
-                .collect();
+            wavefront.paths.clear();
+            wavefront.paths.extend((0..width * height).map(|i| {
+                let (x, y) = (x0 + i % width, y0 + i / width);
+                let mut rng = Counter::new(self.path.seed, (y * settings.width + x) as u64, sample);
+                let (jx, jy) = (rng.uniform(), rng.uniform());
+                let (jx, jy) = if self.path.jitter { (jx, jy) } else { (0.5, 0.5) };
+                let direction = camera.direction_at(x as f32 + jx, y as f32 + jy, settings.width, settings.height);
+                PathState {
+                    pixel: i,
+                    origin: camera.origin,
+                    direction,
+                    throughput: Vec3::ONE,
+                    radiance: Vec3::ZERO,
+                    pdf: 0.0,
+                    rng,
+                    alive: true,
+                }
+            }));
             for depth in 0..=self.path.max_depth {
-                self.bounce(&mut paths, depth, &mut sums);
-                if !paths.iter().any(|p| p.alive) {
+                self.bounce(&mut wavefront, depth, &mut sums);
+                if !wavefront.paths.iter().any(|p| p.alive) {
                     break;
                 }
             }
-            for p in &paths {
+            for p in &wavefront.paths {
                 let value = if p.radiance.is_finite() { p.radiance } else { Vec3::ZERO };
                 sums.sum[p.pixel] += value;
                 sums.sum2[p.pixel] += value * value;
@@ -346,36 +386,54 @@ impl Context<'_> {
 
     /// Traces every live path's segment, adds what it sees, and (below the maximum depth)
     /// samples the lights at its end and continues it.
-    fn bounce(&self, paths: &mut [PathState], depth: u32, sums: &mut TileSums) {
-        let description = self.renderer.description();
-        let constants = &description.constants;
+    fn bounce(&self, wavefront: &mut Wavefront, depth: u32, sums: &mut TileSums) {
         let traced = Instant::now();
-        let found: Vec<Option<(f32, u32)>> = paths
-            .iter()
-            .map(|p| {
-                p.alive
-                    .then(|| self.scene.intersect(p.origin.to_array(), p.direction.to_array(), f32::INFINITY))
-                    .flatten()
-            })
-            .collect();
+        wavefront.found.clear();
+        wavefront.found.extend(wavefront.paths.iter().map(|p| {
+            p.alive.then(|| self.scene.intersect(p.origin.to_array(), p.direction.to_array(), f32::INFINITY)).flatten()
+        }));
         sums.embree += traced.elapsed();
-        let hits: Vec<Option<Hit>> = paths
-            .iter()
-            .zip(found)
-            .map(|(p, found)| {
-                let (t, geometry) = found?;
-                let point = p.origin + p.direction * t;
-                Some(if Some(geometry) == self.ground {
-                    Hit::Ground { p: point }
+        sums.rays += wavefront.paths.iter().filter(|p| p.alive).count() as u64;
+        self.ends(wavefront, depth);
+        if depth == self.path.max_depth {
+            return;
+        }
+        self.light_samples(wavefront, sums);
+        self.continuations(wavefront);
+        // Russian roulette (one dimension, drawn on every live path).
+        for (p, hit) in wavefront.paths.iter_mut().zip(&wavefront.hits) {
+            if hit.is_none() || !p.alive {
+                continue;
+            }
+            let u = p.rng.uniform();
+            if depth + 1 >= self.path.roulette_depth {
+                let survive = p.throughput.max_element().clamp(0.05, 1.0);
+                if u >= survive {
+                    p.alive = false;
                 } else {
-                    let normal = description.surfaces[geometry as usize].0.normal(point);
-                    Hit::Object { p: point, normal, tangent: description.tangent(point, normal) }
-                })
+                    p.throughput /= survive;
+                }
+            }
+        }
+    }
+
+    /// Where each traced segment ended (the analytic normal and brush tangent on the object);
+    /// escaped paths see the environment and end.
+    fn ends(&self, wavefront: &mut Wavefront, depth: u32) {
+        let description = self.renderer.description();
+        let Wavefront { paths, found, hits, .. } = wavefront;
+        hits.clear();
+        hits.extend(paths.iter().zip(found.iter()).map(|(p, found)| {
+            let (t, geometry) = (*found)?;
+            let point = p.origin + p.direction * t;
+            Some(if Some(geometry) == self.ground {
+                Hit::Ground { p: point }
+            } else {
+                let normal = description.surfaces[geometry as usize].0.normal(point);
+                Hit::Object { p: point, normal, tangent: description.tangent(point, normal) }
             })
-            .collect();
-        sums.rays += paths.iter().filter(|p| p.alive).count() as u64;
-        // Escaped paths see the environment.
-        for (p, hit) in paths.iter_mut().zip(&hits) {
+        }));
+        for (p, hit) in paths.iter_mut().zip(hits.iter()) {
             if p.alive && hit.is_none() {
                 let (radiance, light_pdf) = self.environment.lookup(p.direction);
                 let weight = match (depth, self.path.strategy) {
@@ -387,30 +445,21 @@ impl Context<'_> {
                 p.alive = false;
             }
         }
-        if depth == self.path.max_depth {
-            return;
-        }
-        // Light samples: the environment (two dimensions, drawn whatever the strategy so that
-        // every path uses the same dimensions) and the scene's light.
-        // First every light sample and its shadow ray, then the rays in one go (timed as
-        // Embree's share), then the contributions.
-        struct Shadow {
-            path: usize,
-            hit: Hit,
-            origin: Vec3,
-            direction: Vec3,
-            distance: f32,
-            /// `Le / pdf_light` (the light's radiance for a delta light).
-            radiance: Vec3,
-            /// The light's density (0 for a delta light: nothing to weigh against).
-            pdf: f32,
-        }
-        let mut shadows: Vec<Shadow> = Vec::with_capacity(paths.len());
-        for (index, (p, hit)) in paths.iter_mut().zip(&hits).enumerate() {
+    }
+
+    /// Light samples at every hit: the environment (two dimensions, drawn whatever the
+    /// strategy so that every path uses the same dimensions) and the scene's light. First
+    /// every sample and its shadow ray, then the rays in one go (timed as Embree's share),
+    /// then the contributions, the object's through the BSDF's batches.
+    fn light_samples(&self, wavefront: &mut Wavefront, sums: &mut TileSums) {
+        let shadow_offset = self.renderer.description().constants.shadow_offset;
+        let Wavefront { paths, hits, shadows, visible, shading, pending, f, pdf, .. } = wavefront;
+        shadows.clear();
+        for (index, (p, hit)) in paths.iter_mut().zip(hits.iter()).enumerate() {
             let Some(hit) = *hit else { continue };
             let (u1, u2) = (p.rng.uniform(), p.rng.uniform());
             let (point, normal) = hit.point_normal();
-            let origin = point + normal * constants.shadow_offset;
+            let origin = point + normal * shadow_offset;
             if self.path.strategy != Strategy::Bsdf
                 && let Some((direction, radiance, pdf)) = self.environment.sample(u1, u2)
                 && direction.dot(normal) > 0.0
@@ -434,15 +483,15 @@ impl Context<'_> {
             }
         }
         let timed = Instant::now();
-        let visible: Vec<bool> = shadows
-            .iter()
-            .map(|s| !self.scene.occluded(s.origin.to_array(), s.direction.to_array(), s.distance))
-            .collect();
+        visible.clear();
+        visible.extend(
+            shadows.iter().map(|s| !self.scene.occluded(s.origin.to_array(), s.direction.to_array(), s.distance)),
+        );
         sums.embree += timed.elapsed();
         sums.rays += shadows.len() as u64;
-        let mut shading = ShadingBuf::with_capacity(shadows.len());
-        let mut pending: Vec<(usize, Vec3, f32)> = Vec::new(); // path, Le / pdf_light, pdf_light
-        for (shadow, _) in shadows.iter().zip(&visible).filter(|(_, visible)| **visible) {
+        shading.clear();
+        pending.clear();
+        for (shadow, _) in shadows.iter().zip(visible.iter()).filter(|(_, visible)| **visible) {
             let p = &mut paths[shadow.path];
             match shadow.hit {
                 Hit::Object { normal, tangent, .. } => {
@@ -457,24 +506,37 @@ impl Context<'_> {
                 }
             }
         }
-        if !shading.is_empty() {
-            let n = shading.len();
-            let (mut f, mut pdf) = (Soa3Buf::zeros(n), vec![0.0f32; n]);
-            let batch = shading.batch();
-            self.bsdf.eval_batch(&batch, f.as_soa_mut()).expect("equal lengths, level checked at start");
-            self.bsdf.pdf_batch(&batch, &mut pdf).expect("equal lengths, level checked at start");
-            for (k, &(index, radiance, light_pdf)) in pending.iter().enumerate() {
-                let cos = batch.light.get(k).dot(batch.normal.get(k)).max(0.0);
-                let weight = self.light_weight(light_pdf, pdf[k]);
-                let p = &mut paths[index];
-                p.radiance += p.throughput * f.get(k) * radiance * (cos * weight);
-            }
+        if shading.is_empty() {
+            return;
         }
-        // Continuations: the BSDF's samples for the object, cosine samples for the ground.
-        let mut object = Vec::new();
-        let (mut normals, mut tangents, mut views) = (Soa3Buf::zeros(0), Soa3Buf::zeros(0), Soa3Buf::zeros(0));
-        let (mut u1s, mut u2s) = (Vec::new(), Vec::new());
-        for (index, (p, hit)) in paths.iter_mut().zip(&hits).enumerate() {
+        let n = shading.len();
+        f.reset_zeros(n);
+        pdf.clear();
+        pdf.resize(n, 0.0);
+        let batch = shading.batch();
+        self.bsdf.eval_batch(&batch, f.as_soa_mut()).expect("equal lengths, level checked at start");
+        self.bsdf.pdf_batch(&batch, pdf).expect("equal lengths, level checked at start");
+        for (k, &(index, radiance, light_pdf)) in pending.iter().enumerate() {
+            let cos = batch.light.get(k).dot(batch.normal.get(k)).max(0.0);
+            let weight = self.light_weight(light_pdf, pdf[k]);
+            let p = &mut paths[index];
+            p.radiance += p.throughput * f.get(k) * radiance * (cos * weight);
+        }
+    }
+
+    /// Continuations: the BSDF's samples for the object (one batch), cosine samples for the
+    /// ground.
+    fn continuations(&self, wavefront: &mut Wavefront) {
+        let shadow_offset = self.renderer.description().constants.shadow_offset;
+        let Wavefront { paths, hits, object, normal: normals, tangent: tangents, view: views, u1: u1s, u2: u2s, .. } =
+            wavefront;
+        object.clear();
+        for buf in [&mut *normals, &mut *tangents, &mut *views] {
+            buf.clear();
+        }
+        u1s.clear();
+        u2s.clear();
+        for (index, (p, hit)) in paths.iter_mut().zip(hits.iter()).enumerate() {
             let Some(hit) = *hit else { continue };
             let (u1, u2) = (p.rng.uniform(), p.rng.uniform());
             match hit {
@@ -489,49 +551,33 @@ impl Context<'_> {
                 Hit::Ground { p: point } => {
                     let (direction, pdf) = cosine_hemisphere_up(u1, u2);
                     p.throughput *= self.path.ground_albedo;
-                    p.origin = point + Vec3::Y * constants.shadow_offset;
+                    p.origin = point + Vec3::Y * shadow_offset;
                     p.direction = direction;
                     p.pdf = pdf;
                 }
             }
         }
-        if !object.is_empty() {
-            let n = object.len();
-            let (mut light, mut pdf, mut weight) = (Soa3Buf::zeros(n), vec![0.0f32; n], Soa3Buf::zeros(n));
-            let input = SampleBatch {
-                normal: normals.as_soa(),
-                tangent: tangents.as_soa(),
-                view: views.as_soa(),
-                u1: &u1s,
-                u2: &u2s,
-            };
-            let out = SampleOut { light: light.as_soa_mut(), pdf: &mut pdf, weight: weight.as_soa_mut() };
-            self.bsdf.sample_batch(&input, out).expect("equal lengths, level checked at start");
-            for (k, &(index, point, normal)) in object.iter().enumerate() {
-                let p = &mut paths[index];
-                if pdf[k] > 0.0 {
-                    p.throughput *= weight.get(k);
-                    p.origin = point + normal * constants.shadow_offset;
-                    p.direction = light.get(k);
-                    p.pdf = pdf[k];
-                } else {
-                    p.alive = false;
-                }
-            }
+        if object.is_empty() {
+            return;
         }
-        // Russian roulette (one dimension, drawn on every live path).
-        for (p, hit) in paths.iter_mut().zip(&hits) {
-            if hit.is_none() || !p.alive {
-                continue;
-            }
-            let u = p.rng.uniform();
-            if depth + 1 >= self.path.roulette_depth {
-                let survive = p.throughput.max_element().clamp(0.05, 1.0);
-                if u >= survive {
-                    p.alive = false;
-                } else {
-                    p.throughput /= survive;
-                }
+        let n = object.len();
+        let Wavefront { paths, object, normal, tangent, view, u1, u2, light, pdf, weight, .. } = wavefront;
+        light.reset_zeros(n);
+        weight.reset_zeros(n);
+        pdf.clear();
+        pdf.resize(n, 0.0);
+        let input = SampleBatch { normal: normal.as_soa(), tangent: tangent.as_soa(), view: view.as_soa(), u1, u2 };
+        let out = SampleOut { light: light.as_soa_mut(), pdf, weight: weight.as_soa_mut() };
+        self.bsdf.sample_batch(&input, out).expect("equal lengths, level checked at start");
+        for (k, &(index, point, normal)) in object.iter().enumerate() {
+            let p = &mut paths[index];
+            if pdf[k] > 0.0 {
+                p.throughput *= weight.get(k);
+                p.origin = point + normal * shadow_offset;
+                p.direction = light.get(k);
+                p.pdf = pdf[k];
+            } else {
+                p.alive = false;
             }
         }
     }

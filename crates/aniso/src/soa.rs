@@ -149,6 +149,21 @@ impl Soa3Buf {
         self.x.len()
     }
 
+    /// Removes every vector, keeping the storage.
+    pub fn clear(&mut self) {
+        self.x.clear();
+        self.y.clear();
+        self.z.clear();
+    }
+
+    /// `n` zero vectors in the storage already held (for an output batch).
+    pub fn reset_zeros(&mut self, n: usize) {
+        for column in [&mut self.x, &mut self.y, &mut self.z] {
+            column.clear();
+            column.resize(n, 0.0);
+        }
+    }
+
     /// Whether there are none.
     pub fn is_empty(&self) -> bool {
         self.x.is_empty()
@@ -221,9 +236,7 @@ impl ShadingBuf {
     /// Removes every point, keeping the storage.
     pub fn clear(&mut self) {
         for columns in [&mut self.normal, &mut self.tangent, &mut self.light, &mut self.view] {
-            columns.x.clear();
-            columns.y.clear();
-            columns.z.clear();
+            columns.clear();
         }
     }
 
