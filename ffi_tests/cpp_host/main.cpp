@@ -345,11 +345,12 @@ struct Distribution1D {
         const double target = static_cast<double>(std::clamp(u, 0.0f, 1.0f));
         bin = static_cast<size_t>(std::upper_bound(cdf.begin(), cdf.end(), target) - cdf.begin());
         bin = std::min(std::max(bin, size_t{1}), density.size()) - 1;
-        const double mass = cdf[bin + 1] - cdf[bin];
-        const double within = mass > 0.0 ? std::clamp((target - cdf[bin]) / mass, 0.0, 1.0) : 0.5;
+        // (bin + (target - cdf[bin]) / mass) / n, with one division.
+        const double start = cdf[bin], mass = cdf[bin + 1] - cdf[bin], b = static_cast<double>(bin);
+        const double n = static_cast<double>(density.size());
+        const double x = mass > 0.0 ? (b * mass + std::clamp(target - start, 0.0, mass)) / (mass * n) : (b + 0.5) / n;
         pdf = density[bin];
-        return static_cast<float>(std::min((static_cast<double>(bin) + within) / static_cast<double>(density.size()),
-                                           1.0 - DBL_EPSILON));
+        return static_cast<float>(std::min(x, 1.0 - DBL_EPSILON));
     }
 };
 

@@ -79,9 +79,14 @@ impl Piecewise<'_> {
         while bin + 1 < n && self.cdf[bin + 1] <= target {
             bin += 1;
         }
-        let mass = self.cdf[bin + 1] - self.cdf[bin];
-        let within = if mass > 0.0 { ((target - self.cdf[bin]) / mass).clamp(0.0, 1.0) } else { 0.5 };
-        let x = ((bin as f64 + within) / n as f64).min(1.0 - f64::EPSILON) as f32;
+        // x = (bin + (target - cdf[bin]) / mass) / n, with one division.
+        let (start, mass) = (self.cdf[bin], self.cdf[bin + 1] - self.cdf[bin]);
+        let x = if mass > 0.0 {
+            (bin as f64 * mass + (target - start).clamp(0.0, mass)) / (mass * n as f64)
+        } else {
+            (bin as f64 + 0.5) / n as f64
+        };
+        let x = x.min(1.0 - f64::EPSILON) as f32;
         (x, self.density[bin], bin)
     }
 
