@@ -3,8 +3,8 @@
 //! by multiple importance sampling (power heuristic), a diffuse ground, Russian roulette.
 //!
 //! Each tile traces its paths as a wavefront, one sample of every pixel at a time: the object
-//! hits of a bounce are shaded as SoA batches through the SIMD BSDF (`eval_batch`,
-//! `pdf_batch`, `sample_batch`). Random numbers come from a counter keyed by pixel, sample and
+//! hits of a bounce are shaded as SoA batches through the SIMD BSDF (`eval_pdf_batch`,
+//! `sample_batch`). Random numbers come from a counter keyed by pixel, sample and
 //! dimension, so the image does not depend on the thread count.
 
 use std::time::{Duration, Instant};
@@ -514,8 +514,7 @@ impl Context<'_> {
         pdf.clear();
         pdf.resize(n, 0.0);
         let batch = shading.batch();
-        self.bsdf.eval_batch(&batch, f.as_soa_mut()).expect("equal lengths, level checked at start");
-        self.bsdf.pdf_batch(&batch, pdf).expect("equal lengths, level checked at start");
+        self.bsdf.eval_pdf_batch(&batch, f.as_soa_mut(), pdf).expect("equal lengths, level checked at start");
         for (k, &(index, radiance, light_pdf)) in pending.iter().enumerate() {
             let cos = batch.light.get(k).dot(batch.normal.get(k)).max(0.0);
             let weight = self.light_weight(light_pdf, pdf[k]);

@@ -109,6 +109,25 @@ fn every_level_agrees_with_the_f64_reference() {
 }
 
 #[test]
+fn the_fused_eval_pdf_batch_equals_the_eval_and_pdf_batches() {
+    let input = points(1000, 5);
+    for bsdf in bsdfs() {
+        for level in Level::supported() {
+            let (f, pdf) = eval_pdf(&bsdf, level, &input);
+            let (mut fused_f, mut fused_pdf) = (Soa3Buf::zeros(input.len()), vec![0.0; input.len()]);
+            bsdf.eval_pdf_batch_at(level, &input.batch(), fused_f.as_soa_mut(), &mut fused_pdf).unwrap();
+            for i in 0..input.len() {
+                assert_eq!(fused_pdf[i].to_bits(), pdf[i].to_bits(), "{level} point {i}");
+                assert_eq!(fused_f.get(i).to_array().map(f32::to_bits), f.get(i).to_array().map(f32::to_bits));
+            }
+            let short = &mut fused_pdf[..input.len() - 1];
+            let error = bsdf.eval_pdf_batch_at(level, &input.batch(), fused_f.as_soa_mut(), short).unwrap_err();
+            assert!(error.to_string().contains("pdf"), "{error}");
+        }
+    }
+}
+
+#[test]
 fn levels_agree_with_the_scalar_level() {
     let input = points(1000, 2);
     for bsdf in bsdfs() {

@@ -2,7 +2,7 @@
 //! `super::lanes`). Every length is checked before anything is written.
 
 use super::Bsdf;
-use super::lanes::{EvalKernel, PdfKernel, SampleKernel};
+use super::lanes::{EvalKernel, EvalPdfKernel, PdfKernel, SampleKernel};
 use crate::error::BatchError;
 use crate::simd::{self, Level};
 use crate::soa::{ShadingBatch, Soa3, Soa3Mut, check_length};
@@ -71,6 +71,27 @@ impl Bsdf {
         let n = input.checked_len()?;
         check_length("pdf", out.len(), n)?;
         simd::run(level, &PdfKernel(&self.lanes), input, [out])
+    }
+
+    /// [`Self::eval_batch`] and [`Self::pdf_batch`] in one pass (what a path tracer's light
+    /// samples need), at [`simd::active_level`]: the same values, except that where a `pdf`
+    /// is not finite, `f` is 0 too.
+    pub fn eval_pdf_batch(&self, input: &ShadingBatch<'_>, f: Soa3Mut<'_>, pdf: &mut [f32]) -> Result<(), BatchError> {
+        self.eval_pdf_batch_at(simd::active_level()?, input, f, pdf)
+    }
+
+    /// [`Self::eval_pdf_batch`] at a chosen level.
+    pub fn eval_pdf_batch_at(
+        &self,
+        level: Level,
+        input: &ShadingBatch<'_>,
+        f: Soa3Mut<'_>,
+        pdf: &mut [f32],
+    ) -> Result<(), BatchError> {
+        let n = input.checked_len()?;
+        f.check(["f.r", "f.g", "f.b"], n)?;
+        check_length("pdf", pdf.len(), n)?;
+        simd::run(level, &EvalPdfKernel(&self.lanes), input, [f.x, f.y, f.z, pdf])
     }
 
     /// One sample per point, at [`simd::active_level`].

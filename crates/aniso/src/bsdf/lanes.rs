@@ -668,6 +668,19 @@ impl Kernel<1> for PdfKernel<'_> {
     }
 }
 
+/// `f` (RGB) and `pdf` per point, from one evaluation.
+pub(crate) struct EvalPdfKernel<'a>(pub(crate) &'a BsdfLanes);
+
+impl Kernel<4> for EvalPdfKernel<'_> {
+    const PAIRED: bool = true;
+
+    #[inline(always)]
+    fn lanes<S: Lanes>(&self, normal: V3<S>, tangent: V3<S>, light: V3<S>, view: V3<S>) -> [S; 4] {
+        let Evaluated { f, pdf, .. } = self.0.evaluate::<S, true>(normal, tangent, light, view);
+        [f[0], f[1], f[2], pdf]
+    }
+}
+
 /// One sample per point: `(light, pdf, weight)` as seven outputs. The batch driver's light
 /// slot carries the uniform numbers: `light.x = u1`, `light.y = u2`.
 pub(crate) struct SampleKernel<'a>(pub(crate) &'a BsdfLanes);
