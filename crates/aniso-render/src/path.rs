@@ -527,8 +527,9 @@ impl Context<'_> {
     /// ground.
     fn continuations(&self, wavefront: &mut Wavefront) {
         let shadow_offset = self.renderer.description().constants.shadow_offset;
-        let Wavefront { paths, hits, object, normal: normals, tangent: tangents, view: views, u1: u1s, u2: u2s, .. } =
-            wavefront;
+        let Wavefront {
+            paths, hits, object, normal: normals, tangent: tangents, view: views, u1: u1s, u2: u2s, ..
+        } = wavefront;
         object.clear();
         for buf in [&mut *normals, &mut *tangents, &mut *views] {
             buf.clear();

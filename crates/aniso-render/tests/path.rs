@@ -104,7 +104,10 @@ fn a_white_furnace_gives_the_directional_albedo() {
                     let albedo = bsdf.albedo(normal, tangent, view).x;
                     let at = 3 * (y * settings.width + x);
                     let (value, error) = (f64::from(output.image.rgb[at]), f64::from(output.variance.rgb[at]).sqrt());
-                    assert!(value <= 1.0 + PIXEL_Z * error, "{name} {model:?} pixel ({x}, {y}): {value} > 1 + {PIXEL_Z} SE");
+                    assert!(
+                        value <= 1.0 + PIXEL_Z * error,
+                        "{name} {model:?} pixel ({x}, {y}): {value} > 1 + {PIXEL_Z} SE"
+                    );
                     assert!(
                         (value - albedo).abs() <= PIXEL_Z * error + 1e-4,
                         "{name} {model:?} pixel ({x}, {y}): furnace {value} +- {error} vs albedo {albedo}"
