@@ -194,7 +194,8 @@ typedef struct AnisoLinearField {
 
 // The plugin table. A host checks `abi_version` (equal to `ANISO_ABI_VERSION` of the header
 // it was built with) and `struct_size` (at least the size it knows) before using the rest.
-// Later versions only append fields (0.2 appended the `bsdf_*` entries), within ABI 1.
+// Later versions only append fields (0.2 appended the `bsdf_*` entries, `bsdf_eval_pdf`
+// last), within ABI 1.
 typedef struct AnisoPlugin {
   // `ANISO_ABI_VERSION` of the library.
   uint32_t abi_version;
@@ -292,6 +293,12 @@ typedef struct AnisoPlugin {
                              const struct AnisoSampleSoa*,
                              uintptr_t,
                              const struct AnisoSampleOut*);
+  // `aniso_bsdf_eval_pdf`.
+  AnisoStatus (*bsdf_eval_pdf)(const struct AnisoBsdf*,
+                               const struct AnisoShadingSoa*,
+                               uintptr_t,
+                               const struct AnisoSoa3Mut*,
+                               float*);
 } AnisoPlugin;
 
 // Aluminium.
@@ -392,6 +399,19 @@ AnisoStatus aniso_bsdf_pdf(const struct AnisoBsdf *bsdf,
                            const struct AnisoShadingSoa *input,
                            uintptr_t n,
                            float *pdf);
+
+// `value[i]` as `aniso_bsdf_eval` and `pdf[i]` as `aniso_bsdf_pdf`, from one evaluation
+// (what a path tracer's light samples need): bit for bit those two calls' results, except
+// that where the `pdf` computation is not finite both are 0. Errors as `aniso_bsdf_eval`
+// (`value` and `pdf` must not overlap each other or the inputs). Thread-safe.
+//
+// # Safety
+// As for `aniso_bsdf_eval`; `pdf` NULL or `n` floats.
+AnisoStatus aniso_bsdf_eval_pdf(const struct AnisoBsdf *bsdf,
+                                const struct AnisoShadingSoa *input,
+                                uintptr_t n,
+                                const struct AnisoSoa3Mut *value,
+                                float *pdf);
 
 // One sample per point: for uniform `u1`, `u2` in `[0, 1)`, `light[i]` unit, `pdf[i]` as
 // `aniso_bsdf_pdf`, `weight[i] = f |n.L| / pdf`. A failed sample (the direction would be

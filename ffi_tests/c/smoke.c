@@ -570,6 +570,27 @@ int main(int argc, char **argv) {
         CHECK(mean > 0.5 && mean <= 1.0 + 3.0 * error);
         bin.light.x = lx_; bin.light.y = ly_; bin.light.z = lz_;
 
+        /* The fused call: bit for bit aniso_bsdf_eval's and aniso_bsdf_pdf's values; its
+         * outputs may not overlap each other or an input, and an error writes nothing. */
+        {
+            static float er[M], eg[M], eb[M], epdf[M];
+            AnisoSoa3Mut fused;
+            fused.x = er; fused.y = eg; fused.z = eb;
+            CHECK(aniso_bsdf_eval(tk, &bin, M, &value) == ANISO_STATUS_OK);
+            CHECK(aniso_bsdf_pdf(tk, &bin, M, pdf_) == ANISO_STATUS_OK);
+            CHECK(aniso_bsdf_eval_pdf(tk, &bin, M, &fused, epdf) == ANISO_STATUS_OK);
+            for (k = 0; k < M; k++)
+                CHECK(memcmp(&er[k], &fr[k], 4) == 0 && memcmp(&eg[k], &fg[k], 4) == 0 &&
+                      memcmp(&eb[k], &fb[k], 4) == 0 && memcmp(&epdf[k], &pdf_[k], 4) == 0);
+            epdf[0] = 7.0f;
+            CHECK(aniso_bsdf_eval_pdf(tk, &bin, M, &fused, NULL) == ANISO_STATUS_NULL_POINTER);
+            CHECK(aniso_bsdf_eval_pdf(tk, &bin, M, NULL, epdf) == ANISO_STATUS_NULL_POINTER);
+            CHECK(aniso_bsdf_eval_pdf(tk, &bin, M, &fused, er) == ANISO_STATUS_INVALID_ARGUMENT);
+            CHECK(aniso_bsdf_eval_pdf(tk, &bin, M, &fused, lx_) == ANISO_STATUS_INVALID_ARGUMENT);
+            CHECK(epdf[0] == 7.0f);
+            CHECK(aniso_plugin()->bsdf_eval_pdf == aniso_bsdf_eval_pdf);
+        }
+
         /* Batch errors: NULL before layout; misaligned, overlapping, overflowing; nothing written. */
         spdf[0] = 7.0f;
         CHECK(aniso_bsdf_eval(NULL, &bin, M, &value) == ANISO_STATUS_NULL_POINTER);

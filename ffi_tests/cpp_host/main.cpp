@@ -59,8 +59,7 @@ struct Api {
     const char *version;
     AnisoStatus (*bsdf_new_metal)(const AnisoSpecular *, AnisoMetal, AnisoBsdf **);
     void (*bsdf_free)(AnisoBsdf *);
-    AnisoStatus (*bsdf_eval)(const AnisoBsdf *, const AnisoShadingSoa *, size_t, const AnisoSoa3Mut *);
-    AnisoStatus (*bsdf_pdf)(const AnisoBsdf *, const AnisoShadingSoa *, size_t, float *);
+    AnisoStatus (*bsdf_eval_pdf)(const AnisoBsdf *, const AnisoShadingSoa *, size_t, const AnisoSoa3Mut *, float *);
     AnisoStatus (*bsdf_sample)(const AnisoBsdf *, const AnisoSampleSoa *, size_t, const AnisoSampleOut *);
 };
 
@@ -72,8 +71,7 @@ void check(const Api &api, AnisoStatus status, const char *what) {
 Api linked_api() {
     return Api{aniso_microfacet_eval, aniso_ohira_eval,    aniso_material_new_metal, aniso_material_free,
                aniso_material_shade,  aniso_tangents_spun, aniso_status_message,     aniso_version_string(),
-               aniso_bsdf_new_metal,  aniso_bsdf_free,     aniso_bsdf_eval,          aniso_bsdf_pdf,
-               aniso_bsdf_sample};
+               aniso_bsdf_new_metal,  aniso_bsdf_free,     aniso_bsdf_eval_pdf,      aniso_bsdf_sample};
 }
 #else
 Api plugin_api(const std::string &path) {
@@ -87,8 +85,7 @@ Api plugin_api(const std::string &path) {
         fail("the plugin's ABI version or table size does not match this host's header");
     return Api{plugin->microfacet_eval, plugin->ohira_eval,     plugin->material_new_metal, plugin->material_free,
                plugin->material_shade,  plugin->tangents_spun, plugin->status_message,     plugin->version,
-               plugin->bsdf_new_metal,  plugin->bsdf_free,     plugin->bsdf_eval,          plugin->bsdf_pdf,
-               plugin->bsdf_sample};
+               plugin->bsdf_new_metal,  plugin->bsdf_free,     plugin->bsdf_eval_pdf,      plugin->bsdf_sample};
 }
 #endif
 
@@ -586,7 +583,7 @@ void trace_paths(const Api &api, const AnisoBsdf *bsdf, const Embree &embree, co
         }
         std::vector<int> object_index(hits.size(), -1);
         for (size_t j = 0; j < object.size(); j++) object_index[object[j]] = static_cast<int>(j);
-        // Environment samples with shadow rays; the object's go through aniso_bsdf_eval/_pdf.
+        // Environment samples with shadow rays; the object's go through aniso_bsdf_eval_pdf.
         Soa s_normal, s_tangent, s_light, s_view;
         std::vector<std::pair<size_t, V3>> pending;  // path, Le / pdf_light
         std::vector<float> light_pdfs;
@@ -622,8 +619,8 @@ void trace_paths(const Api &api, const AnisoBsdf *bsdf, const Embree &embree, co
             std::vector<float> bsdf_pdf(n);
             const AnisoShadingSoa shading = {s_normal.in(), s_tangent.in(), s_light.in(), s_view.in()};
             const AnisoSoa3Mut f_out = f.out();
-            check(api, api.bsdf_eval(bsdf, &shading, n, &f_out), "bsdf eval");
-            check(api, api.bsdf_pdf(bsdf, &shading, n, bsdf_pdf.data()), "bsdf pdf");
+            // aniso_bsdf_eval and aniso_bsdf_pdf in one call (one evaluation).
+            check(api, api.bsdf_eval_pdf(bsdf, &shading, n, &f_out, bsdf_pdf.data()), "bsdf eval_pdf");
             for (size_t j = 0; j < n; j++) {
                 Path &path = paths[pending[j].first];
                 const float cos = std::max(dot(s_light.at(j), s_normal.at(j)), 0.0f);

@@ -197,6 +197,33 @@ pub unsafe extern "C" fn aniso_bsdf_pdf(
     })
 }
 
+/// `value[i]` as `aniso_bsdf_eval` and `pdf[i]` as `aniso_bsdf_pdf`, from one evaluation
+/// (what a path tracer's light samples need): bit for bit those two calls' results, except
+/// that where the `pdf` computation is not finite both are 0. Errors as `aniso_bsdf_eval`
+/// (`value` and `pdf` must not overlap each other or the inputs). Thread-safe.
+///
+/// # Safety
+/// As for `aniso_bsdf_eval`; `pdf` NULL or `n` floats.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn aniso_bsdf_eval_pdf(
+    bsdf: *const AnisoBsdf,
+    input: *const AnisoShadingSoa,
+    n: usize,
+    value: *const AnisoSoa3Mut,
+    pdf: *mut f32,
+) -> AnisoStatus {
+    guard::batch(n, || {
+        // SAFETY: the caller's contract.
+        let bsdf = unsafe { bsdf_ref(bsdf)? };
+        // SAFETY: the caller's contract.
+        let value = unsafe { read(value)? };
+        let [r, g, b] = components_mut(&value);
+        // SAFETY: the caller's contract.
+        let (batch, [r, g, b, pdf]) = unsafe { pointers::shading_batch(input, [r, g, b, pdf], n)? };
+        bsdf.eval_pdf_batch(&batch, aniso_core::Soa3Mut::new(r, g, b), pdf).map_err(status::from_batch)
+    })
+}
+
 /// One sample per point: for uniform `u1`, `u2` in `[0, 1)`, `light[i]` unit, `pdf[i]` as
 /// `aniso_bsdf_pdf`, `weight[i] = f |n.L| / pdf`. A failed sample (the direction would be
 /// below the surface, degenerate input, `u` not finite) writes `light = (0, 0, 0)`, `pdf = 0`,

@@ -13,7 +13,8 @@ use crate::version::ANISO_ABI_VERSION;
 
 /// The plugin table. A host checks `abi_version` (equal to `ANISO_ABI_VERSION` of the header
 /// it was built with) and `struct_size` (at least the size it knows) before using the rest.
-/// Later versions only append fields (0.2 appended the `bsdf_*` entries), within ABI 1.
+/// Later versions only append fields (0.2 appended the `bsdf_*` entries, `bsdf_eval_pdf`
+/// last), within ABI 1.
 #[repr(C)]
 pub struct AnisoPlugin {
     /// `ANISO_ABI_VERSION` of the library.
@@ -110,6 +111,14 @@ pub struct AnisoPlugin {
     /// `aniso_bsdf_sample`.
     pub bsdf_sample:
         unsafe extern "C" fn(*const AnisoBsdf, *const AnisoSampleSoa, usize, *const AnisoSampleOut) -> AnisoStatus,
+    /// `aniso_bsdf_eval_pdf`.
+    pub bsdf_eval_pdf: unsafe extern "C" fn(
+        *const AnisoBsdf,
+        *const AnisoShadingSoa,
+        usize,
+        *const AnisoSoa3Mut,
+        *mut f32,
+    ) -> AnisoStatus,
 }
 
 // SAFETY: the table is immutable and its pointers refer to static text and functions.
@@ -140,6 +149,7 @@ static PLUGIN: AnisoPlugin = AnisoPlugin {
     bsdf_eval: crate::bsdf::aniso_bsdf_eval,
     bsdf_pdf: crate::bsdf::aniso_bsdf_pdf,
     bsdf_sample: crate::bsdf::aniso_bsdf_sample,
+    bsdf_eval_pdf: crate::bsdf::aniso_bsdf_eval_pdf,
 };
 
 /// The plugin table: static, immutable, never NULL. Thread-safe.

@@ -428,6 +428,7 @@ fn capi_bsdf_inner(u: &mut Unstructured<'_>) -> Result<()> {
         z: f[2].as_mut_ptr() as *mut f32,
     };
     let mut pdf = vec![0.0f32; n];
+    let (mut fused, mut fused_pdf) = (Soa3Buf::zeros(n), vec![0.0f32; n]);
     let mut light = Soa3Buf::zeros(n);
     let mut weight = Soa3Buf::zeros(n);
     let mut drawn_pdf = vec![0.0f32; n];
@@ -447,11 +448,19 @@ fn capi_bsdf_inner(u: &mut Unstructured<'_>) -> Result<()> {
             aniso_bsdf_eval(handle, &c_in, n, &f_out),
             aniso_bsdf_pdf(handle, &c_in, n, pdf.as_mut_ptr()),
             aniso_bsdf_sample(handle, &s_in, n, &s_out),
+            aniso_bsdf_eval_pdf(handle, &c_in, n, &out_soa(&mut fused), fused_pdf.as_mut_ptr()),
         ]
     };
-    assert_eq!(statuses, [ANISO_STATUS_OK; 3]);
+    assert_eq!(statuses, [ANISO_STATUS_OK; 4]);
     for i in 0..n {
         let value = [0, 1, 2].map(|k| f32::from_bits(f[k][i]));
+        // The fused call: the two calls' values, or 0 for both where the pdf was not finite.
+        let (g, q) = (fused.get(i), fused_pdf[i]);
+        assert!(q.to_bits() == pdf[i].to_bits(), "fused pdf {q} vs {}", pdf[i]);
+        assert!(
+            g.to_array().map(f32::to_bits) == value.map(f32::to_bits) || (g == Vec3::ZERO && q == 0.0),
+            "fused f {g} vs {value:?}"
+        );
         assert!(value.iter().all(|v| v.is_finite() && *v >= 0.0), "f = {value:?}");
         assert!(pdf[i].is_finite() && pdf[i] >= 0.0);
         let (l, w, p) = (light.get(i), weight.get(i), drawn_pdf[i]);
