@@ -282,6 +282,27 @@ mod tests {
         }
     }
 
+    /// The contract the C++ host relies on, written out from Vigna's `splitmix64.c`.
+    #[test]
+    fn counters_are_splitmix64_keyed_by_seed_pixel_and_sample() {
+        fn next(state: &mut u64) -> u64 {
+            *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = *state;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            z ^ (z >> 31)
+        }
+        let (seed, pixel, sample) = (0x0061_6e69_736f_u64, 12_345u64, 67u32);
+        let mut base = seed;
+        let mut key = next(&mut base) ^ (pixel << 32 | u64::from(sample));
+        let mut state = next(&mut key);
+        let mut counter = Counter::new(seed, pixel, sample);
+        for _ in 0..16 {
+            let want = (next(&mut state) >> 40) as f32 / 16_777_216.0;
+            assert_eq!(counter.uniform().to_bits(), want.to_bits());
+        }
+    }
+
     #[test]
     fn counters_depend_only_on_pixel_sample_and_dimension() {
         let draw = |pixel, sample| {
