@@ -45,7 +45,7 @@ test-ffi:
 VALGRIND_RUNNER := valgrind -q --error-exitcode=3 --leak-check=full --show-possibly-lost=no --errors-for-leak-kinds=definite
 test-valgrind: setup
 	CARGO_TARGET_X86_64_UNKNOWN_LINUX_GNU_RUNNER="$(VALGRIND_RUNNER)" $(CARGO) test -q -p aniso-capi --lib
-	CARGO_TARGET_X86_64_UNKNOWN_LINUX_GNU_RUNNER="$(VALGRIND_RUNNER)" $(CARGO) test -q -p aniso --test simd_levels --test bsdf_levels
+	CARGO_TARGET_X86_64_UNKNOWN_LINUX_GNU_RUNNER="$(VALGRIND_RUNNER)" $(CARGO) test -q -p aniso --test simd_levels --test bsdf_levels --test tangent_levels
 
 # libFuzzer through cargo-fuzz, FUZZ_SECONDS (default 60) per target; grows fuzz/corpus.
 fuzz: setup

@@ -532,7 +532,8 @@ const struct AnisoPlugin *aniso_plugin(void);
 // Thread-safe; never returns NULL.
 const char *aniso_status_message(AnisoStatus status);
 
-// Unit tangents of a spun field at `n` points.
+// Unit tangents of a spun field at `n` points, at the dispatched SIMD level (unit and in the
+// tangent plane within 1e-6).
 //
 // `n = 0` returns OK and touches nothing. Errors (nothing written): NULL pointers
 // `NULL_POINTER`; a degenerate axis or direction, a non-finite centre or pitch, misaligned or

@@ -1,7 +1,9 @@
 //! Throughput of the models' batch kernels: scalar reference, dispatched SIMD, and each level.
 
 use aniso::glam::Vec3;
-use aniso::{Level, Material, Microfacet, Ohira, ShadingBatch, Soa3Mut, Specular};
+use aniso::{
+    Brush, Frame, Level, Material, Microfacet, Ohira, ShadingBatch, Soa3Buf, Soa3Mut, Specular, Spun, TangentField,
+};
 use aniso_benches::{LENGTHS, Points};
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 
@@ -109,5 +111,39 @@ fn shade(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(kernels, microfacet, ohira, shade);
+/// Unit brush tangents (what `aniso_tangents_*` return): the plain per-point loop over
+/// `Frame::new` (`frame_loop`, the C ABI's body until session 6) against the batch.
+fn tangents(c: &mut Criterion) {
+    let field = Brush::Spun(Spun::new(Vec3::ZERO, Vec3::Y).expect("valid field"));
+    let mut group = c.benchmark_group("tangents");
+    for length in [1024, 262144] {
+        let points = Points::realistic(length, 0x5eed);
+        let batch = points.batch();
+        let (position, normal) = (batch.light, batch.normal);
+        let mut out = Soa3Buf::zeros(length);
+        group.throughput(Throughput::Elements(length as u64));
+        group.bench_with_input(BenchmarkId::new("frame_loop", length), &length, |b, _| {
+            b.iter(|| {
+                let mut out = out.as_soa_mut();
+                for i in 0..length {
+                    let (p, n) = (position.get(i), normal.get(i));
+                    out.set(i, Frame::new(n, field.tangent(p, n)).map_or(Vec3::ZERO, |frame| frame.u));
+                }
+            })
+        });
+        for (name, level) in
+            [("scalar", Level::Scalar), ("simd", aniso::simd::active_level().expect("valid ANISO_SIMD"))]
+        {
+            group.bench_with_input(BenchmarkId::new(name, length), &length, |b, _| {
+                b.iter(|| {
+                    aniso::unit_tangents_batch_at(level, &field, position, normal, out.as_soa_mut())
+                        .expect("well formed")
+                })
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(kernels, microfacet, ohira, shade, tangents);
 criterion_main!(kernels);

@@ -415,7 +415,8 @@ int main(int argc, char **argv) {
         CHECK(aniso_tangents_spiral(&spiral, &positions, &normals, POINTS, &tangents) == ANISO_STATUS_OK);
         CHECK(fabsf(tx[1] * tx[1] + tz[1] * tz[1] - 1.0f) < 1e-5f && fabsf(tx[1] + sinf(0.7f)) < 0.01f);
         CHECK(aniso_tangents_linear(&linear, &positions, &normals, POINTS, &tangents) == ANISO_STATUS_OK);
-        CHECK(tx[2] == 1.0f && ty[2] == 0.0f && tz[2] == 0.0f);
+        /* Unit within the SIMD levels' 1/sqrt estimate (1e-6). */
+        CHECK(fabsf(tx[2] - 1.0f) <= 1e-6f && ty[2] == 0.0f && tz[2] == 0.0f);
         CHECK(aniso_tangents_linear(&linear, &positions, NULL, POINTS, &tangents) == ANISO_STATUS_NULL_POINTER);
         CHECK(aniso_tangents_spun(NULL, &positions, &normals, POINTS, &tangents) == ANISO_STATUS_NULL_POINTER);
         CHECK(aniso_tangents_spiral(&spiral, NULL, &normals, POINTS, &tangents) == ANISO_STATUS_NULL_POINTER);
@@ -441,7 +442,7 @@ int main(int argc, char **argv) {
             CHECK(aniso_tangents_linear(&linear, &positions, &normals, SIZE_MAX / 2, &tangents) ==
                   ANISO_STATUS_INVALID_ARGUMENT);
         }
-        CHECK(tx[2] == 1.0f && ty[2] == 0.0f && tz[2] == 0.0f && nz[0] == 0.0f);
+        CHECK(fabsf(tx[2] - 1.0f) <= 1e-6f && ty[2] == 0.0f && tz[2] == 0.0f && nz[0] == 0.0f);
         CHECK(aniso_tangents_linear(NULL, NULL, NULL, 0, NULL) == ANISO_STATUS_OK);
     }
 

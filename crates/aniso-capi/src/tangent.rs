@@ -6,8 +6,7 @@
 //! axis) or the normal is degenerate, the tangent is (0, 0, 0), which the models read as
 //! "no specular term".
 
-use aniso_core::glam::Vec3;
-use aniso_core::{Brush, Frame, Linear, Spiral, Spun, TangentField};
+use aniso_core::{Brush, Linear, Spiral, Spun};
 
 use crate::guard;
 use crate::pointers::{self, components, components_mut, read};
@@ -61,13 +60,9 @@ fn unit_tangents(
     // SAFETY: the callers' contract.
     let (inputs, [x, y, z]) = unsafe { pointers::arrays(inputs, components_mut(&out), n)? };
     let field = field().map_err(status::from_field)?;
-    for i in 0..n {
-        let position = Vec3::new(inputs[0][i], inputs[1][i], inputs[2][i]);
-        let normal = Vec3::new(inputs[3][i], inputs[4][i], inputs[5][i]);
-        let tangent = Frame::new(normal, field.tangent(position, normal)).map_or(Vec3::ZERO, |frame| frame.u);
-        (x[i], y[i], z[i]) = (tangent.x, tangent.y, tangent.z);
-    }
-    Ok(())
+    let soa3 = |i: usize| aniso_core::Soa3::new(inputs[i], inputs[i + 1], inputs[i + 2]);
+    aniso_core::unit_tangents_batch(&field, soa3(0), soa3(3), aniso_core::Soa3Mut::new(x, y, z))
+        .map_err(status::from_batch)
 }
 
 /// The shared body of the entry points: `n = 0` is OK; then, in this order, null pointers
@@ -90,7 +85,8 @@ unsafe fn field_entry<T: Copy + std::panic::RefUnwindSafe>(
     })
 }
 
-/// Unit tangents of a spun field at `n` points.
+/// Unit tangents of a spun field at `n` points, at the dispatched SIMD level (unit and in the
+/// tangent plane within 1e-6).
 ///
 /// `n = 0` returns OK and touches nothing. Errors (nothing written): NULL pointers
 /// `NULL_POINTER`; a degenerate axis or direction, a non-finite centre or pitch, misaligned or

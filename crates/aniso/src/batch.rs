@@ -7,7 +7,7 @@ use crate::error::BatchError;
 use crate::point::Kernel;
 use crate::simd::{self, Level};
 use crate::soa::{ShadingBatch, Soa3, Soa3Mut, check_length};
-use crate::tangent::TangentField;
+use crate::tangent::{Brush, TangentField, UnitTangentKernel};
 use crate::{Material, Microfacet, Ohira};
 
 /// Checks the lengths, then runs a one-output kernel at `level`.
@@ -89,4 +89,33 @@ pub fn tangents_batch<F: TangentField + ?Sized>(
         out.set(i, field.tangent(position.get(i), normal.get(i)));
     }
     Ok(())
+}
+
+/// The unit tangents of `field` at each position, projected into the tangent plane of its
+/// normal (`Frame::new(normal, field.tangent(position, normal)).u`, and zero where that frame
+/// does not exist), into `out`, at [`simd::active_level`].
+pub fn unit_tangents_batch(
+    field: &Brush,
+    position: Soa3<'_>,
+    normal: Soa3<'_>,
+    out: Soa3Mut<'_>,
+) -> Result<(), BatchError> {
+    unit_tangents_batch_at(simd::active_level()?, field, position, normal, out)
+}
+
+/// [`unit_tangents_batch`] at a chosen level. Levels agree with the scalar one, and it with
+/// `Frame::new`, within the `1/sqrt` estimate's error (about 1e-6).
+pub fn unit_tangents_batch_at(
+    level: Level,
+    field: &Brush,
+    position: Soa3<'_>,
+    normal: Soa3<'_>,
+    out: Soa3Mut<'_>,
+) -> Result<(), BatchError> {
+    let n = position.x.len();
+    position.check(["position.x", "position.y", "position.z"], n)?;
+    normal.check(["normal.x", "normal.y", "normal.z"], n)?;
+    out.check(["out.x", "out.y", "out.z"], n)?;
+    let driven = ShadingBatch { normal, tangent: position, light: position, view: position };
+    simd::run(level, &UnitTangentKernel(field), &driven, [out.x, out.y, out.z])
 }

@@ -65,7 +65,7 @@ pub mod smith;
 pub mod soa;
 pub mod tangent;
 
-pub use batch::tangents_batch;
+pub use batch::{tangents_batch, unit_tangents_batch, unit_tangents_batch_at};
 pub use bsdf::{Bsdf, BsdfSample, Metal};
 pub use error::{BatchError, ParamError, SimdError};
 pub use frame::Frame;

@@ -8,6 +8,8 @@ use glam::Vec3;
 
 use crate::error::ParamError;
 use crate::frame::direction;
+use crate::lanes::{Lanes, V3};
+use crate::point::{Kernel, point, zero};
 
 /// A brush pattern: the scratch direction at a surface point.
 pub trait TangentField {
@@ -152,6 +154,62 @@ impl TangentField for Brush {
             Self::Spiral(field) => field.tangent(position, normal),
             Self::Linear(field) => field.tangent(position, normal),
         }
+    }
+}
+
+#[inline(always)]
+fn splat3<S: Lanes>(v: Vec3) -> V3<S> {
+    V3 { x: S::splat(v.x), y: S::splat(v.y), z: S::splat(v.z) }
+}
+
+impl Spun {
+    /// [`TangentField::tangent`] at `S::WIDTH` positions.
+    #[inline(always)]
+    fn tangent_lanes<S: Lanes>(&self, position: V3<S>) -> V3<S> {
+        (position - splat3(self.centre)).cross(splat3(self.axis))
+    }
+}
+
+impl Brush {
+    /// [`TangentField::tangent`] at `S::WIDTH` positions, with the same operations (the normal
+    /// is not needed by any brush).
+    #[inline(always)]
+    fn tangent_lanes<S: Lanes>(&self, position: V3<S>) -> V3<S> {
+        match self {
+            Self::Spun(field) => field.tangent_lanes(position),
+            Self::Spiral(field) => {
+                let axis = splat3::<S>(field.spun.axis);
+                let offset = position - splat3(field.spun.centre);
+                let radial = offset - axis.scale(offset.dot(axis));
+                let rho = radial.dot(radial).sqrt();
+                let spiral = field.spun.tangent_lanes(position)
+                    + radial.scale(S::splat(field.pitch) / (S::splat(std::f32::consts::TAU) * rho));
+                let has_direction = rho.gt(zero()) & rho.le(S::splat(f32::MAX));
+                V3::select(has_direction, spiral, splat3(Vec3::ZERO))
+            }
+            Self::Linear(field) => splat3(field.direction),
+        }
+    }
+}
+
+/// The unit tangent of a [`Brush`] projected into the tangent plane (`Frame::new(normal,
+/// field.tangent(..)).u`, or zero where there is no frame), per point. The batch driver's
+/// `tangent` slot carries the positions (its `light` and `view` slots are not read).
+pub(crate) struct UnitTangentKernel<'a>(pub(crate) &'a Brush);
+
+impl Kernel<3> for UnitTangentKernel<'_> {
+    #[inline(always)]
+    fn lanes<S: Lanes>(&self, normal: V3<S>, position: V3<S>, _light: V3<S>, _view: V3<S>) -> [S; 3] {
+        let tangent = self.0.tangent_lanes(position);
+        let point = point(normal, tangent, normal, normal);
+        // `across` is the tangent's part across the normal; once normalized, projected once
+        // more (as `Frame::new`: the first keeps about 1e-7 / sin(t, n) along the normal).
+        let u = point.across.scale(point.across_squared.fast_rsqrt());
+        let w = point.normal.scale(point.normal_squared.fast_rsqrt());
+        let u = u - w.scale(u.dot(w));
+        let u = u.scale(u.dot(u).fast_rsqrt());
+        let ok = point.frame_ok;
+        [S::select(ok, u.x, zero()), S::select(ok, u.y, zero()), S::select(ok, u.z, zero())]
     }
 }
 
