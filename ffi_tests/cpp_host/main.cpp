@@ -299,8 +299,7 @@ constexpr float kPi = 3.14159265f;
 // Counter-based random numbers, exactly `aniso render`'s: SplitMix64 (Vigna's reference
 // generator), whose d-th output hashes key + d * golden, keyed by the first output of a
 // SplitMix64 seeded with base ^ (pixel << 32 | sample), base the first output of one seeded
-// with the seed. An image does not depend on the
-// thread count.
+// with the seed. An image does not depend on the thread count.
 struct Random {
     static constexpr std::uint64_t kGolden = 0x9E3779B97F4A7C15ull;
     static constexpr std::uint64_t kSeed = 0x00616e69736full;  // `PathSettings::default().seed`
@@ -312,10 +311,9 @@ struct Random {
         return z ^ (z >> 31);
     }
     Random(std::uint64_t pixel, std::uint32_t sample) {
-        std::uint64_t base = kSeed;
-        base = next(base);
-        state = base ^ (pixel << 32 | sample);
-        state = next(state);
+        std::uint64_t seed = kSeed;
+        state = next(seed) ^ (pixel << 32 | sample);
+        state = next(state);  // the key: from here on, output d hashes key + d * golden
     }
     float uniform() { return static_cast<float>(next(state) >> 40) * (1.0f / 16777216.0f); }
 };
@@ -459,8 +457,7 @@ struct Environment {
         float phi = std::atan2(d.z, d.x);
         if (phi < 0.0f) phi += 2.0f * kPi;
         const float u = phi / (2.0f * kPi), v = theta / kPi;
-        const size_t row = std::min(static_cast<size_t>(v * static_cast<float>(height)), static_cast<size_t>(height) - 1);
-        const size_t column = std::min(static_cast<size_t>(u * static_cast<float>(width)), static_cast<size_t>(width) - 1);
+        const size_t row = marginal.bin_of(v), column = rows[row].bin_of(u);
         const float s = std::sqrt(d.x * d.x + d.z * d.z);
         pdf = s > 0.0f ? marginal.density[row] * rows[row].density[column] / (2.0f * kPi * kPi * s) : 0.0f;
         return rgb[row * static_cast<size_t>(width) + column];

@@ -3,8 +3,8 @@
 //! a piecewise-constant 2D distribution over its texels with the exact density.
 //!
 //! Mapping: `theta = acos(d.y)` from the zenith, `phi = atan2(d.z, d.x)` in `[0, 2 pi)`;
-//! texel `(phi / 2 pi, theta / pi)`, `sin theta = |(d.x, d.z)|`. Radiance is constant per texel (nearest lookup), so the
-//! sampled density `p(u, v) / (2 pi^2 sin theta)` is exactly proportional to the map where
+//! texel `(phi / 2 pi, theta / pi)`, `sin theta = |(d.x, d.z)|`. Radiance is constant per
+//! texel (nearest lookup), so the sampled density `p(u, v) / (2 pi^2 sin theta)` is exactly proportional to the map where
 //! the weights are `luminance sin theta`.
 
 use std::f32::consts::PI;
@@ -142,10 +142,7 @@ impl Environment {
         let d = direction.normalize();
         let theta = d.y.clamp(-1.0, 1.0).acos();
         let phi = d.z.atan2(d.x).rem_euclid(2.0 * PI);
-        let (u, v) = (phi / (2.0 * PI), theta / PI);
-        let x = ((u * self.width as f32) as usize).min(self.width - 1);
-        let y = ((v * self.height as f32) as usize).min(self.height - 1);
-        let texel = self.texels[y * self.width + x];
+        let texel = self.texels[self.distribution.cell([phi / (2.0 * PI), theta / PI])];
         let sin = (d.x * d.x + d.z * d.z).sqrt();
         (texel.radiance, if sin > 0.0 { texel.density / (2.0 * PI * PI * sin) } else { 0.0 })
     }

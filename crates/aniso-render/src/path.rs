@@ -219,9 +219,9 @@ struct Wavefront {
     pending: Vec<(usize, Vec3, f32)>,
     f: Soa3Buf,
     pdf: Vec<f32>,
-    /// The object's continuations: per sample the path, point and normal, then the inputs
-    /// and outputs of the BSDF's sampling.
-    object: Vec<(usize, Vec3, Vec3)>,
+    /// The object's continuations: per sample the path and point, then the inputs and
+    /// outputs of the BSDF's sampling.
+    object: Vec<(usize, Vec3)>,
     normal: Soa3Buf,
     tangent: Soa3Buf,
     view: Soa3Buf,
@@ -527,29 +527,27 @@ impl Context<'_> {
     /// ground.
     fn continuations(&self, wavefront: &mut Wavefront) {
         let shadow_offset = self.renderer.description().constants.shadow_offset;
-        let Wavefront {
-            paths, hits, object, normal: normals, tangent: tangents, view: views, u1: u1s, u2: u2s, ..
-        } = wavefront;
+        let Wavefront { paths, hits, object, normal, tangent, view, u1, u2, light, pdf, weight, .. } = wavefront;
         object.clear();
-        for buf in [&mut *normals, &mut *tangents, &mut *views] {
+        for buf in [&mut *normal, &mut *tangent, &mut *view] {
             buf.clear();
         }
-        u1s.clear();
-        u2s.clear();
+        u1.clear();
+        u2.clear();
         for (index, (p, hit)) in paths.iter_mut().zip(hits.iter()).enumerate() {
             let Some(hit) = *hit else { continue };
-            let (u1, u2) = (p.rng.uniform(), p.rng.uniform());
+            let (first, second) = (p.rng.uniform(), p.rng.uniform());
             match hit {
-                Hit::Object { p: point, normal, tangent } => {
-                    object.push((index, point, normal));
-                    normals.push(normal);
-                    tangents.push(tangent);
-                    views.push(-p.direction);
-                    u1s.push(u1);
-                    u2s.push(u2);
+                Hit::Object { p: point, normal: n, tangent: t } => {
+                    object.push((index, point));
+                    normal.push(n);
+                    tangent.push(t);
+                    view.push(-p.direction);
+                    u1.push(first);
+                    u2.push(second);
                 }
                 Hit::Ground { p: point } => {
-                    let (direction, pdf) = cosine_hemisphere_up(u1, u2);
+                    let (direction, pdf) = cosine_hemisphere_up(first, second);
                     p.throughput *= self.path.ground_albedo;
                     p.origin = point + Vec3::Y * shadow_offset;
                     p.direction = direction;
@@ -561,7 +559,6 @@ impl Context<'_> {
             return;
         }
         let n = object.len();
-        let Wavefront { paths, object, normal, tangent, view, u1, u2, light, pdf, weight, .. } = wavefront;
         light.reset_zeros(n);
         weight.reset_zeros(n);
         pdf.clear();
@@ -569,11 +566,11 @@ impl Context<'_> {
         let input = SampleBatch { normal: normal.as_soa(), tangent: tangent.as_soa(), view: view.as_soa(), u1, u2 };
         let out = SampleOut { light: light.as_soa_mut(), pdf, weight: weight.as_soa_mut() };
         self.bsdf.sample_batch(&input, out).expect("equal lengths, level checked at start");
-        for (k, &(index, point, normal)) in object.iter().enumerate() {
+        for (k, &(index, point)) in object.iter().enumerate() {
             let p = &mut paths[index];
             if pdf[k] > 0.0 {
                 p.throughput *= weight.get(k);
-                p.origin = point + normal * shadow_offset;
+                p.origin = point + normal.get(k) * shadow_offset;
                 p.direction = light.get(k);
                 p.pdf = pdf[k];
             } else {

@@ -12,8 +12,8 @@ use rand_xoshiro::rand_core::{RngCore, SeedableRng};
 /// reference generator), whose `d`-th output is a hash of `key + d * 0x9E37_79B9_7F4A_7C15`, a
 /// counter, keyed by the first output of a SplitMix64 seeded with `base ^ (pixel << 32 |
 /// sample)`, where `base` is the first output of one seeded with `seed` (so that seeds do not
-/// share samples). An image is therefore the same whatever the number of
-/// threads and the order of the tiles; the C++ host draws exactly these numbers.
+/// share samples). An image is therefore the same whatever the number of threads and the
+/// order of the tiles; the C++ host draws exactly these numbers.
 pub struct Counter {
     rng: SplitMix64,
 }

@@ -74,6 +74,15 @@ impl Material {
     }
 }
 
+/// The length of a tangent-field batch, after checking every column against `position.x`.
+fn checked_field_len(position: Soa3<'_>, normal: Soa3<'_>, out: &Soa3Mut<'_>) -> Result<usize, BatchError> {
+    let n = position.x.len();
+    position.check(["position.x", "position.y", "position.z"], n)?;
+    normal.check(["normal.x", "normal.y", "normal.z"], n)?;
+    out.check(["out.x", "out.y", "out.z"], n)?;
+    Ok(n)
+}
+
 /// The tangents of `field` at each position (with its normal), into `out`.
 pub fn tangents_batch<F: TangentField + ?Sized>(
     field: &F,
@@ -81,10 +90,7 @@ pub fn tangents_batch<F: TangentField + ?Sized>(
     normal: Soa3<'_>,
     mut out: Soa3Mut<'_>,
 ) -> Result<(), BatchError> {
-    let n = position.x.len();
-    position.check(["position.x", "position.y", "position.z"], n)?;
-    normal.check(["normal.x", "normal.y", "normal.z"], n)?;
-    out.check(["out.x", "out.y", "out.z"], n)?;
+    let n = checked_field_len(position, normal, &out)?;
     for i in 0..n {
         out.set(i, field.tangent(position.get(i), normal.get(i)));
     }
@@ -112,10 +118,7 @@ pub fn unit_tangents_batch_at(
     normal: Soa3<'_>,
     out: Soa3Mut<'_>,
 ) -> Result<(), BatchError> {
-    let n = position.x.len();
-    position.check(["position.x", "position.y", "position.z"], n)?;
-    normal.check(["normal.x", "normal.y", "normal.z"], n)?;
-    out.check(["out.x", "out.y", "out.z"], n)?;
+    checked_field_len(position, normal, &out)?;
     let driven = ShadingBatch { normal, tangent: position, light: position, view: position };
     simd::run(level, &UnitTangentKernel(field), &driven, [out.x, out.y, out.z])
 }
