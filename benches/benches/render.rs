@@ -1,6 +1,8 @@
-//! The cylinder at 512x512: `trace_only` (one primary and one shadow ray per pixel, no
-//! shading: the Embree limit) against `full` (the same rays, shaded), and `full` with the
-//! former tessellation (`full_2048_segments`), at 1 and 2 threads.
+//! The cylinder at 512x512, at 1 and 2 threads: `trace_only` (one primary and one shadow ray
+//! per pixel in 16-ray packets, no shading: the Embree limit) against `full` (the same rays,
+//! shaded), `full_single_rays` (one ray at a time), and `today`: the direct render as it was
+//! when the packet work began, one ray at a time through the former tessellation (2048 steps
+//! around, 16 rings per unit).
 //! And the group `path`: the cylinder on the ground in the studio, path-traced at 128x128,
 //! 4 spp, 5 bounces, at 1 and 2 threads (throughput in samples).
 
@@ -11,12 +13,12 @@ use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_m
 
 fn render(c: &mut Criterion) {
     let renderer = Renderer::new(SceneDescription::new(SceneKind::Cylinder)).expect("Embree builds the scene");
-    // The tessellation the default scene had until 2026-12-15 (2048 steps around, 16 rings per
-    // unit), to compare the default with in one run.
+    let single = Renderer::new(SceneDescription::new(SceneKind::Cylinder)).expect("Embree builds the scene");
+    let single = single.with_packets(false);
     let mut fine = SceneDescription::new(SceneKind::Cylinder);
     fine.constants.segments = 2048;
     fine.constants.rings_per_unit = 16.0;
-    let fine = Renderer::new(fine).expect("Embree builds the scene");
+    let today = Renderer::new(fine).expect("Embree builds the scene").with_packets(false);
     let mut group = c.benchmark_group("render");
     group.sample_size(20);
     for threads in [1usize, 2] {
@@ -25,9 +27,12 @@ fn render(c: &mut Criterion) {
         settings.height = 512;
         settings.threads = Some(threads);
         group.throughput(Throughput::Elements((settings.width * settings.height) as u64));
-        for (name, renderer, shade) in
-            [("trace_only", &renderer, false), ("full", &renderer, true), ("full_2048_segments", &fine, true)]
-        {
+        for (name, renderer, shade) in [
+            ("trace_only", &renderer, false),
+            ("full", &renderer, true),
+            ("full_single_rays", &single, true),
+            ("today", &today, true),
+        ] {
             group.bench_with_input(BenchmarkId::new(name, format!("{threads}threads")), &threads, |b, _| {
                 b.iter(|| renderer.render(ModelKind::Microfacet, &settings, shade).expect("renders"))
             });

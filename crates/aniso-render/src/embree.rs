@@ -85,9 +85,17 @@ impl Drop for Device {
     }
 }
 
+/// Whether the library traces 16-ray packets natively on this CPU.
+fn native_packets(device: &Device) -> bool {
+    // SAFETY: a live device.
+    unsafe { sys::rtcGetDeviceProperty(device.raw, sys::RTCDeviceProperty::NATIVE_RAY16_SUPPORTED) != 0 }
+}
+
 /// A committed Embree scene, ready for ray queries from any thread.
 pub struct Scene {
     raw: sys::RTCScene,
+    /// Whether the library traces 16-ray packets natively (else [`RayPacket`]s go ray by ray).
+    packets: bool,
 }
 
 // SAFETY: a committed scene may be traced from many threads at once.
@@ -109,7 +117,7 @@ impl Scene {
         // SAFETY: a live device.
         let raw = unsafe { sys::rtcNewScene(device.raw) };
         device.check()?;
-        let scene = Self { raw };
+        let scene = Self { raw, packets: native_packets(device) };
         // Watertight intersection: rays never slip between triangles that share an edge.
         // SAFETY: a live scene.
         unsafe { sys::rtcSetSceneFlags(scene.raw, sys::RTCSceneFlags::ROBUST) };
@@ -152,6 +160,13 @@ impl Scene {
         Ok(scene)
     }
 
+    /// Whether [`RayPacket`]s go to Embree as one 16-ray query (the default where the library
+    /// traces 16-ray packets natively; elsewhere they always go ray by ray). `false` traces
+    /// them one ray at a time.
+    pub fn set_packets(&mut self, device: &Device, packets: bool) {
+        self.packets = packets && native_packets(device);
+    }
+
     /// The nearest hit along a ray: `(t, geometry ID)`, or `None`.
     #[inline]
     pub fn intersect(&self, origin: [f32; 3], direction: [f32; 3], t_far: f32) -> Option<(f32, u32)> {
@@ -170,6 +185,162 @@ impl Scene {
         unsafe { sys::rtcOccluded1(self.raw, &mut query, std::ptr::null_mut()) };
         // Embree sets tfar to -inf when the ray is occluded.
         query.tfar == f32::NEG_INFINITY
+    }
+
+    /// The nearest hits of a packet's active rays ([`RayPacket::hit`]): one
+    /// `rtcIntersect16`, or one `rtcIntersect1` per active ray where the library has no native
+    /// 16-wide packets.
+    pub fn intersect_packet(&self, packet: &mut RayPacket) {
+        if self.packets {
+            // SAFETY: a committed scene; the packet is 64-byte aligned, initialized and laid out
+            // as the library's `RTCRayHit16` (see `Hit16`); inactive lanes are ignored.
+            unsafe {
+                sys::rtcIntersect16(
+                    packet.valid.as_ptr(),
+                    self.raw,
+                    (&raw mut packet.query).cast(),
+                    std::ptr::null_mut(),
+                )
+            };
+        } else {
+            for lane in packet.active() {
+                let (origin, direction) = packet.ray(lane);
+                if let Some((t, geometry)) = self.intersect(origin, direction, packet.query.ray.tfar[lane]) {
+                    packet.query.ray.tfar[lane] = t;
+                    packet.query.hit.geometry[lane] = geometry;
+                }
+            }
+        }
+    }
+
+    /// Whether anything lies along each active ray of a packet ([`RayPacket::occluded`]):
+    /// one `rtcOccluded16`, or one `rtcOccluded1` per active ray.
+    pub fn occluded_packet(&self, packet: &mut RayPacket) {
+        if self.packets {
+            // SAFETY: a committed scene; the packet's rays are an initialized `RTCRay16` at its
+            // start, 64-byte aligned.
+            unsafe { sys::rtcOccluded16(packet.valid.as_ptr(), self.raw, &mut packet.query.ray, std::ptr::null_mut()) };
+        } else {
+            for lane in packet.active() {
+                let (origin, direction) = packet.ray(lane);
+                if self.occluded(origin, direction, packet.query.ray.tfar[lane]) {
+                    packet.query.ray.tfar[lane] = f32::NEG_INFINITY;
+                }
+            }
+        }
+    }
+}
+
+/// Rays in a [`RayPacket`].
+pub const PACKET: usize = 16;
+
+/// `RTCHit16` as the Embree we link lays it out: SoA rows, `instPrimID` included (see [`Hit`]).
+#[repr(C, align(64))]
+struct Hit16 {
+    normal: [[f32; PACKET]; 3],
+    uv: [[f32; PACKET]; 2],
+    primitive: [u32; PACKET],
+    geometry: [u32; PACKET],
+    instance: [u32; PACKET],
+    instance_primitive: [u32; PACKET],
+}
+
+/// `RTCRayHit16` with [`Hit16`].
+#[repr(C, align(64))]
+struct RayHit16 {
+    ray: sys::RTCRay16,
+    hit: Hit16,
+}
+
+/// Up to [`PACKET`] rays traced together (Embree's SoA packet, 64-byte aligned), for coherent
+/// rays such as a block of camera rays: [`Scene::intersect_packet`] and
+/// [`Scene::occluded_packet`]. Lanes are inactive until [`Self::set`].
+pub struct RayPacket {
+    query: RayHit16,
+    /// `-1` for an active lane, `0` for an inactive one, as Embree's `valid` mask.
+    valid: [i32; PACKET],
+}
+
+impl Default for RayPacket {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl RayPacket {
+    /// A packet with every lane inactive.
+    pub fn new() -> Self {
+        const ZERO: [f32; PACKET] = [0.0; PACKET];
+        const NONE: [u32; PACKET] = [INVALID_GEOMETRY_ID; PACKET];
+        let ray = sys::RTCRay16 {
+            org_x: ZERO,
+            org_y: ZERO,
+            org_z: ZERO,
+            tnear: ZERO,
+            dir_x: ZERO,
+            dir_y: ZERO,
+            dir_z: ZERO,
+            time: ZERO,
+            tfar: ZERO,
+            mask: [u32::MAX; PACKET],
+            id: [0; PACKET],
+            flags: [0; PACKET],
+        };
+        let hit = Hit16 {
+            normal: [ZERO; 3],
+            uv: [ZERO; 2],
+            primitive: NONE,
+            geometry: NONE,
+            instance: NONE,
+            instance_primitive: NONE,
+        };
+        Self { query: RayHit16 { ray, hit }, valid: [0; PACKET] }
+    }
+
+    /// Makes every lane inactive.
+    pub fn clear(&mut self) {
+        self.valid = [0; PACKET];
+    }
+
+    /// Activates `lane` (below [`PACKET`]) with a ray and no hit yet.
+    #[inline]
+    pub fn set(&mut self, lane: usize, origin: [f32; 3], direction: [f32; 3], t_far: f32) {
+        let ray = &mut self.query.ray;
+        [ray.org_x[lane], ray.org_y[lane], ray.org_z[lane]] = origin;
+        [ray.dir_x[lane], ray.dir_y[lane], ray.dir_z[lane]] = direction;
+        ray.tfar[lane] = t_far;
+        self.query.hit.geometry[lane] = INVALID_GEOMETRY_ID;
+        self.valid[lane] = -1;
+    }
+
+    /// Whether no lane is active.
+    pub fn is_empty(&self) -> bool {
+        self.valid.iter().all(|&valid| valid == 0)
+    }
+
+    /// The active lanes.
+    fn active(&self) -> impl Iterator<Item = usize> + use<> {
+        let valid = self.valid;
+        (0..PACKET).filter(move |&lane| valid[lane] != 0)
+    }
+
+    /// `lane`'s origin and direction.
+    fn ray(&self, lane: usize) -> ([f32; 3], [f32; 3]) {
+        let ray = &self.query.ray;
+        ([ray.org_x[lane], ray.org_y[lane], ray.org_z[lane]], [ray.dir_x[lane], ray.dir_y[lane], ray.dir_z[lane]])
+    }
+
+    /// After [`Scene::intersect_packet`]: `(t, geometry ID)` of an active lane's nearest hit.
+    #[inline]
+    pub fn hit(&self, lane: usize) -> Option<(f32, u32)> {
+        let geometry = self.query.hit.geometry[lane];
+        (self.valid[lane] != 0 && geometry != INVALID_GEOMETRY_ID).then(|| (self.query.ray.tfar[lane], geometry))
+    }
+
+    /// After [`Scene::occluded_packet`]: whether an active lane's ray is blocked.
+    #[inline]
+    pub fn occluded(&self, lane: usize) -> bool {
+        self.valid[lane] != 0 && self.query.ray.tfar[lane] == f32::NEG_INFINITY
     }
 }
 
@@ -249,6 +420,59 @@ mod tests {
         };
         let scene = Scene::new(&device, &[mesh]).expect("scene");
         (device, scene)
+    }
+
+    /// Packets, native or ray by ray, give each active lane what a single ray gives and
+    /// leave inactive lanes without a hit: random rays at the cylinder from all around, with
+    /// random lanes off and random lengths.
+    #[test]
+    fn packets_find_what_single_rays_find() {
+        use rand_xoshiro::SplitMix64;
+        use rand_xoshiro::rand_core::{RngCore, SeedableRng};
+        let description = crate::SceneDescription::new(crate::SceneKind::Cylinder);
+        let device = Device::new().expect("Embree device");
+        let mut scene = Scene::new(&device, &description.meshes()).expect("scene");
+        let mut random = SplitMix64::seed_from_u64(7);
+        let mut uniform = move || (random.next_u32() >> 8) as f32 / (1u32 << 24) as f32;
+        let point = |uniform: &mut dyn FnMut() -> f32, scale: f32| [0; 3].map(|_| scale * (2.0 * uniform() - 1.0));
+        for native in [true, false] {
+            scene.set_packets(&device, native);
+            let (mut hits, mut blocked) = (0, 0);
+            for _ in 0..400 {
+                let mut packet = RayPacket::new();
+                let mut rays = [None; PACKET];
+                for (lane, ray) in rays.iter_mut().enumerate() {
+                    let (origin, target) = (point(&mut uniform, 4.0), point(&mut uniform, 1.2));
+                    let direction = [0, 1, 2].map(|k| target[k] - origin[k]);
+                    // Lengths from 0.1 to 2.1 of the way to the target, some lanes off.
+                    let t_far = 0.1 + 2.0 * uniform();
+                    if uniform() < 0.8 {
+                        packet.set(lane, origin, direction, t_far);
+                        *ray = Some((origin, direction, t_far));
+                    }
+                }
+                let mut shadows = RayPacket::new();
+                for (lane, ray) in rays.iter().enumerate() {
+                    if let Some((origin, direction, t_far)) = *ray {
+                        shadows.set(lane, origin, direction, t_far);
+                    }
+                }
+                scene.intersect_packet(&mut packet);
+                scene.occluded_packet(&mut shadows);
+                for (lane, ray) in rays.iter().enumerate() {
+                    let Some((origin, direction, t_far)) = *ray else {
+                        assert_eq!((packet.hit(lane), shadows.occluded(lane)), (None, false), "lane {lane} is off");
+                        continue;
+                    };
+                    let want = scene.intersect(origin, direction, t_far);
+                    assert_eq!(packet.hit(lane), want, "native {native}: lane {lane}, {origin:?} along {direction:?}");
+                    assert_eq!(shadows.occluded(lane), scene.occluded(origin, direction, t_far), "lane {lane}");
+                    hits += usize::from(want.is_some());
+                    blocked += usize::from(shadows.occluded(lane));
+                }
+            }
+            assert!(hits > 1000 && blocked > 1000, "{hits} hits, {blocked} blocked");
+        }
     }
 
     /// The library writes nothing past [`RayHit`]. (With the bindings' shorter `RTCRayHit`

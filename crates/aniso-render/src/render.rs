@@ -5,15 +5,19 @@
 use std::time::{Duration, Instant};
 
 use aniso::glam::Vec3;
-use aniso::{Material, ModelKind, ShadingBatch, ShadingBuf, Soa3Buf, Soa3Mut};
+use aniso::{Material, ModelKind, ShadingBatch, ShadingBuf, Soa3Buf};
 use rayon::prelude::*;
 
-use crate::embree::{Device, EmbreeError, Scene};
+use crate::embree::{Device, EmbreeError, PACKET, RayPacket, Scene};
 use crate::scene::{Face, Finish, SceneDescription};
 use crate::settings::Settings;
 
 /// Tile edge in pixels: 256 shading points per batch.
 pub const TILE: usize = 16;
+
+/// Edge in pixels of the blocks whose camera rays are traced as one packet.
+const BLOCK: usize = 4;
+const _: () = assert!(BLOCK * BLOCK == PACKET && TILE.is_multiple_of(BLOCK));
 
 /// A linear RGB image, row-major, top row first.
 #[derive(Debug, Clone, PartialEq)]
@@ -132,16 +136,49 @@ impl PrimaryRays {
     }
 }
 
-/// One tile's result.
-struct TileOutput {
-    x0: usize,
-    y0: usize,
-    width: usize,
-    rgb: Vec<f32>,
+/// What tiles report besides their pixels.
+#[derive(Default)]
+struct TileSummary {
     /// Largest specular factor and its `theta`, on the top and on the side.
     top: Option<(f32, f32)>,
     side: Option<(f32, f32)>,
     rays: u64,
+}
+
+impl TileSummary {
+    /// Adds `later`'s tiles (a tie keeps the earlier tile's highlight).
+    fn merge(&mut self, later: TileSummary) {
+        if let Some((value, theta)) = later.top {
+            self.top = better(self.top, value, || theta);
+        }
+        if let Some((value, theta)) = later.side {
+            self.side = better(self.side, value, || theta);
+        }
+        self.rays += later.rays;
+    }
+}
+
+/// A worker's buffers for one tile at a time, reused from tile to tile.
+#[derive(Default)]
+struct TileScratch {
+    /// Normal, tangent, light (zero where shadowed), view of each hit.
+    points: ShadingBuf,
+    /// The light of each hit, unshadowed.
+    unshadowed: Soa3Buf,
+    /// Each hit's pixel in the band, face and position.
+    hits: Vec<(usize, Face, Vec3)>,
+    /// The shaded colour of each hit.
+    shaded: Soa3Buf,
+    /// The specular factor of each hit.
+    factor: Vec<f32>,
+}
+
+impl TileScratch {
+    fn clear(&mut self) {
+        self.points.clear();
+        self.unshadowed.clear();
+        self.hits.clear();
+    }
 }
 
 /// `(value, theta)` if `value` beats `current`; `theta` is computed only then.
@@ -159,6 +196,15 @@ impl Renderer {
         let device = Device::new()?;
         let scene = Scene::new(&device, &description.meshes())?;
         Ok(Self { description, scene, device })
+    }
+
+    /// Whether the direct integrator traces its camera and shadow rays as 16-ray packets
+    /// (blocks of 4x4 pixels): the default where Embree has native 16-ray packets. `false`
+    /// traces one ray at a time, as the renderer did before 2026-12-15 (the `render`
+    /// benchmark's baseline). The image is the same either way.
+    pub fn with_packets(mut self, packets: bool) -> Self {
+        self.scene.set_packets(&self.device, packets);
+        self
     }
 
     /// The Embree device.
@@ -248,101 +294,124 @@ impl Renderer {
         let material = self.material(model, settings)?;
         let level = aniso::simd::active_level()?;
         let settings = &Settings { light: settings.light.normalized(), ..*settings };
-        let tiles = self.tiles(settings);
-        let run = || -> Vec<TileOutput> {
-            tiles.par_iter().map(|&(x0, y0)| self.tile((x0, y0), &camera, &material, level, settings, shade)).collect()
-        };
-        let start = Instant::now();
-        let outputs = self.run_in_pool(settings, run)?;
-        let elapsed = start.elapsed();
         let mut image = Image {
             width: settings.width,
             height: settings.height,
-            rgb: vec![0.0; 3 * settings.width * settings.height],
+            rgb: vec![self.description.constants.background; 3 * settings.width * settings.height],
         };
-        let (mut top, mut side, mut rays) = (None, None, 0);
-        for tile in &outputs {
-            for (row, chunk) in tile.rgb.chunks(3 * tile.width).enumerate() {
-                let start = 3 * ((tile.y0 + row) * settings.width + tile.x0);
-                image.rgb[start..start + chunk.len()].copy_from_slice(chunk);
-            }
-            if let Some((value, theta)) = tile.top {
-                top = better(top, value, || theta);
-            }
-            if let Some((value, theta)) = tile.side {
-                side = better(side, value, || theta);
-            }
-            rays += tile.rays;
+        // Bands of TILE rows, each written in place by one task, tile by tile.
+        let run = || -> Vec<TileSummary> {
+            image
+                .rgb
+                .par_chunks_mut(3 * settings.width * TILE)
+                .enumerate()
+                .map_init(TileScratch::default, |scratch, (band, rgb)| {
+                    let mut summary = TileSummary::default();
+                    for x0 in (0..settings.width).step_by(TILE) {
+                        let tile = (x0, band * TILE);
+                        summary.merge(self.tile(scratch, rgb, tile, &camera, &material, level, settings, shade));
+                    }
+                    summary
+                })
+                .collect()
+        };
+        let start = Instant::now();
+        let bands = self.run_in_pool(settings, run)?;
+        let elapsed = start.elapsed();
+        let mut summary = TileSummary::default();
+        for band in bands {
+            summary.merge(band);
         }
+        let TileSummary { top, side, rays } = summary;
         let peak = top.map_or(0.0, |(v, _)| v).max(side.map_or(0.0, |(v, _)| v));
         let highlight = Highlight { top: top.map(|(_, theta)| theta), side: side.map(|(_, theta)| theta), peak };
         Ok(Output { image, highlight, rays, elapsed })
     }
 
+    /// Renders the tile at `(x0, y0)` into `band`, the image's rows from `y0` on.
+    #[allow(clippy::too_many_arguments)]
     fn tile(
         &self,
+        scratch: &mut TileScratch,
+        band: &mut [f32],
         (x0, y0): (usize, usize),
         camera: &PrimaryRays,
         material: &Material,
         level: aniso::Level,
         settings: &Settings,
         shade: bool,
-    ) -> TileOutput {
+    ) -> TileSummary {
         let width = TILE.min(settings.width - x0);
         let height = TILE.min(settings.height - y0);
         let constants = &self.description.constants;
-        let mut rgb = vec![constants.background; 3 * width * height];
-        // Normal, tangent, light (zero where shadowed), view; and the light unshadowed.
-        let mut points = ShadingBuf::with_capacity(width * height);
-        let mut unshadowed = Soa3Buf::with_capacity(width * height);
-        let mut hits = Vec::with_capacity(width * height);
+        scratch.clear();
+        let TileScratch { points, unshadowed, hits, shaded, factor } = scratch;
         let mut rays = 0u64;
-        for y in 0..height {
-            for x in 0..width {
-                let direction = camera.direction(x0 + x, y0 + y, settings.width, settings.height);
-                rays += 1;
-                let Some((t, geometry)) =
-                    self.scene.intersect(camera.origin.to_array(), direction.to_array(), f32::INFINITY)
-                else {
-                    continue;
-                };
-                let (surface, face) = self.description.surfaces[geometry as usize];
-                let p = camera.origin + direction * t;
-                let normal = surface.normal(p);
-                let (towards_light, light_distance) = settings.light.towards(p);
-                let mut light = towards_light;
-                if normal.dot(light) > 0.0 {
+        // Blocks of BLOCK x BLOCK pixels: one packet of camera rays, then one of shadow rays.
+        let (mut primary, mut shadow) = (RayPacket::new(), RayPacket::new());
+        for (bx, by) in (0..height).step_by(BLOCK).flat_map(|by| (0..width).step_by(BLOCK).map(move |bx| (bx, by))) {
+            let pixel = |lane: usize| (bx + lane % BLOCK, by + lane / BLOCK);
+            let mut directions = [Vec3::ZERO; PACKET];
+            primary.clear();
+            for (lane, direction) in directions.iter_mut().enumerate() {
+                let (x, y) = pixel(lane);
+                if x < width && y < height {
+                    *direction = camera.direction(x0 + x, y0 + y, settings.width, settings.height);
+                    primary.set(lane, camera.origin.to_array(), direction.to_array(), f32::INFINITY);
                     rays += 1;
-                    let origin = p + normal * constants.shadow_offset;
-                    if self.scene.occluded(origin.to_array(), light.to_array(), light_distance) {
-                        // A zero light direction is degenerate: eq. 7 leaves the ambient term.
-                        light = Vec3::ZERO;
-                    }
                 }
-                points.push(normal, self.description.tangent(p, normal), light, -direction);
+            }
+            self.scene.intersect_packet(&mut primary);
+            // Each hit's point, face, normal and unshadowed light.
+            let mut seen = [None; PACKET];
+            shadow.clear();
+            for (lane, seen) in seen.iter_mut().enumerate() {
+                let Some((t, geometry)) = primary.hit(lane) else { continue };
+                let (surface, face) = self.description.surfaces[geometry as usize];
+                let p = camera.origin + directions[lane] * t;
+                let normal = surface.normal(p);
+                let (light, light_distance) = settings.light.towards(p);
+                if normal.dot(light) > 0.0 {
+                    let origin = p + normal * constants.shadow_offset;
+                    shadow.set(lane, origin.to_array(), light.to_array(), light_distance);
+                    rays += 1;
+                }
+                *seen = Some((p, face, normal, light));
+            }
+            if !shadow.is_empty() {
+                self.scene.occluded_packet(&mut shadow);
+            }
+            for (lane, seen) in seen.into_iter().enumerate() {
+                let Some((p, face, normal, towards_light)) = seen else { continue };
+                // A zero light direction is degenerate: eq. 7 leaves the ambient term.
+                let light = if shadow.occluded(lane) { Vec3::ZERO } else { towards_light };
+                points.push(normal, self.description.tangent(p, normal), light, -directions[lane]);
                 unshadowed.push(towards_light);
-                hits.push((y * width + x, face, p));
+                let (x, y) = pixel(lane);
+                hits.push((y * settings.width + x0 + x, face, p));
             }
         }
         let (mut top, mut side) = (None, None);
         if shade && !hits.is_empty() {
             let n = hits.len();
             let batch = points.batch();
-            let (mut r, mut g, mut b) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+            shaded.reset_zeros(n);
             material
-                .shade_batch_at(level, &batch, Soa3Mut::new(&mut r, &mut g, &mut b))
+                .shade_batch_at(level, &batch, shaded.as_soa_mut())
                 .expect("columns have equal lengths and the level was checked");
             let e = settings.exposure;
+            let shaded = shaded.as_soa();
             for (i, &(pixel, ..)) in hits.iter().enumerate() {
-                rgb[3 * pixel..3 * pixel + 3].copy_from_slice(&[e * r[i], e * g[i], e * b[i]]);
+                band[3 * pixel..3 * pixel + 3].copy_from_slice(&(shaded.get(i) * e).to_array());
             }
             // The specular factor alone, unshadowed, for the highlight centres.
             if hits.iter().any(|&(_, face, ..)| face != Face::Other) {
                 let batch = ShadingBatch { light: unshadowed.as_soa(), ..batch };
-                let mut factor = vec![0.0; n];
+                factor.clear();
+                factor.resize(n, 0.0);
                 material
                     .model()
-                    .eval_batch_at(level, &batch, &mut factor)
+                    .eval_batch_at(level, &batch, factor)
                     .expect("columns have equal lengths and the level was checked");
                 for (i, &(_, face, p)) in hits.iter().enumerate() {
                     let normal = batch.normal.get(i);
@@ -358,7 +427,7 @@ impl Renderer {
                 }
             }
         }
-        TileOutput { x0, y0, width, rgb, top, side, rays }
+        TileSummary { top, side, rays }
     }
 }
 
@@ -464,6 +533,32 @@ mod tests {
                 wrong.len(),
                 &wrong[..wrong.len().min(5)]
             );
+        }
+    }
+
+    #[test]
+    fn packets_render_the_image_of_single_rays() {
+        // Bit for bit: the same hits, in every scene, under a distant and a point light, at a
+        // size whose tiles end in part blocks.
+        for kind in [SceneKind::Cylinder, SceneKind::Knob, SceneKind::Record] {
+            let packets = Renderer::new(SceneDescription::new(kind)).unwrap();
+            let single = Renderer::new(SceneDescription::new(kind)).unwrap().with_packets(false);
+            for (size, light) in [(512, None), (77, Some(crate::Light::Point(Vec3::new(0.5, 3.0, 2.0))))] {
+                let mut settings = default_scene().settings;
+                settings.width = size;
+                settings.height = size;
+                if let Some(light) = light {
+                    settings.light = light;
+                }
+                for model in [ModelKind::Microfacet, ModelKind::Ohira] {
+                    let a = packets.render(model, &settings, true).unwrap();
+                    let b = single.render(model, &settings, true).unwrap();
+                    let what = format!("{kind:?} {size}px {model:?}");
+                    assert_eq!(a.rays, b.rays, "{what}: rays");
+                    assert!(a.image == b.image, "{what}: images differ");
+                    assert_eq!(a.highlight, b.highlight, "{what}: highlights");
+                }
+            }
         }
     }
 }
