@@ -141,7 +141,9 @@ impl Environment {
     pub fn lookup(&self, direction: Vec3) -> (Vec3, f32) {
         let d = direction.normalize();
         let theta = d.y.clamp(-1.0, 1.0).acos();
-        let phi = d.z.atan2(d.x).rem_euclid(2.0 * PI);
+        // atan2 is in [-pi, pi]: one turn added below 0 (as rem_euclid would, without its fmodf).
+        let phi = d.z.atan2(d.x);
+        let phi = if phi < 0.0 { phi + 2.0 * PI } else { phi };
         let texel = self.texels[self.distribution.cell([phi / (2.0 * PI), theta / PI])];
         let sin = (d.x * d.x + d.z * d.z).sqrt();
         (texel.radiance, if sin > 0.0 { texel.density / (2.0 * PI * PI * sin) } else { 0.0 })
