@@ -272,8 +272,9 @@ void write_png(const std::string &path, int width, int height, const std::vector
 struct Best {
     bool found = false;
     float value = 0.0f, theta = 0.0f;
+    bool beats(float v) const { return (!found || v > value) && v > 0.0f; }
     void offer(float v, float t) {
-        if ((!found || v > value) && v > 0.0f) {
+        if (beats(v)) {
             found = true;
             value = v;
             theta = t;
@@ -756,6 +757,8 @@ int main(int argc, char **argv) {
     Embree embree;
     build(embree, segments, static_cast<int>(file.number("segments")), file.number("rings"),
           lowest - 1e-3f * file.number("radius"), path ? 50.0f * file.number("radius") : 0.0f, centre);
+    // The direct render traces 16-ray packets where this CPU runs them natively.
+    const bool packets = rtcGetDeviceProperty(embree.device, RTC_DEVICE_PROPERTY_NATIVE_RAY16_SUPPORTED) != 0;
 
     // The camera, as the Rust renderer's.
     const V3 eye_direction = normalize(file.vector("eye"));
@@ -883,38 +886,81 @@ int main(int argc, char **argv) {
             Columns columns;
             std::vector<int> pixels;
             std::vector<Face> faces;
-            std::vector<float> thetas;
-            for (int y = y0; y < std::min(y0 + tile, height); y++) {
-                for (int x = x0; x < std::min(x0 + tile, width); x++) {
-                    V3 direction = camera_ray(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f);
-                    RTCRayHit query{};
-                    query.ray = {origin.x, origin.y, origin.z, 0.0f, direction.x, direction.y, direction.z, 0.0f,
-                                 INFINITY, 0xffffffffu, 0, 0};
-                    query.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-                    query.hit.primID = RTC_INVALID_GEOMETRY_ID;
-                    rtcIntersect1(embree.scene, &query);
-                    rays[index]++;
-                    if (query.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
-                    const Segment &segment = segments[query.hit.geomID];
-                    V3 p = origin + direction * query.ray.tfar;
-                    V3 normal = segment.normal(p);
-                    V3 light = light_towards;
-                    if (dot(normal, light) > 0.0f) {
+            // Blocks of 4x4 pixels: one packet of camera rays, then one of shadow rays (ray by
+            // ray where Embree has no native 16-ray packets), as `aniso render` traces them.
+            for (int by = y0; by < std::min(y0 + tile, height); by += 4) {
+                for (int bx = x0; bx < std::min(x0 + tile, width); bx += 4) {
+                    alignas(64) int valid[16] = {}, shadow_valid[16] = {};
+                    alignas(64) RTCRayHit16 query{};
+                    alignas(64) RTCRay16 shadow{};
+                    V3 directions[16], points[16], normals[16];
+                    for (int lane = 0; lane < 16; lane++) {
+                        const int x = bx + lane % 4, y = by + lane / 4;
+                        query.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
+                        if (x >= std::min(x0 + tile, width) || y >= std::min(y0 + tile, height)) continue;
+                        const V3 d = camera_ray(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f);
+                        directions[lane] = d;
+                        valid[lane] = -1;
+                        query.ray.org_x[lane] = origin.x, query.ray.org_y[lane] = origin.y, query.ray.org_z[lane] = origin.z;
+                        query.ray.dir_x[lane] = d.x, query.ray.dir_y[lane] = d.y, query.ray.dir_z[lane] = d.z;
+                        query.ray.tfar[lane] = INFINITY;
+                        query.ray.mask[lane] = 0xffffffffu;
                         rays[index]++;
-                        V3 start = p + normal * shadow_offset;
-                        RTCRay shadow = {start.x, start.y, start.z, 0.0f, light.x, light.y, light.z, 0.0f,
-                                         INFINITY, 0xffffffffu, 0, 0};
-                        rtcOccluded1(embree.scene, &shadow);
-                        if (shadow.tfar == -INFINITY) light = {0, 0, 0};  // degenerate: ambient only
                     }
-                    columns.push(0, normal);
-                    columns.push(3, light);
-                    columns.push(6, -direction);
-                    columns.push(9, p);
-                    columns.push(12, light_towards);
-                    pixels.push_back((y - y0) * tile + (x - x0));
-                    faces.push_back(segment.face);
-                    thetas.push_back(std::atan2(p.z, p.x));
+                    if (packets) {
+                        rtcIntersect16(valid, embree.scene, &query);
+                    } else {
+                        for (int lane = 0; lane < 16; lane++) {
+                            if (!valid[lane]) continue;
+                            RTCRayHit one{};
+                            one.ray = {origin.x, origin.y, origin.z, 0.0f, directions[lane].x, directions[lane].y,
+                                       directions[lane].z, 0.0f, INFINITY, 0xffffffffu, 0, 0};
+                            one.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+                            one.hit.primID = RTC_INVALID_GEOMETRY_ID;
+                            rtcIntersect1(embree.scene, &one);
+                            query.ray.tfar[lane] = one.ray.tfar;
+                            query.hit.geomID[lane] = one.hit.geomID;
+                        }
+                    }
+                    for (int lane = 0; lane < 16; lane++) {
+                        if (!valid[lane] || query.hit.geomID[lane] == RTC_INVALID_GEOMETRY_ID) continue;
+                        points[lane] = origin + directions[lane] * query.ray.tfar[lane];
+                        normals[lane] = segments[query.hit.geomID[lane]].normal(points[lane]);
+                        if (dot(normals[lane], light_towards) <= 0.0f) continue;
+                        const V3 start = points[lane] + normals[lane] * shadow_offset;
+                        shadow_valid[lane] = -1;
+                        shadow.org_x[lane] = start.x, shadow.org_y[lane] = start.y, shadow.org_z[lane] = start.z;
+                        shadow.dir_x[lane] = light_towards.x, shadow.dir_y[lane] = light_towards.y;
+                        shadow.dir_z[lane] = light_towards.z;
+                        shadow.tfar[lane] = INFINITY;
+                        shadow.mask[lane] = 0xffffffffu;
+                        rays[index]++;
+                    }
+                    if (packets) {
+                        rtcOccluded16(shadow_valid, embree.scene, &shadow);
+                    } else {
+                        for (int lane = 0; lane < 16; lane++) {
+                            if (!shadow_valid[lane]) continue;
+                            RTCRay one = {shadow.org_x[lane], shadow.org_y[lane], shadow.org_z[lane], 0.0f,
+                                          light_towards.x, light_towards.y, light_towards.z, 0.0f, INFINITY,
+                                          0xffffffffu, 0, 0};
+                            rtcOccluded1(embree.scene, &one);
+                            shadow.tfar[lane] = one.tfar;
+                        }
+                    }
+                    for (int lane = 0; lane < 16; lane++) {
+                        if (!valid[lane] || query.hit.geomID[lane] == RTC_INVALID_GEOMETRY_ID) continue;
+                        // Shadowed: a zero light is degenerate, ambient only.
+                        const bool shadowed = shadow_valid[lane] && shadow.tfar[lane] == -INFINITY;
+                        const V3 light = shadowed ? V3{0, 0, 0} : light_towards;
+                        columns.push(0, normals[lane]);
+                        columns.push(3, light);
+                        columns.push(6, -directions[lane]);
+                        columns.push(9, points[lane]);
+                        columns.push(12, light_towards);
+                        pixels.push_back((by - y0 + lane / 4) * tile + (bx - x0 + lane % 4));
+                        faces.push_back(segments[query.hit.geomID[lane]].face);
+                    }
                 }
             }
             const size_t n = pixels.size();
@@ -939,8 +985,9 @@ int main(int argc, char **argv) {
                 V3 normal = {columns.c[0][i], columns.c[1][i], columns.c[2][i]};
                 V3 view = {columns.c[6][i], columns.c[7][i], columns.c[8][i]};
                 if (dot(normal, light_towards) <= 0.0f || dot(normal, view) <= 0.0f) continue;
-                if (faces[i] == Face::Top) top[index].offer(factor[i], thetas[i]);
-                if (faces[i] == Face::Side) side[index].offer(factor[i], thetas[i]);
+                Best *best = faces[i] == Face::Top ? &top[index] : faces[i] == Face::Side ? &side[index] : nullptr;
+                // theta only for a new best.
+                if (best && best->beats(factor[i])) best->offer(factor[i], std::atan2(columns.c[11][i], columns.c[9][i]));
             }
         }
     };
