@@ -282,6 +282,17 @@ struct Best {
     }
 };
 
+// Lane `lane` of a packet: the unbounded ray from `o` along `d`; and a lane as a single ray.
+void set_lane(RTCRay16 &ray, int lane, V3 o, V3 d) {
+    ray.org_x[lane] = o.x, ray.org_y[lane] = o.y, ray.org_z[lane] = o.z;
+    ray.dir_x[lane] = d.x, ray.dir_y[lane] = d.y, ray.dir_z[lane] = d.z;
+    ray.tnear[lane] = 0.0f, ray.tfar[lane] = INFINITY, ray.mask[lane] = 0xffffffffu;
+}
+RTCRay lane_ray(const RTCRay16 &ray, int lane) {
+    return {ray.org_x[lane], ray.org_y[lane], ray.org_z[lane], ray.tnear[lane], ray.dir_x[lane], ray.dir_y[lane],
+            ray.dir_z[lane], 0.0f, ray.tfar[lane], ray.mask[lane], 0, 0};
+}
+
 // Columns of a tile's hits, for the C ABI's SoA batches.
 struct Columns {
     std::vector<float> c[15];  // normal, light (shadowed), view, position, light (unshadowed)
@@ -901,10 +912,7 @@ int main(int argc, char **argv) {
                         const V3 d = camera_ray(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f);
                         directions[lane] = d;
                         valid[lane] = -1;
-                        query.ray.org_x[lane] = origin.x, query.ray.org_y[lane] = origin.y, query.ray.org_z[lane] = origin.z;
-                        query.ray.dir_x[lane] = d.x, query.ray.dir_y[lane] = d.y, query.ray.dir_z[lane] = d.z;
-                        query.ray.tfar[lane] = INFINITY;
-                        query.ray.mask[lane] = 0xffffffffu;
+                        set_lane(query.ray, lane, origin, d);
                         rays[index]++;
                     }
                     if (packets) {
@@ -913,8 +921,7 @@ int main(int argc, char **argv) {
                         for (int lane = 0; lane < 16; lane++) {
                             if (!valid[lane]) continue;
                             RTCRayHit one{};
-                            one.ray = {origin.x, origin.y, origin.z, 0.0f, directions[lane].x, directions[lane].y,
-                                       directions[lane].z, 0.0f, INFINITY, 0xffffffffu, 0, 0};
+                            one.ray = lane_ray(query.ray, lane);
                             one.hit.geomID = RTC_INVALID_GEOMETRY_ID;
                             one.hit.primID = RTC_INVALID_GEOMETRY_ID;
                             rtcIntersect1(embree.scene, &one);
@@ -927,13 +934,8 @@ int main(int argc, char **argv) {
                         points[lane] = origin + directions[lane] * query.ray.tfar[lane];
                         normals[lane] = segments[query.hit.geomID[lane]].normal(points[lane]);
                         if (dot(normals[lane], light_towards) <= 0.0f) continue;
-                        const V3 start = points[lane] + normals[lane] * shadow_offset;
                         shadow_valid[lane] = -1;
-                        shadow.org_x[lane] = start.x, shadow.org_y[lane] = start.y, shadow.org_z[lane] = start.z;
-                        shadow.dir_x[lane] = light_towards.x, shadow.dir_y[lane] = light_towards.y;
-                        shadow.dir_z[lane] = light_towards.z;
-                        shadow.tfar[lane] = INFINITY;
-                        shadow.mask[lane] = 0xffffffffu;
+                        set_lane(shadow, lane, points[lane] + normals[lane] * shadow_offset, light_towards);
                         rays[index]++;
                     }
                     if (packets) {
@@ -941,9 +943,7 @@ int main(int argc, char **argv) {
                     } else {
                         for (int lane = 0; lane < 16; lane++) {
                             if (!shadow_valid[lane]) continue;
-                            RTCRay one = {shadow.org_x[lane], shadow.org_y[lane], shadow.org_z[lane], 0.0f,
-                                          light_towards.x, light_towards.y, light_towards.z, 0.0f, INFINITY,
-                                          0xffffffffu, 0, 0};
+                            RTCRay one = lane_ray(shadow, lane);
                             rtcOccluded1(embree.scene, &one);
                             shadow.tfar[lane] = one.tfar;
                         }
