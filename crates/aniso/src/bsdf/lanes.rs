@@ -478,9 +478,21 @@ impl BsdfLanes {
         view: V3<S>,
     ) -> Evaluated<S> {
         let frame = LocalFrame::new(normal, tangent);
-        let (l, light_ok) = unit(light);
         let (e, view_ok) = unit(view);
-        self.eval_local::<S, PDF>(frame.to_local(l), frame.to_local(e), frame.ok & light_ok & view_ok)
+        self.evaluate_in::<S, PDF>(&frame, frame.to_local(e), view_ok, light)
+    }
+
+    /// [`Self::evaluate`] with the frame, the local unit eye and its validity already made.
+    #[inline(always)]
+    fn evaluate_in<S: Lanes, const PDF: bool>(
+        &self,
+        frame: &LocalFrame<S>,
+        e: V3<S>,
+        view_ok: S::Mask,
+        light: V3<S>,
+    ) -> Evaluated<S> {
+        let (l, light_ok) = unit(light);
+        self.eval_local::<S, PDF>(frame.to_local(l), e, frame.ok & light_ok & view_ok)
     }
 
     /// A light direction in the local frame for `u1`, `u2` and the unit local eye `e`, and
@@ -697,8 +709,9 @@ impl Kernel<7> for SampleKernel<'_> {
         let ok = frame.ok & view_ok & e.z.gt(zero());
         let (l, drawn) = bsdf.sample_local(e, uniforms.x, uniforms.y, ok);
         let (light, light_ok) = unit(frame.to_world(l));
-        // f and pdf of the stored direction, exactly as the eval and pdf batches compute them.
-        let value = bsdf.evaluate::<S, true>(normal, tangent, light, view);
+        // f and pdf of the stored direction, exactly as the eval and pdf batches compute them
+        // (the same frame and eye, made once).
+        let value = bsdf.evaluate_in::<S, true>(&frame, e, view_ok, light);
         let scale = value.cos_light / value.pdf;
         let weight = [value.f[0] * scale, value.f[1] * scale, value.f[2] * scale];
         // Uniform numbers that are not finite fail, as in the reference.
