@@ -293,6 +293,39 @@ RTCRay lane_ray(const RTCRay16 &ray, int lane) {
             ray.dir_z[lane], 0.0f, ray.tfar[lane], ray.mask[lane], 0, 0};
 }
 
+// The nearest hits of a packet's valid rays: one rtcIntersect16 where Embree traces 16-ray
+// packets natively (`native`), else one rtcIntersect1 per valid ray.
+void intersect16(RTCScene scene, bool native, const int *valid, RTCRayHit16 &query) {
+    if (native) {
+        rtcIntersect16(valid, scene, &query);
+        return;
+    }
+    for (int lane = 0; lane < 16; lane++) {
+        if (!valid[lane]) continue;
+        RTCRayHit one{};
+        one.ray = lane_ray(query.ray, lane);
+        one.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        one.hit.primID = RTC_INVALID_GEOMETRY_ID;
+        rtcIntersect1(scene, &one);
+        query.ray.tfar[lane] = one.ray.tfar;
+        query.hit.geomID[lane] = one.hit.geomID;
+    }
+}
+
+// Occlusion of a packet's valid rays (tfar = -inf where blocked), as `intersect16`.
+void occluded16(RTCScene scene, bool native, const int *valid, RTCRay16 &ray) {
+    if (native) {
+        rtcOccluded16(valid, scene, &ray);
+        return;
+    }
+    for (int lane = 0; lane < 16; lane++) {
+        if (!valid[lane]) continue;
+        RTCRay one = lane_ray(ray, lane);
+        rtcOccluded1(scene, &one);
+        ray.tfar[lane] = one.tfar;
+    }
+}
+
 // Columns of a tile's hits, for the C ABI's SoA batches.
 struct Columns {
     std::vector<float> c[15];  // normal, light (shadowed), view, position, light (unshadowed)
@@ -899,8 +932,9 @@ int main(int argc, char **argv) {
             std::vector<Face> faces;
             // Blocks of 4x4 pixels: one packet of camera rays, then one of shadow rays (ray by
             // ray where Embree has no native 16-ray packets), as `aniso render` traces them.
-            for (int by = y0; by < std::min(y0 + tile, height); by += 4) {
-                for (int bx = x0; bx < std::min(x0 + tile, width); bx += 4) {
+            const int x1 = std::min(x0 + tile, width), y1 = std::min(y0 + tile, height);
+            for (int by = y0; by < y1; by += 4) {
+                for (int bx = x0; bx < x1; bx += 4) {
                     alignas(64) int valid[16] = {}, shadow_valid[16] = {};
                     alignas(64) RTCRayHit16 query{};
                     alignas(64) RTCRay16 shadow{};
@@ -908,27 +942,14 @@ int main(int argc, char **argv) {
                     for (int lane = 0; lane < 16; lane++) {
                         const int x = bx + lane % 4, y = by + lane / 4;
                         query.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
-                        if (x >= std::min(x0 + tile, width) || y >= std::min(y0 + tile, height)) continue;
+                        if (x >= x1 || y >= y1) continue;
                         const V3 d = camera_ray(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f);
                         directions[lane] = d;
                         valid[lane] = -1;
                         set_lane(query.ray, lane, origin, d);
                         rays[index]++;
                     }
-                    if (packets) {
-                        rtcIntersect16(valid, embree.scene, &query);
-                    } else {
-                        for (int lane = 0; lane < 16; lane++) {
-                            if (!valid[lane]) continue;
-                            RTCRayHit one{};
-                            one.ray = lane_ray(query.ray, lane);
-                            one.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-                            one.hit.primID = RTC_INVALID_GEOMETRY_ID;
-                            rtcIntersect1(embree.scene, &one);
-                            query.ray.tfar[lane] = one.ray.tfar;
-                            query.hit.geomID[lane] = one.hit.geomID;
-                        }
-                    }
+                    intersect16(embree.scene, packets, valid, query);
                     for (int lane = 0; lane < 16; lane++) {
                         if (!valid[lane] || query.hit.geomID[lane] == RTC_INVALID_GEOMETRY_ID) continue;
                         points[lane] = origin + directions[lane] * query.ray.tfar[lane];
@@ -938,16 +959,7 @@ int main(int argc, char **argv) {
                         set_lane(shadow, lane, points[lane] + normals[lane] * shadow_offset, light_towards);
                         rays[index]++;
                     }
-                    if (packets) {
-                        rtcOccluded16(shadow_valid, embree.scene, &shadow);
-                    } else {
-                        for (int lane = 0; lane < 16; lane++) {
-                            if (!shadow_valid[lane]) continue;
-                            RTCRay one = lane_ray(shadow, lane);
-                            rtcOccluded1(embree.scene, &one);
-                            shadow.tfar[lane] = one.tfar;
-                        }
-                    }
+                    occluded16(embree.scene, packets, shadow_valid, shadow);
                     for (int lane = 0; lane < 16; lane++) {
                         if (!valid[lane] || query.hit.geomID[lane] == RTC_INVALID_GEOMETRY_ID) continue;
                         // Shadowed: a zero light is degenerate, ambient only.

@@ -189,8 +189,11 @@ impl Scene {
 
     /// The nearest hits of a packet's active rays ([`RayPacket::hit`]): one
     /// `rtcIntersect16`, or one `rtcIntersect1` per active ray where the library has no native
-    /// 16-wide packets.
+    /// 16-wide packets; nothing for a packet with no active ray.
     pub fn intersect_packet(&self, packet: &mut RayPacket) {
+        if packet.is_empty() {
+            return;
+        }
         if self.packets {
             // SAFETY: a committed scene; the packet is 64-byte aligned, initialized and laid out
             // as the library's `RTCRayHit16` (see `Hit16`); inactive lanes are ignored.
@@ -214,8 +217,12 @@ impl Scene {
     }
 
     /// Whether anything lies along each active ray of a packet ([`RayPacket::occluded`]):
-    /// one `rtcOccluded16`, or one `rtcOccluded1` per active ray.
+    /// one `rtcOccluded16`, or one `rtcOccluded1` per active ray; nothing for a packet with no
+    /// active ray.
     pub fn occluded_packet(&self, packet: &mut RayPacket) {
+        if packet.is_empty() {
+            return;
+        }
         if self.packets {
             // SAFETY: a committed scene; the packet's rays are an initialized `RTCRay16` at its
             // start, 64-byte aligned.
@@ -314,7 +321,7 @@ impl RayPacket {
     }
 
     /// Whether no lane is active.
-    pub fn is_empty(&self) -> bool {
+    fn is_empty(&self) -> bool {
         self.valid.iter().all(|&valid| valid == 0)
     }
 

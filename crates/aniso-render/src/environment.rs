@@ -4,8 +4,8 @@
 //!
 //! Mapping: `theta = acos(d.y)` from the zenith, `phi = atan2(d.z, d.x)` in `[0, 2 pi)`;
 //! texel `(phi / 2 pi, theta / pi)`, `sin theta = |(d.x, d.z)|`. Radiance is constant per
-//! texel (nearest lookup), so the sampled density `p(u, v) / (2 pi^2 sin theta)` is exactly proportional to the map where
-//! the weights are `luminance sin theta`.
+//! texel (nearest lookup), so the sampled density `p(u, v) / (2 pi^2 sin theta)` is exactly
+//! proportional to the map where the weights are `luminance sin theta`.
 
 use std::f32::consts::PI;
 use std::path::Path;

@@ -378,9 +378,7 @@ impl Renderer {
                 }
                 *seen = Some((p, face, normal, light));
             }
-            if !shadow.is_empty() {
-                self.scene.occluded_packet(&mut shadow);
-            }
+            self.scene.occluded_packet(&mut shadow);
             for (lane, seen) in seen.into_iter().enumerate() {
                 let Some((p, face, normal, towards_light)) = seen else { continue };
                 // A zero light direction is degenerate: eq. 7 leaves the ambient term.
