@@ -10,7 +10,9 @@ use std::ops::{Add, BitAnd, BitOr, Div, Mul, Sub};
 /// method is `#[inline(always)]` so that it compiles into such a function.
 ///
 /// Every implementation must round as IEEE 754 `f32` does (`+ - * /` and `sqrt` correctly
-/// rounded, no fusing): that is what makes every level bit-identical to the scalar one.
+/// rounded, no fusing): that is what makes every level bit-identical to the scalar one. The
+/// estimates and fused forms (`mul_add`, `rsqrt_estimate`, `fast_*`) are the exception, for
+/// kernels held to a tolerance instead (the BSDF's).
 pub(crate) trait Lanes:
     Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self>
 {
@@ -62,6 +64,24 @@ pub(crate) trait Lanes:
         gather_pair_by_gathers(table, index)
     }
 
+    /// `self * b + c`, rounded once where the level has FMA (AVX2, AVX-512, NEON) and twice
+    /// elsewhere (the scalar level, SSE2). Not for the bit-identical kernels.
+    #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        self * b + c
+    }
+    /// `c - self * b`, rounded as [`Self::mul_add`].
+    #[inline(always)]
+    fn neg_mul_add(self, b: Self, c: Self) -> Self {
+        c - self * b
+    }
+
+    /// `1 / sqrt(self)` within 4e-4 relative for positive normal lanes (the hardware estimate,
+    /// refined only where it is coarser; exact at one lane), for table coordinates.
+    #[inline(always)]
+    fn rsqrt_estimate(self) -> Self {
+        self.fast_rsqrt()
+    }
     /// `1 / sqrt(self)` within 1e-6 relative for positive normal lanes (a hardware estimate
     /// and one Newton step; exact at one lane). Not for the bit-identical kernels.
     #[inline(always)]
@@ -210,6 +230,22 @@ impl<S: Lanes> V3<S> {
     #[inline(always)]
     pub fn dot(self, o: Self) -> S {
         self.x * o.x + self.y * o.y + self.z * o.z
+    }
+
+    /// [`Self::dot`] through [`Lanes::mul_add`] (not for the bit-identical kernels).
+    #[inline(always)]
+    pub fn fused_dot(self, o: Self) -> S {
+        self.x.mul_add(o.x, self.y.mul_add(o.y, self.z * o.z))
+    }
+
+    /// [`Self::cross`] through [`Lanes::neg_mul_add`] (not for the bit-identical kernels).
+    #[inline(always)]
+    pub fn fused_cross(self, o: Self) -> Self {
+        Self {
+            x: o.y.neg_mul_add(self.z, self.y * o.z),
+            y: o.z.neg_mul_add(self.x, self.z * o.x),
+            z: o.x.neg_mul_add(self.y, self.x * o.y),
+        }
     }
 
     #[inline(always)]
@@ -372,6 +408,18 @@ impl<S: Lanes> Lanes for Pair<S> {
     fn gather_pair(table: &[f32], index: Self) -> (Self, Self) {
         let ((a0, b0), (a1, b1)) = (S::gather_pair(table, index.0), S::gather_pair(table, index.1));
         (Self(a0, a1), Self(b0, b1))
+    }
+    #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        Self(self.0.mul_add(b.0, c.0), self.1.mul_add(b.1, c.1))
+    }
+    #[inline(always)]
+    fn neg_mul_add(self, b: Self, c: Self) -> Self {
+        Self(self.0.neg_mul_add(b.0, c.0), self.1.neg_mul_add(b.1, c.1))
+    }
+    #[inline(always)]
+    fn rsqrt_estimate(self) -> Self {
+        Self(self.0.rsqrt_estimate(), self.1.rsqrt_estimate())
     }
     #[inline(always)]
     fn fast_rsqrt(self) -> Self {

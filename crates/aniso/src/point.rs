@@ -17,9 +17,10 @@ use crate::limits::{IN_RANGE_MAX, IN_RANGE_MIN, MAX_LENGTH_SQUARED, MIN_LENGTH_S
 
 /// Something evaluated per shading point into `K` outputs.
 pub(crate) trait Kernel<const K: usize> {
-    /// Whether the backends run two vectors per step ([`crate::lanes::Pair`]): for long
-    /// kernels whose dependency chains, not the arithmetic, bound their speed.
-    const PAIRED: bool = false;
+    /// How many vectors the backends run per step: 1, 2 or 4 ([`crate::lanes::Pair`]s of
+    /// them). More than one for long kernels whose dependency chains, not the arithmetic,
+    /// bound their speed.
+    const VECTORS: usize = 1;
 
     /// `S::WIDTH` points at once; at `S = f32`, the scalar reference.
     fn lanes<S: Lanes>(&self, normal: V3<S>, tangent: V3<S>, light: V3<S>, view: V3<S>) -> [S; K];

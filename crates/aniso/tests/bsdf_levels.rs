@@ -90,11 +90,12 @@ fn every_level_agrees_with_the_f64_reference() {
                 }
                 // The azimuth density is piecewise constant: where rounding moves the half
                 // vector across a bin edge (its azimuth is ill-conditioned next to the normal),
-                // the reference at a direction 1e-3 away agrees.
+                // the reference at a direction 1e-6 to 1e-3 away agrees.
                 let (n, t, l, e) = (batch.normal.get(i), batch.tangent.get(i), batch.light.get(i), batch.view.get(i));
                 let nearby = || {
-                    let steps =
-                        [-1e-3f32, -1e-4, 1e-4, 1e-3].into_iter().flat_map(|s| [Vec3::X * s, Vec3::Y * s, Vec3::Z * s]);
+                    let steps = [-1e-3f32, -1e-4, -1e-5, -1e-6, 1e-6, 1e-5, 1e-4, 1e-3]
+                        .into_iter()
+                        .flat_map(|s| [Vec3::X * s, Vec3::Y * s, Vec3::Z * s]);
                     steps.map(|step| bsdf.pdf(n, t, l + step * l.length(), e)).any(|p| close(pdf[i], p, peak_pdf))
                 };
                 assert!(

@@ -157,33 +157,36 @@ impl SmithLanes {
     fn cos_lambda<S: Lanes>(&self, w: V3<S>) -> S {
         let one = splat::<S>(1.0);
         // Kept above 2^-120 so that its 1/sqrt stays finite; sin and s are then 0 at the normal.
-        let tangent2 = (w.x * w.x + w.y * w.y).max(splat(f32::from_bits(0x0380_0000)));
-        let inverse_sin = tangent2.fast_rsqrt();
+        let tangent2 = w.x.mul_add(w.x, w.y * w.y).max(splat(f32::from_bits(0x0380_0000)));
+        let inverse_sin = tangent2.rsqrt_estimate();
         let sin = tangent2 * inverse_sin;
         let mu = (w.z * inverse_sin).max(splat(f32::from_bits(0x2180_0000))).min(splat(f32::from_bits(0x5d80_0000)));
         // The float bits of mu as a number, 2^23 (127 + e + f) for mu = 2^e (1 + f): rows
         // uniform in e + f.
-        let row = (mu.bits_to_float() * splat(OCTAVE_STEPS as f32 / 8_388_608.0)
-            - splat((OCTAVE_STEPS as i32 * (127 + FIRST_OCTAVE)) as f32))
+        let row = (mu.bits_to_float().mul_add(
+            splat(OCTAVE_STEPS as f32 / 8_388_608.0),
+            splat(-((OCTAVE_STEPS as i32 * (127 + FIRST_OCTAVE)) as f32)),
+        ))
         .max(zero())
         .min(splat((ROWS - 1) as f32));
         // sqrt(v) = s sqrt((r + 1) / (h + 1)), h = sqrt(1 + (r^2 - 1) s^2), s = sin(az).
         let across = if self.swapped { w.x } else { w.y };
         let s = across.abs() * inverse_sin;
-        let x = one + splat::<S>(self.ratio_squared_minus_one) * s * s;
-        let h = x * x.fast_rsqrt();
-        let column = (s * splat::<S>(self.column_scale) * (h + one).fast_rsqrt()).min(splat(COLUMNS as f32));
-        let i = floor(row).min(splat((ROWS - 2) as f32));
-        let j = floor(column).min(splat((COLUMNS - 1) as f32));
+        let x = (splat::<S>(self.ratio_squared_minus_one) * s).mul_add(s, one);
+        let h = x * x.rsqrt_estimate();
+        let column = (s * splat::<S>(self.column_scale) * (h + one).rsqrt_estimate()).min(splat(COLUMNS as f32));
+        // Both coordinates are >= 0, so truncation is their floor.
+        let i = row.truncate().min(splat((ROWS - 2) as f32));
+        let j = column.truncate().min(splat((COLUMNS - 1) as f32));
         let (fx, fy) = (row - i, column - j);
         let stride = splat::<S>((COLUMNS + 1) as f32);
         let base = i * stride + j;
         let values = &self.values;
         let (t00, t01) = S::gather_pair(values, base);
         let (t10, t11) = S::gather_pair(values, base + stride);
-        let t0 = t00 + fy * (t01 - t00);
-        let t1 = t10 + fy * (t11 - t10);
-        sin * (t0 + fx * (t1 - t0))
+        let t0 = fy.mul_add(t01 - t00, t00);
+        let t1 = fy.mul_add(t11 - t10, t10);
+        sin * fx.mul_add(t1 - t0, t0)
     }
 }
 
@@ -272,7 +275,7 @@ fn finite<S: Lanes>(x: S) -> S::Mask {
 /// Schlick's `F0 + (1 - F0) m5` for one channel, `m5 = (1 - cos)^5`.
 #[inline(always)]
 fn schlick<S: Lanes>(f0: f32, m5: S) -> S {
-    splat::<S>(f0) + splat::<S>(1.0 - f0) * m5
+    splat::<S>(1.0 - f0).mul_add(m5, splat(f0))
 }
 
 /// Whether the lanes are finite and `>= 0`.
@@ -306,12 +309,12 @@ fn k_squared<S: Lanes>(a2: f32, b2: f32, along: S, across: S) -> S {
 /// squared length.
 #[inline(always)]
 fn in_range<S: Lanes>(v: V3<S>) -> (V3<S>, S) {
-    let length_squared = v.dot(v);
+    let length_squared = v.fused_dot(v);
     if S::all(length_squared.ge(splat(IN_RANGE_MIN)) & length_squared.le(splat(IN_RANGE_MAX))) {
         return (v, length_squared);
     }
     let v = v.prescaled();
-    (v, v.dot(v))
+    (v, v.fused_dot(v))
 }
 
 /// The unit vector along `v` and whether `v` has a direction.
@@ -335,22 +338,32 @@ impl<S: Lanes> LocalFrame<S> {
     fn new(normal: V3<S>, tangent: V3<S>) -> Self {
         let (w, normal_ok) = unit(normal);
         let (tangent, tangent2) = in_range(tangent);
-        let across = tangent - w.scale(tangent.dot(w));
-        let across2 = across.dot(across);
+        let along = tangent.fused_dot(w);
+        let across = V3 {
+            x: w.x.neg_mul_add(along, tangent.x),
+            y: w.y.neg_mul_add(along, tangent.y),
+            z: w.z.neg_mul_add(along, tangent.z),
+        };
+        let across2 = across.fused_dot(across);
         let ok =
             normal_ok & usable(tangent2) & usable(across2) & across2.gt(splat::<S>(PARALLEL_SINE_SQUARED) * tangent2);
         let u = across.scale(across2.fast_rsqrt());
-        Self { u, v: w.cross(u), w, ok }
+        Self { u, v: w.fused_cross(u), w, ok }
     }
 
     #[inline(always)]
     fn to_local(self, d: V3<S>) -> V3<S> {
-        V3 { x: d.dot(self.u), y: d.dot(self.v), z: d.dot(self.w) }
+        V3 { x: d.fused_dot(self.u), y: d.fused_dot(self.v), z: d.fused_dot(self.w) }
     }
 
     #[inline(always)]
     fn to_world(self, d: V3<S>) -> V3<S> {
-        self.u.scale(d.x) + self.v.scale(d.y) + self.w.scale(d.z)
+        let (u, v, w) = (self.u, self.v, self.w);
+        V3 {
+            x: u.x.mul_add(d.x, v.x.mul_add(d.y, w.x * d.z)),
+            y: u.y.mul_add(d.x, v.y.mul_add(d.y, w.y * d.z)),
+            z: u.z.mul_add(d.x, v.z.mul_add(d.y, w.z * d.z)),
+        }
     }
 }
 
@@ -420,16 +433,21 @@ impl BsdfLanes {
     #[inline(always)]
     fn eval_local<S: Lanes, const PDF: bool>(&self, l: V3<S>, e: V3<S>, ok: S::Mask) -> Evaluated<S> {
         let ok = ok & l.z.gt(zero()) & e.z.gt(zero());
+        // Smith's table lookups first, so that their gathers overlap the rest.
+        let cos_lambdas = match &self.lobe {
+            LobeLanes::Takagi { smith, .. } => (smith.cos_lambda(l), smith.cos_lambda(e)),
+            LobeLanes::Ohira { .. } => (zero(), zero()),
+        };
         let sum = l + e;
-        let h = sum.scale(sum.dot(sum).fast_rsqrt());
-        let eh = e.dot(h);
+        let h = sum.scale(sum.fused_dot(sum).fast_rsqrt());
+        let eh = e.fused_dot(h);
         let fresnel = self.fresnel(eh);
         let (value, pdf) = match &self.lobe {
-            LobeLanes::Takagi { a2, b2, d_scale, smith } => {
-                let tangential = splat::<S>(*a2) * h.x * h.x + splat::<S>(*b2) * h.y * h.y;
-                let q = h.z * h.z + tangential;
+            LobeLanes::Takagi { a2, b2, d_scale, .. } => {
+                let tangential = (splat::<S>(*a2) * h.x).mul_add(h.x, splat::<S>(*b2) * h.y * h.y);
+                let q = h.z.mul_add(h.z, tangential);
                 let d = splat::<S>(*d_scale) * h.z * q.fast_recip();
-                let masking = l.z * e.z + e.z * smith.cos_lambda(l) + l.z * smith.cos_lambda(e);
+                let masking = l.z.mul_add(e.z, e.z.mul_add(cos_lambdas.0, l.z * cos_lambdas.1));
                 let value = d * (splat::<S>(4.0) * masking).fast_recip();
                 let pdf = if PDF {
                     let k2 = k_squared(*a2, *b2, h.x, h.y);
@@ -660,7 +678,7 @@ fn invert_microfacet_cdf<S: Lanes>(k2: S, u: S, ok: S::Mask) -> (S, S, u32) {
 pub(crate) struct EvalKernel<'a>(pub(crate) &'a BsdfLanes);
 
 impl Kernel<3> for EvalKernel<'_> {
-    const PAIRED: bool = true;
+    const VECTORS: usize = 4;
 
     #[inline(always)]
     fn lanes<S: Lanes>(&self, normal: V3<S>, tangent: V3<S>, light: V3<S>, view: V3<S>) -> [S; 3] {
@@ -672,7 +690,7 @@ impl Kernel<3> for EvalKernel<'_> {
 pub(crate) struct PdfKernel<'a>(pub(crate) &'a BsdfLanes);
 
 impl Kernel<1> for PdfKernel<'_> {
-    const PAIRED: bool = true;
+    const VECTORS: usize = 4;
 
     #[inline(always)]
     fn lanes<S: Lanes>(&self, normal: V3<S>, tangent: V3<S>, light: V3<S>, view: V3<S>) -> [S; 1] {
@@ -684,7 +702,7 @@ impl Kernel<1> for PdfKernel<'_> {
 pub(crate) struct EvalPdfKernel<'a>(pub(crate) &'a BsdfLanes);
 
 impl Kernel<4> for EvalPdfKernel<'_> {
-    const PAIRED: bool = true;
+    const VECTORS: usize = 4;
 
     #[inline(always)]
     fn lanes<S: Lanes>(&self, normal: V3<S>, tangent: V3<S>, light: V3<S>, view: V3<S>) -> [S; 4] {
@@ -698,7 +716,7 @@ impl Kernel<4> for EvalPdfKernel<'_> {
 pub(crate) struct SampleKernel<'a>(pub(crate) &'a BsdfLanes);
 
 impl Kernel<7> for SampleKernel<'_> {
-    const PAIRED: bool = true;
+    const VECTORS: usize = 4;
 
     #[inline(always)]
     fn lanes<S: Lanes>(&self, normal: V3<S>, tangent: V3<S>, uniforms: V3<S>, view: V3<S>) -> [S; 7] {

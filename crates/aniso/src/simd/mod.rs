@@ -24,6 +24,10 @@
 //! hardware the exact `sqrt`/`div` cost little (measured in `benches/`).
 //! Degenerate points give exactly 0, as in the scalar reference.
 //!
+//! The BSDF's lanes (`crate::bsdf`) are held to a looser tolerance and use fused multiply-adds
+//! where a level has them, so the AVX2 and AVX-512 levels also require FMA (every CPU with
+//! AVX2 has had it since 2013).
+//!
 //! `ANISO_SIMD=scalar|sse2|avx2|avx512|neon|auto` picks the level of the dispatching batch
 //! functions (read once per process). Asking for a level the CPU lacks is an error.
 
@@ -90,9 +94,13 @@ impl Level {
             #[cfg(target_arch = "x86_64")]
             Self::Sse2 => true,
             #[cfg(target_arch = "x86_64")]
-            Self::Avx2 => is_x86_feature_detected!("avx2"),
+            Self::Avx2 => is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma"),
             #[cfg(target_arch = "x86_64")]
-            Self::Avx512 => is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("avx2"),
+            Self::Avx512 => {
+                is_x86_feature_detected!("avx512f")
+                    && is_x86_feature_detected!("avx2")
+                    && is_x86_feature_detected!("fma")
+            }
             #[cfg(target_arch = "aarch64")]
             Self::Neon => true,
             #[allow(unreachable_patterns)]
@@ -263,7 +271,7 @@ fn run_scalar<const K: usize, F: Kernel<K>>(kernel: &F, input: &ShadingBatch<'_>
 }
 
 /// The widest lane count of any backend.
-const MAX_WIDTH: usize = 32;
+const MAX_WIDTH: usize = 16;
 
 #[inline(always)]
 fn load3<S: Lanes>(soa: &Soa3<'_>, start: usize) -> V3<S> {
@@ -275,26 +283,36 @@ fn load_padded<S: Lanes>(padded: &[[f32; MAX_WIDTH]; 12], first: usize) -> V3<S>
     V3 { x: S::load(&padded[first]), y: S::load(&padded[first + 1]), z: S::load(&padded[first + 2]) }
 }
 
-/// [`drive`] with `S`, or with [`Pair`]s of `S` for a kernel that asks for them
-/// ([`Kernel::PAIRED`]).
+/// [`drive`] with `S`, or with [`Pair`]s of `S` (or pairs of those) for a kernel that asks for
+/// them ([`Kernel::VECTORS`]); the points after the last full group go in smaller groups.
 #[inline(always)]
 pub(super) fn drive_at<S: Lanes, const K: usize, F: Kernel<K>>(
     kernel: &F,
     input: &ShadingBatch<'_>,
-    out: [&mut [f32]; K],
+    mut out: [&mut [f32]; K],
 ) {
-    if F::PAIRED { drive::<Pair<S>, K, F>(kernel, input, out) } else { drive::<S, K, F>(kernel, input, out) }
+    let mut start = 0;
+    if F::VECTORS >= 4 {
+        start = drive_groups::<Pair<Pair<S>>, K, F>(kernel, input, &mut out, start);
+    }
+    if F::VECTORS >= 2 {
+        start = drive_groups::<Pair<S>, K, F>(kernel, input, &mut out, start);
+    }
+    start = drive_groups::<S, K, F>(kernel, input, &mut out, start);
+    drive_tail::<S, K, F>(kernel, input, &mut out, start);
 }
 
-/// Runs `kernel` over a batch whose lengths were checked (`out[k].len()` = batch length).
-/// Full chunks are loaded in place; the tail is copied into zero-padded buffers (zero vectors
-/// are degenerate, so padding lanes compute 0) and only its real lanes are stored.
+/// Runs `kernel` over the full groups of `S::WIDTH` points from `start` on, in a batch whose
+/// lengths were checked (`out[k].len()` = batch length); returns where it stopped.
 #[inline(always)]
-fn drive<S: Lanes, const K: usize, F: Kernel<K>>(kernel: &F, input: &ShadingBatch<'_>, mut out: [&mut [f32]; K]) {
+fn drive_groups<S: Lanes, const K: usize, F: Kernel<K>>(
+    kernel: &F,
+    input: &ShadingBatch<'_>,
+    out: &mut [&mut [f32]; K],
+    mut start: usize,
+) -> usize {
     let n = out[0].len();
-    let full = n - n % S::WIDTH;
-    let mut start = 0;
-    while start < full {
+    while start + S::WIDTH <= n {
         let values = kernel.lanes(
             load3::<S>(&input.normal, start),
             load3::<S>(&input.tangent, start),
@@ -306,7 +324,19 @@ fn drive<S: Lanes, const K: usize, F: Kernel<K>>(kernel: &F, input: &ShadingBatc
         }
         start += S::WIDTH;
     }
-    let tail = n - full;
+    start
+}
+
+/// The last points from `start` on, fewer than `S::WIDTH`: copied into zero-padded buffers
+/// (zero vectors are degenerate, so padding lanes compute 0); only the real lanes are stored.
+#[inline(always)]
+fn drive_tail<S: Lanes, const K: usize, F: Kernel<K>>(
+    kernel: &F,
+    input: &ShadingBatch<'_>,
+    out: &mut [&mut [f32]; K],
+    start: usize,
+) {
+    let tail = out[0].len() - start;
     if tail == 0 {
         return;
     }
@@ -314,7 +344,7 @@ fn drive<S: Lanes, const K: usize, F: Kernel<K>>(kernel: &F, input: &ShadingBatc
     let sources =
         [input.normal, input.tangent, input.light, input.view].into_iter().flat_map(|soa| [soa.x, soa.y, soa.z]);
     for (buffer, source) in padded.iter_mut().zip(sources) {
-        buffer[..tail].copy_from_slice(&source[full..]);
+        buffer[..tail].copy_from_slice(&source[start..]);
     }
     let values = kernel.lanes(
         load_padded::<S>(&padded, 0),
@@ -325,7 +355,7 @@ fn drive<S: Lanes, const K: usize, F: Kernel<K>>(kernel: &F, input: &ShadingBatc
     for (slot, value) in out.iter_mut().zip(values) {
         let mut buffer = [0.0f32; MAX_WIDTH];
         value.store(&mut buffer);
-        slot[full..].copy_from_slice(&buffer[..tail]);
+        slot[start..].copy_from_slice(&buffer[..tail]);
     }
 }
 

@@ -140,6 +140,20 @@ impl Lanes for Neon {
         gather_by_lane(table, index)
     }
     #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        Self(vfmaq_f32(c.0, self.0, b.0))
+    }
+    #[inline(always)]
+    fn neg_mul_add(self, b: Self, c: Self) -> Self {
+        Self(vfmsq_f32(c.0, self.0, b.0))
+    }
+    #[inline(always)]
+    fn rsqrt_estimate(self) -> Self {
+        // The estimate (8 bits) and one Newton step of vrsqrts (about 2^-16).
+        let y = vrsqrteq_f32(self.0);
+        Self(vmulq_f32(y, vrsqrtsq_f32(vmulq_f32(self.0, y), y)))
+    }
+    #[inline(always)]
     fn fast_rsqrt(self) -> Self {
         // The estimate (8 bits) and two Newton steps of vrsqrts: (3 - x y^2) / 2.
         let mut y = vrsqrteq_f32(self.0);

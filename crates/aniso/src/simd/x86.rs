@@ -52,7 +52,7 @@ macro_rules! lane_operators {
 macro_rules! refined_rsqrt {
     ($lanes:ident, $x:expr, $estimate:expr) => {{
         let (x, y) = ($lanes($x), $lanes($estimate));
-        y * ($lanes::splat(1.5) - $lanes::splat(0.5) * x * y * y)
+        y * ($lanes::splat(0.5) * x * y).neg_mul_add(y, $lanes::splat(1.5))
     }};
 }
 
@@ -60,7 +60,7 @@ macro_rules! refined_rsqrt {
 macro_rules! refined_recip {
     ($lanes:ident, $x:expr, $estimate:expr) => {{
         let (x, y) = ($lanes($x), $lanes($estimate));
-        y * ($lanes::splat(2.0) - x * y)
+        y * x.neg_mul_add(y, $lanes::splat(2.0))
     }};
 }
 
@@ -184,6 +184,12 @@ impl Lanes for Sse2 {
     fn fast_rsqrt(self) -> Self {
         // SAFETY: SSE2 is part of x86-64.
         refined_rsqrt!(Sse2, self.0, unsafe { _mm_rsqrt_ps(self.0) })
+    }
+    #[inline(always)]
+    fn rsqrt_estimate(self) -> Self {
+        // Within 1.5 * 2^-12 relative.
+        // SAFETY: SSE2 is part of x86-64.
+        Self(unsafe { _mm_rsqrt_ps(self.0) })
     }
     #[inline(always)]
     fn fast_recip(self) -> Self {
@@ -328,9 +334,25 @@ impl Lanes for Avx2 {
         })
     }
     #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        // SAFETY: FMA detected with AVX2 (see `Lanes`).
+        Self(unsafe { _mm256_fmadd_ps(self.0, b.0, c.0) })
+    }
+    #[inline(always)]
+    fn neg_mul_add(self, b: Self, c: Self) -> Self {
+        // SAFETY: as for `mul_add`.
+        Self(unsafe { _mm256_fnmadd_ps(self.0, b.0, c.0) })
+    }
+    #[inline(always)]
     fn fast_rsqrt(self) -> Self {
         // SAFETY: AVX detected (see `Lanes`).
         refined_rsqrt!(Avx2, self.0, unsafe { _mm256_rsqrt_ps(self.0) })
+    }
+    #[inline(always)]
+    fn rsqrt_estimate(self) -> Self {
+        // Within 1.5 * 2^-12 relative.
+        // SAFETY: AVX detected (see `Lanes`).
+        Self(unsafe { _mm256_rsqrt_ps(self.0) })
     }
     #[inline(always)]
     fn fast_recip(self) -> Self {
@@ -496,9 +518,25 @@ impl Lanes for Avx512 {
         }
     }
     #[inline(always)]
+    fn mul_add(self, b: Self, c: Self) -> Self {
+        // SAFETY: AVX-512F detected (see `Lanes`).
+        Self(unsafe { _mm512_fmadd_ps(self.0, b.0, c.0) })
+    }
+    #[inline(always)]
+    fn neg_mul_add(self, b: Self, c: Self) -> Self {
+        // SAFETY: AVX-512F detected (see `Lanes`).
+        Self(unsafe { _mm512_fnmadd_ps(self.0, b.0, c.0) })
+    }
+    #[inline(always)]
     fn fast_rsqrt(self) -> Self {
         // SAFETY: AVX-512F detected (see `Lanes`).
         refined_rsqrt!(Avx512, self.0, unsafe { _mm512_rsqrt14_ps(self.0) })
+    }
+    #[inline(always)]
+    fn rsqrt_estimate(self) -> Self {
+        // Within 2^-14 relative.
+        // SAFETY: AVX-512F detected (see `Lanes`).
+        Self(unsafe { _mm512_rsqrt14_ps(self.0) })
     }
     #[inline(always)]
     fn fast_recip(self) -> Self {
@@ -513,8 +551,8 @@ pub(super) fn run_sse2<const K: usize, F: Kernel<K>>(kernel: &F, input: &Shading
 }
 
 /// # Safety
-/// The CPU must support AVX2.
-#[target_feature(enable = "avx2")]
+/// The CPU must support AVX2 and FMA.
+#[target_feature(enable = "avx2,fma")]
 pub(super) unsafe fn run_avx2<const K: usize, F: Kernel<K>>(
     kernel: &F,
     input: &ShadingBatch<'_>,
@@ -524,8 +562,8 @@ pub(super) unsafe fn run_avx2<const K: usize, F: Kernel<K>>(
 }
 
 /// # Safety
-/// The CPU must support AVX-512F and AVX2.
-#[target_feature(enable = "avx512f,avx2")]
+/// The CPU must support AVX-512F, AVX2 and FMA.
+#[target_feature(enable = "avx512f,avx2,fma")]
 pub(super) unsafe fn run_avx512<const K: usize, F: Kernel<K>>(
     kernel: &F,
     input: &ShadingBatch<'_>,
@@ -539,15 +577,15 @@ pub(super) fn sweep_sse2<T: Sweep>(task: &mut T) {
 }
 
 /// # Safety
-/// The CPU must support AVX2.
-#[target_feature(enable = "avx2")]
+/// The CPU must support AVX2 and FMA.
+#[target_feature(enable = "avx2,fma")]
 pub(super) unsafe fn sweep_avx2<T: Sweep>(task: &mut T) {
     task.sweep::<Avx2>()
 }
 
 /// # Safety
-/// The CPU must support AVX-512F and AVX2.
-#[target_feature(enable = "avx512f,avx2")]
+/// The CPU must support AVX-512F, AVX2 and FMA.
+#[target_feature(enable = "avx512f,avx2,fma")]
 pub(super) unsafe fn sweep_avx512<T: Sweep>(task: &mut T) {
     task.sweep::<Avx512>()
 }
@@ -583,18 +621,18 @@ mod tests {
                 assert_eq!((first[k], second[k]), want(indices[k]), "{name} lane {k}, index {}", indices[k]);
             }
         };
-        if is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("avx2") {
-            #[target_feature(enable = "avx512f,avx2")]
+        if crate::Level::Avx512.is_supported() {
+            #[target_feature(enable = "avx512f,avx2,fma")]
             unsafe fn run(table: &[f32], index: &[f32], first: &mut [f32], second: &mut [f32]) {
                 let (a, b) = Avx512::gather_pair(table, Avx512::load(index));
                 a.store(first);
                 b.store(second);
             }
-            // SAFETY: AVX-512F and AVX2 detected.
+            // SAFETY: AVX-512F, AVX2 and FMA detected.
             check("avx512", &|i, a, b| unsafe { run(&table, i, a, b) });
         }
-        if is_x86_feature_detected!("avx2") {
-            #[target_feature(enable = "avx2")]
+        if crate::Level::Avx2.is_supported() {
+            #[target_feature(enable = "avx2,fma")]
             unsafe fn run(table: &[f32], index: &[f32], first: &mut [f32], second: &mut [f32]) {
                 for half in 0..2 {
                     let (a, b) = Avx2::gather_pair(table, Avx2::load(&index[8 * half..]));
@@ -602,7 +640,7 @@ mod tests {
                     b.store(&mut second[8 * half..]);
                 }
             }
-            // SAFETY: AVX2 detected.
+            // SAFETY: AVX2 and FMA detected.
             check("avx2", &|i, a, b| unsafe { run(&table, i, a, b) });
         }
     }
