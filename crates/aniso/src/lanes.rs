@@ -64,6 +64,14 @@ pub(crate) trait Lanes:
         gather_pair_by_gathers(table, index)
     }
 
+    /// The four 16-bit floats packed in `table[i]` (lowest bits first), decoded as
+    /// [`decode_f16`] does, per lane; `i` the integer-valued `index` clamped into the table
+    /// (NaN to 0); zeros for an empty table. One 64-bit gather where the backend has it.
+    #[inline(always)]
+    fn gather_f16x4(table: &[u64], index: Self, multiplier: f32) -> [Self; 4] {
+        gather_f16x4_by_lane(table, index, multiplier)
+    }
+
     /// `self * b + c`, rounded once where the level has FMA (AVX2, AVX-512, NEON) and twice
     /// elsewhere (the scalar level, SSE2). Not for the bit-identical kernels.
     #[inline(always)]
@@ -205,6 +213,35 @@ pub(crate) fn gather_pair_by_gathers<S: Lanes>(table: &[f32], index: S) -> (S, S
     let index = S::select(index.ge(S::splat(0.0)), index, S::splat(0.0));
     let index = index.min(S::splat(table.len().saturating_sub(2) as f32));
     (S::gather(table, index), S::gather(table, index + S::splat(1.0)))
+}
+
+/// A non-negative 16-bit float (IEEE binary16 bits, sign clear) as `f32`, times
+/// `multiplier`: its exponent and mantissa moved into `f32` position give the value times
+/// `2^-112`, and `multiplier` carries that factor back (with any scale of the table). Exact
+/// for every finite value; the backends decode with the same two steps.
+#[inline(always)]
+pub(crate) fn decode_f16(bits: u64, multiplier: f32) -> f32 {
+    f32::from_bits(((bits as u32) << 13) & F16_IN_F32_BITS) * multiplier
+}
+
+/// Where [`decode_f16`] puts a binary16's exponent and mantissa in an `f32`.
+pub(crate) const F16_IN_F32_BITS: u32 = 0x0fff_e000;
+
+/// [`Lanes::gather_f16x4`] one lane at a time, through memory.
+#[inline(always)]
+pub(crate) fn gather_f16x4_by_lane<S: Lanes>(table: &[u64], index: S, multiplier: f32) -> [S; 4] {
+    let mut lanes = [0.0f32; 32];
+    index.store(&mut lanes);
+    let mut values = [[0.0f32; 32]; 4];
+    let last = table.len().saturating_sub(1);
+    for (k, &i) in lanes[..S::WIDTH].iter().enumerate() {
+        // `as` saturates and sends NaN to 0.
+        let record = table.get((i as usize).min(last)).copied().unwrap_or(0);
+        for (part, value) in values.iter_mut().enumerate() {
+            value[k] = decode_f16(record >> (16 * part), multiplier);
+        }
+    }
+    [S::load(&values[0]), S::load(&values[1]), S::load(&values[2]), S::load(&values[3])]
 }
 
 /// [`Lanes::gather`] one lane at a time, through memory.
@@ -410,6 +447,12 @@ impl<S: Lanes> Lanes for Pair<S> {
         (Self(a0, a1), Self(b0, b1))
     }
     #[inline(always)]
+    fn gather_f16x4(table: &[u64], index: Self, multiplier: f32) -> [Self; 4] {
+        let [a0, b0, c0, d0] = S::gather_f16x4(table, index.0, multiplier);
+        let [a1, b1, c1, d1] = S::gather_f16x4(table, index.1, multiplier);
+        [Self(a0, a1), Self(b0, b1), Self(c0, c1), Self(d0, d1)]
+    }
+    #[inline(always)]
     fn mul_add(self, b: Self, c: Self) -> Self {
         Self(self.0.mul_add(b.0, c.0), self.1.mul_add(b.1, c.1))
     }
@@ -428,5 +471,23 @@ impl<S: Lanes> Lanes for Pair<S> {
     #[inline(always)]
     fn fast_recip(self) -> Self {
         Self(self.0.fast_recip(), self.1.fast_recip())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every finite non-negative binary16 decodes to the value `half` gives it, exactly.
+    #[test]
+    fn decode_f16_is_exact_for_every_finite_non_negative_value() {
+        for bits in 0..0x7c00u16 {
+            let want = f64::from(half::f16::from_bits(bits).to_f32());
+            let got = f64::from(decode_f16(u64::from(bits), 2f32.powi(112)));
+            assert_eq!(got, want, "bits {bits:#06x}");
+            // And with the table's scale folded into the multiplier.
+            let got = f64::from(decode_f16(u64::from(bits), 2f32.powi(100)));
+            assert_eq!(got, want * 2f64.powi(-12), "bits {bits:#06x} scaled");
+        }
     }
 }

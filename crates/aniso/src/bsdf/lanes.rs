@@ -127,10 +127,16 @@ impl AzimuthLanes {
     }
 }
 
-/// Smith's table in `f32`.
+/// Smith's table for the lanes: per cell of the bilinear interpolation, its four corners as
+/// 16-bit floats in one 64-bit record (one gather per lookup), the table scaled by a power of
+/// two into the 16-bit range. Relative rounding 2^-11 of `T`, far inside [`super::TOLERANCE`].
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct SmithLanes {
-    values: Vec<f32>,
+    /// Record `i COLUMNS + j`: `T` at `(i, j)`, `(i, j + 1)`, `(i + 1, j)`, `(i + 1, j + 1)`,
+    /// lowest bits first.
+    cells: Vec<u64>,
+    /// What turns a decoded record back into `T` (see `crate::lanes::decode_f16`).
+    multiplier: f32,
     /// `r^2 - 1` and `sqrt(r + 1) COLUMNS` of the column coordinate, and whether it starts
     /// from `y`.
     ratio_squared_minus_one: f32,
@@ -142,8 +148,20 @@ impl SmithLanes {
     fn new(table: &SmithTable) -> Self {
         let columns = table.columns();
         let r = columns.ratio;
+        let values = table.values();
+        // The largest value to [2^14, 2^15): binary16 holds up to 65504.
+        let largest = values.iter().copied().filter(|v| v.is_finite()).fold(0.0f64, f64::max);
+        let exponent = if largest > 0.0 { (14 - largest.log2().floor() as i32).clamp(-15, 126) } else { 0 };
+        let scale = 2f64.powi(exponent);
+        let half = |v: f64| u64::from(half::f16::from_f64((v * scale).clamp(0.0, 65504.0)).to_bits());
+        let at = |i: usize, j: usize| half(values[i * (COLUMNS + 1) + j]);
+        let cells = (0..ROWS - 1)
+            .flat_map(|i| (0..COLUMNS).map(move |j| (i, j)))
+            .map(|(i, j)| at(i, j) | at(i, j + 1) << 16 | at(i + 1, j) << 32 | at(i + 1, j + 1) << 48)
+            .collect();
         Self {
-            values: table.values().iter().map(|&v| v as f32).collect(),
+            cells,
+            multiplier: (2f64.powi(112) / scale) as f32,
             ratio_squared_minus_one: (r * r - 1.0) as f32,
             column_scale: ((r + 1.0).sqrt() * COLUMNS as f64) as f32,
             swapped: columns.swapped,
@@ -160,7 +178,9 @@ impl SmithLanes {
         let tangent2 = w.x.mul_add(w.x, w.y * w.y).max(splat(f32::from_bits(0x0380_0000)));
         let inverse_sin = tangent2.rsqrt_estimate();
         let sin = tangent2 * inverse_sin;
-        let mu = (w.z * inverse_sin).max(splat(f32::from_bits(0x2180_0000))).min(splat(f32::from_bits(0x5d80_0000)));
+        // At most 2^60 (NaN or negative only in lanes masked out later: the row's clamps
+        // keep them in the table).
+        let mu = w.z * inverse_sin;
         // The float bits of mu as a number, 2^23 (127 + e + f) for mu = 2^e (1 + f): rows
         // uniform in e + f.
         let row = (mu.bits_to_float().mul_add(
@@ -174,16 +194,13 @@ impl SmithLanes {
         let s = across.abs() * inverse_sin;
         let x = (splat::<S>(self.ratio_squared_minus_one) * s).mul_add(s, one);
         let h = x * x.rsqrt_estimate();
-        let column = (s * splat::<S>(self.column_scale) * (h + one).rsqrt_estimate()).min(splat(COLUMNS as f32));
+        // At most COLUMNS up to the estimates' rounding (j is clamped below).
+        let column = s * splat::<S>(self.column_scale) * (h + one).rsqrt_estimate();
         // Both coordinates are >= 0, so truncation is their floor.
         let i = row.truncate().min(splat((ROWS - 2) as f32));
         let j = column.truncate().min(splat((COLUMNS - 1) as f32));
         let (fx, fy) = (row - i, column - j);
-        let stride = splat::<S>((COLUMNS + 1) as f32);
-        let base = i * stride + j;
-        let values = &self.values;
-        let (t00, t01) = S::gather_pair(values, base);
-        let (t10, t11) = S::gather_pair(values, base + stride);
+        let [t00, t01, t10, t11] = S::gather_f16x4(&self.cells, i.mul_add(splat(COLUMNS as f32), j), self.multiplier);
         let t0 = fy.mul_add(t01 - t00, t00);
         let t1 = fy.mul_add(t11 - t10, t10);
         sin * fx.mul_add(t1 - t0, t0)
@@ -305,23 +322,24 @@ fn k_squared<S: Lanes>(a2: f32, b2: f32, along: S, across: S) -> S {
     S::select(s2.gt(zero()), value, splat(a2.min(b2)))
 }
 
-/// `v` prescaled into range (see `crate::point`) unless every lane already is, and its
-/// squared length.
+/// `v` prescaled into range (see `crate::point`) unless every lane already is, its squared
+/// length and whether it has a direction (every lane does when all are in range).
 #[inline(always)]
-fn in_range<S: Lanes>(v: V3<S>) -> (V3<S>, S) {
+fn in_range<S: Lanes>(v: V3<S>) -> (V3<S>, S, S::Mask) {
     let length_squared = v.fused_dot(v);
     if S::all(length_squared.ge(splat(IN_RANGE_MIN)) & length_squared.le(splat(IN_RANGE_MAX))) {
-        return (v, length_squared);
+        return (v, length_squared, zero::<S>().le(zero()));
     }
     let v = v.prescaled();
-    (v, v.fused_dot(v))
+    let length_squared = v.fused_dot(v);
+    (v, length_squared, usable(length_squared))
 }
 
 /// The unit vector along `v` and whether `v` has a direction.
 #[inline(always)]
 fn unit<S: Lanes>(v: V3<S>) -> (V3<S>, S::Mask) {
-    let (v, length_squared) = in_range(v);
-    (v.scale(length_squared.fast_rsqrt()), usable(length_squared))
+    let (v, length_squared, ok) = in_range(v);
+    (v.scale(length_squared.fast_rsqrt()), ok)
 }
 
 /// The frame of section 3 (`u` along the scratches, `w` the normal), as `crate::Frame`.
@@ -337,7 +355,7 @@ impl<S: Lanes> LocalFrame<S> {
     #[inline(always)]
     fn new(normal: V3<S>, tangent: V3<S>) -> Self {
         let (w, normal_ok) = unit(normal);
-        let (tangent, tangent2) = in_range(tangent);
+        let (tangent, tangent2, tangent_ok) = in_range(tangent);
         let along = tangent.fused_dot(w);
         let across = V3 {
             x: w.x.neg_mul_add(along, tangent.x),
@@ -345,8 +363,8 @@ impl<S: Lanes> LocalFrame<S> {
             z: w.z.neg_mul_add(along, tangent.z),
         };
         let across2 = across.fused_dot(across);
-        let ok =
-            normal_ok & usable(tangent2) & usable(across2) & across2.gt(splat::<S>(PARALLEL_SINE_SQUARED) * tangent2);
+        // A usable tangent is at least 2^-8 long squared, so this also makes `across` usable.
+        let ok = normal_ok & tangent_ok & across2.gt(splat::<S>(PARALLEL_SINE_SQUARED) * tangent2);
         let u = across.scale(across2.fast_rsqrt());
         Self { u, v: w.fused_cross(u), w, ok }
     }
@@ -370,8 +388,8 @@ impl<S: Lanes> LocalFrame<S> {
 /// The lobe's constants in `f32`.
 #[derive(Debug, Clone, PartialEq)]
 enum LobeLanes {
-    /// `D = d_scale h_z / q`, `d_scale = 2c / Z`.
-    Takagi { a2: f32, b2: f32, d_scale: f32, smith: SmithLanes },
+    /// `D = 4 quarter_d_scale h_z / q`, `quarter_d_scale = 2c / (4 Z)`.
+    Takagi { a2: f32, b2: f32, quarter_d_scale: f32, smith: SmithLanes },
     /// `psi / Z_psi = psi_scale d_z / q`, `psi_scale = 2r / Z_psi`.
     Ohira { a2: f32, b2: f32, psi_scale: f32 },
 }
@@ -400,7 +418,7 @@ impl BsdfLanes {
                 let lobe = LobeLanes::Takagi {
                     a2: (a * a) as f32,
                     b2: (b * b) as f32,
-                    d_scale: (ndf.two_c() / ndf.normalization()) as f32,
+                    quarter_d_scale: (0.25 * ndf.two_c() / ndf.normalization()) as f32,
                     smith: SmithLanes::new(ndf.smith_table()),
                 };
                 (lobe, AzimuthLanes::new(ndf.azimuth()))
@@ -420,7 +438,8 @@ impl BsdfLanes {
     /// Schlick's `F` for `cos = E.h`, per channel.
     #[inline(always)]
     fn fresnel<S: Lanes>(&self, cos: S) -> [S; 3] {
-        let m = (splat::<S>(1.0) - cos).max(zero()).min(splat(1.0));
+        // cos = E.h >= 0 up to rounding wherever the result is used.
+        let m = (splat::<S>(1.0) - cos).max(zero());
         let m2 = m * m;
         let m5 = m2 * m2 * m;
         // Written out: array `map` is a function of its own, compiled without the SIMD
@@ -443,12 +462,12 @@ impl BsdfLanes {
         let eh = e.fused_dot(h);
         let fresnel = self.fresnel(eh);
         let (value, pdf) = match &self.lobe {
-            LobeLanes::Takagi { a2, b2, d_scale, .. } => {
+            LobeLanes::Takagi { a2, b2, quarter_d_scale, .. } => {
                 let tangential = (splat::<S>(*a2) * h.x).mul_add(h.x, splat::<S>(*b2) * h.y * h.y);
                 let q = h.z.mul_add(h.z, tangential);
-                let d = splat::<S>(*d_scale) * h.z * q.fast_recip();
                 let masking = l.z.mul_add(e.z, e.z.mul_add(cos_lambdas.0, l.z * cos_lambdas.1));
-                let value = d * (splat::<S>(4.0) * masking).fast_recip();
+                // D G2 / (4 L.z E.z) = (D q / 4) / (q masking), one reciprocal.
+                let value = splat::<S>(*quarter_d_scale) * h.z * (q * masking).fast_recip();
                 let pdf = if PDF {
                     let k2 = k_squared(*a2, *b2, h.x, h.y);
                     let i = i_integral(k2, splat::<S>(1.0) / k2);
@@ -462,7 +481,7 @@ impl BsdfLanes {
                 let frame = ohira_frame(e);
                 let d = frame.to_local(l);
                 let lobe_ok = d.z.gt(zero());
-                let q = d.z * d.z + splat::<S>(*a2) * d.x * d.x + splat::<S>(*b2) * d.y * d.y;
+                let q = d.z.mul_add(d.z, (splat::<S>(*a2) * d.x).mul_add(d.x, splat::<S>(*b2) * d.y * d.y));
                 let value = S::select(lobe_ok, splat::<S>(*psi_scale) * d.z * q.fast_recip(), zero());
                 let pdf = if PDF {
                     let k2 = k_squared(*a2, *b2, d.x, d.y);
@@ -474,11 +493,9 @@ impl BsdfLanes {
             }
         };
         let f = [fresnel[0] * value, fresnel[1] * value, fresnel[2] * value];
-        let valid = ok
-            & finite_non_negative(f[0])
-            & finite_non_negative(f[1])
-            & finite_non_negative(f[2])
-            & finite_non_negative(pdf);
+        // F lies in [0, 1] (up to one rounding), so f is finite and >= 0 where `value` is at
+        // most half the largest float and >= 0 (false for NaN).
+        let valid = ok & value.ge(zero()) & value.le(splat(f32::MAX / 2.0)) & finite_non_negative(pdf);
         Evaluated {
             f: [S::select(valid, f[0], zero()), S::select(valid, f[1], zero()), S::select(valid, f[2], zero())],
             pdf: S::select(valid, pdf, zero()),
@@ -757,6 +774,33 @@ impl Kernel<7> for SampleKernel<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The 16-bit records hold every value of Smith's table to binary16's rounding (2^-11
+    /// relative; absolute below its normal range), each corner where the lookup expects it.
+    #[test]
+    fn smith_records_hold_the_table_to_half_precision() {
+        use crate::microfacet::TakagiNdf;
+        for (a, b, c) in [(1.0, 4.0, 40.0), (0.1, 4.0, 40.0), (4.0, 4.0, 40.0), (1.0, 1.0, 1.0), (20.0, 30.0, 40.0)] {
+            let ndf = TakagiNdf::new(&crate::Microfacet::new(a, b, c).unwrap());
+            let (table, lanes) = (ndf.smith_table(), SmithLanes::new(ndf.smith_table()));
+            let largest = table.values().iter().copied().fold(0.0, f64::max);
+            let value = |i: usize, j: usize| table.values()[i * (COLUMNS + 1) + j];
+            for i in 0..ROWS - 1 {
+                for j in 0..COLUMNS {
+                    let record = lanes.cells[i * COLUMNS + j];
+                    let corners = [value(i, j), value(i, j + 1), value(i + 1, j), value(i + 1, j + 1)];
+                    for (part, want) in corners.into_iter().enumerate() {
+                        let got = f64::from(crate::lanes::decode_f16(record >> (16 * part), lanes.multiplier));
+                        let bound = want.abs() * 2f64.powi(-11) + largest * 2f64.powi(-38);
+                        assert!(
+                            (got - want).abs() <= bound,
+                            "({a}, {b}, {c}) cell ({i}, {j}) corner {part}: {got} vs {want}"
+                        );
+                    }
+                }
+            }
+        }
+    }
 
     #[test]
     fn the_guide_table_finds_the_bin_of_every_target() {

@@ -6,7 +6,7 @@ use std::ops::{Add, BitAnd, BitOr, Div, Mul, Sub};
 use super::{Sweep, drive_at};
 #[cfg(test)]
 use crate::lanes::gather_one;
-use crate::lanes::{Lanes, gather_by_lane, gather_pair_by_gathers};
+use crate::lanes::{F16_IN_F32_BITS, Lanes, gather_by_lane, gather_f16x4_by_lane, gather_pair_by_gathers};
 use crate::point::Kernel;
 use crate::soa::ShadingBatch;
 
@@ -334,6 +334,45 @@ impl Lanes for Avx2 {
         })
     }
     #[inline(always)]
+    fn gather_f16x4(table: &[u64], index: Self, multiplier: f32) -> [Self; 4] {
+        if table.is_empty() || table.len() > i32::MAX as usize {
+            return gather_f16x4_by_lane(table, index, multiplier);
+        }
+        // SAFETY: AVX2 detected (see `Lanes`); every index is clamped into `table`.
+        unsafe {
+            let index = clamped_indices!(
+                index.0,
+                table.len(),
+                _mm256_cvttps_epi32,
+                _mm256_max_epi32,
+                _mm256_min_epi32,
+                _mm256_set1_epi32
+            );
+            let base = table.as_ptr().cast::<i64>();
+            let low = _mm256_i32gather_epi64::<8>(base, _mm256_castsi256_si128(index));
+            let high = _mm256_i32gather_epi64::<8>(base, _mm256_extracti128_si256::<1>(index));
+            // Each record is two 32-bit halves (values 0, 1 and 2, 3): first halves to the
+            // low 128 bits of each vector, then the lanes' first and second halves together.
+            let halves = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
+            let (low, high) = (_mm256_permutevar8x32_epi32(low, halves), _mm256_permutevar8x32_epi32(high, halves));
+            let (first, second) =
+                (_mm256_permute2x128_si256::<0x20>(low, high), _mm256_permute2x128_si256::<0x31>(low, high));
+            let (mask, scale) = (_mm256_set1_epi32(F16_IN_F32_BITS as i32), _mm256_set1_ps(multiplier));
+            // A macro, not a closure: a closure is compiled without the SIMD features.
+            macro_rules! decode {
+                ($bits:expr) => {
+                    Self(_mm256_mul_ps(_mm256_castsi256_ps(_mm256_and_si256($bits, mask)), scale))
+                };
+            }
+            [
+                decode!(_mm256_slli_epi32::<13>(first)),
+                decode!(_mm256_srli_epi32::<3>(first)),
+                decode!(_mm256_slli_epi32::<13>(second)),
+                decode!(_mm256_srli_epi32::<3>(second)),
+            ]
+        }
+    }
+    #[inline(always)]
     fn mul_add(self, b: Self, c: Self) -> Self {
         // SAFETY: FMA detected with AVX2 (see `Lanes`).
         Self(unsafe { _mm256_fmadd_ps(self.0, b.0, c.0) })
@@ -493,6 +532,45 @@ impl Lanes for Avx512 {
         })
     }
     #[inline(always)]
+    fn gather_f16x4(table: &[u64], index: Self, multiplier: f32) -> [Self; 4] {
+        if table.is_empty() || table.len() > i32::MAX as usize {
+            return gather_f16x4_by_lane(table, index, multiplier);
+        }
+        // SAFETY: AVX-512F detected (see `Lanes`); every index is clamped into `table`.
+        unsafe {
+            let index = clamped_indices!(
+                index.0,
+                table.len(),
+                _mm512_cvttps_epi32,
+                _mm512_max_epi32,
+                _mm512_min_epi32,
+                _mm512_set1_epi32
+            );
+            let base = table.as_ptr().cast::<i64>();
+            let low = _mm512_i32gather_epi64::<8>(_mm512_castsi512_si256(index), base);
+            let high = _mm512_i32gather_epi64::<8>(_mm512_extracti64x4_epi64::<1>(index), base);
+            // Each record is two 32-bit halves (values 0, 1 and 2, 3): the lanes' first
+            // halves are the even 32-bit elements, their second halves the odd ones.
+            let even = _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30);
+            let odd = _mm512_setr_epi32(1, 3, 5, 7, 9, 11, 13, 15, 17, 19, 21, 23, 25, 27, 29, 31);
+            let (first, second) =
+                (_mm512_permutex2var_epi32(low, even, high), _mm512_permutex2var_epi32(low, odd, high));
+            let (mask, scale) = (_mm512_set1_epi32(F16_IN_F32_BITS as i32), _mm512_set1_ps(multiplier));
+            // A macro, not a closure: a closure is compiled without the SIMD features.
+            macro_rules! decode {
+                ($bits:expr) => {
+                    Self(_mm512_mul_ps(_mm512_castsi512_ps(_mm512_and_si512($bits, mask)), scale))
+                };
+            }
+            [
+                decode!(_mm512_slli_epi32::<13>(first)),
+                decode!(_mm512_srli_epi32::<3>(first)),
+                decode!(_mm512_slli_epi32::<13>(second)),
+                decode!(_mm512_srli_epi32::<3>(second)),
+            ]
+        }
+    }
+    #[inline(always)]
     fn gather_pair(table: &[f32], index: Self) -> (Self, Self) {
         if table.len() < 2 || table.len() > i32::MAX as usize {
             return gather_pair_by_gathers(table, index);
@@ -643,6 +721,68 @@ mod tests {
             // SAFETY: AVX2 and FMA detected.
             check("avx2", &|i, a, b| unsafe { run(&table, i, a, b) });
         }
+    }
+
+    /// `gather_f16x4` of the backends against the lane-by-lane reads, indices inside, at the
+    /// ends and outside the table (clamped), and NaN.
+    #[test]
+    fn record_gathers_match_lane_by_lane_reads() {
+        let table: Vec<u64> = (0..101u64).map(|i| i * 0x0001_0003_0005_0007 + 0x0400_0800_1000_2000).collect();
+        let indices: Vec<f32> = (0..32).map(|k| [0.0, 1.0, 99.0, 100.0, 250.0, -3.0, f32::NAN, 57.0][k % 8]).collect();
+        let multiplier = 2f32.powi(100);
+        let want = |i: f32| {
+            let record = table[if i.is_nan() { 0 } else { i.clamp(0.0, 100.0) as usize }];
+            [0, 1, 2, 3].map(|part| crate::lanes::decode_f16(record >> (16 * part), multiplier))
+        };
+        type Reader<'a> = &'a dyn Fn(&[f32], &mut [[f32; 16]; 4]);
+        let check = |name: &str, got: Reader<'_>| {
+            let mut values = [[0.0f32; 16]; 4];
+            got(&indices[..16], &mut values);
+            for k in 0..16 {
+                let lane = [values[0][k], values[1][k], values[2][k], values[3][k]];
+                assert_eq!(lane, want(indices[k]), "{name} lane {k}, index {}", indices[k]);
+            }
+        };
+        check("by lane", &|i, out| {
+            for (k, &index) in i.iter().enumerate() {
+                let got = f32::gather_f16x4(&table, index, multiplier);
+                for part in 0..4 {
+                    out[part][k] = got[part];
+                }
+            }
+        });
+        if crate::Level::Avx512.is_supported() {
+            #[target_feature(enable = "avx512f,avx2,fma")]
+            unsafe fn run(table: &[u64], index: &[f32], multiplier: f32, out: &mut [[f32; 16]; 4]) {
+                let got = Avx512::gather_f16x4(table, Avx512::load(index), multiplier);
+                for part in 0..4 {
+                    got[part].store(&mut out[part]);
+                }
+            }
+            // SAFETY: AVX-512F, AVX2 and FMA detected.
+            check("avx512", &|i, out| unsafe { run(&table, i, multiplier, out) });
+        }
+        if crate::Level::Avx2.is_supported() {
+            #[target_feature(enable = "avx2,fma")]
+            unsafe fn run(table: &[u64], index: &[f32], multiplier: f32, out: &mut [[f32; 16]; 4]) {
+                for half in 0..2 {
+                    let got = Avx2::gather_f16x4(table, Avx2::load(&index[8 * half..]), multiplier);
+                    for part in 0..4 {
+                        got[part].store(&mut out[part][8 * half..]);
+                    }
+                }
+            }
+            // SAFETY: AVX2 and FMA detected.
+            check("avx2", &|i, out| unsafe { run(&table, i, multiplier, out) });
+        }
+        check("sse2", &|i, out| {
+            for half in 0..4 {
+                let got = Sse2::gather_f16x4(&table, Sse2::load(&i[4 * half..]), multiplier);
+                for part in 0..4 {
+                    got[part].store(&mut out[part][4 * half..]);
+                }
+            }
+        });
     }
 
     /// `fast_rsqrt` and `fast_recip` of every backend within 1e-6 of the exact values.
