@@ -64,6 +64,23 @@ macro_rules! refined_recip {
     }};
 }
 
+/// The four values of [`Lanes::gather_f16x4`] from the records' 32-bit halves per lane
+/// (`first`: values 0 and 1, `second`: 2 and 3), decoded as `crate::lanes::decode_f16` does.
+/// (A macro, not a closure: a closure is compiled without the SIMD features.)
+macro_rules! decoded_records {
+    ($lanes:ident, $first:expr, $second:expr, $multiplier:expr, $set1_epi32:ident, $set1_ps:ident, $and:ident,
+     $cast:ident, $mul:ident, $slli:ident, $srli:ident) => {{
+        let (mask, scale) = ($set1_epi32(F16_IN_F32_BITS as i32), $set1_ps($multiplier));
+        let (first, second) = ($first, $second);
+        [
+            $lanes($mul($cast($and($slli::<13>(first), mask)), scale)),
+            $lanes($mul($cast($and($srli::<3>(first), mask)), scale)),
+            $lanes($mul($cast($and($slli::<13>(second), mask)), scale)),
+            $lanes($mul($cast($and($srli::<3>(second), mask)), scale)),
+        ]
+    }};
+}
+
 /// A vector-register mask (all bits set per true lane), as SSE2 and AVX2 compare into.
 #[derive(Clone, Copy)]
 pub(super) struct VectorMask<T>(T);
@@ -357,19 +374,19 @@ impl Lanes for Avx2 {
             let (low, high) = (_mm256_permutevar8x32_epi32(low, halves), _mm256_permutevar8x32_epi32(high, halves));
             let (first, second) =
                 (_mm256_permute2x128_si256::<0x20>(low, high), _mm256_permute2x128_si256::<0x31>(low, high));
-            let (mask, scale) = (_mm256_set1_epi32(F16_IN_F32_BITS as i32), _mm256_set1_ps(multiplier));
-            // A macro, not a closure: a closure is compiled without the SIMD features.
-            macro_rules! decode {
-                ($bits:expr) => {
-                    Self(_mm256_mul_ps(_mm256_castsi256_ps(_mm256_and_si256($bits, mask)), scale))
-                };
-            }
-            [
-                decode!(_mm256_slli_epi32::<13>(first)),
-                decode!(_mm256_srli_epi32::<3>(first)),
-                decode!(_mm256_slli_epi32::<13>(second)),
-                decode!(_mm256_srli_epi32::<3>(second)),
-            ]
+            decoded_records!(
+                Self,
+                first,
+                second,
+                multiplier,
+                _mm256_set1_epi32,
+                _mm256_set1_ps,
+                _mm256_and_si256,
+                _mm256_castsi256_ps,
+                _mm256_mul_ps,
+                _mm256_slli_epi32,
+                _mm256_srli_epi32
+            )
         }
     }
     #[inline(always)]
@@ -555,19 +572,19 @@ impl Lanes for Avx512 {
             let odd = _mm512_setr_epi32(1, 3, 5, 7, 9, 11, 13, 15, 17, 19, 21, 23, 25, 27, 29, 31);
             let (first, second) =
                 (_mm512_permutex2var_epi32(low, even, high), _mm512_permutex2var_epi32(low, odd, high));
-            let (mask, scale) = (_mm512_set1_epi32(F16_IN_F32_BITS as i32), _mm512_set1_ps(multiplier));
-            // A macro, not a closure: a closure is compiled without the SIMD features.
-            macro_rules! decode {
-                ($bits:expr) => {
-                    Self(_mm512_mul_ps(_mm512_castsi512_ps(_mm512_and_si512($bits, mask)), scale))
-                };
-            }
-            [
-                decode!(_mm512_slli_epi32::<13>(first)),
-                decode!(_mm512_srli_epi32::<3>(first)),
-                decode!(_mm512_slli_epi32::<13>(second)),
-                decode!(_mm512_srli_epi32::<3>(second)),
-            ]
+            decoded_records!(
+                Self,
+                first,
+                second,
+                multiplier,
+                _mm512_set1_epi32,
+                _mm512_set1_ps,
+                _mm512_and_si512,
+                _mm512_castsi512_ps,
+                _mm512_mul_ps,
+                _mm512_slli_epi32,
+                _mm512_srli_epi32
+            )
         }
     }
     #[inline(always)]
