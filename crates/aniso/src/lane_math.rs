@@ -15,7 +15,7 @@ pub(crate) fn horner<S: Lanes, const N: usize>(x: S, c: &[f32; N]) -> S {
     let mut acc = S::splat(c[0]);
     let mut i = 1;
     while i < N {
-        acc = acc * x + S::splat(c[i]);
+        acc = acc.mul_add(x, S::splat(c[i]));
         i += 1;
     }
     acc
@@ -55,19 +55,19 @@ pub(crate) fn ln<S: Lanes>(x: S) -> S {
         -2.499_999_4e-1,
         0.333_333_3,
     ];
-    let y = horner(m, &P) * m * z - S::splat(0.5) * z;
+    let y = (horner(m, &P) * m).mul_add(z, S::splat(-0.5) * z);
     // ln 2 split into an exact part and a correction (Cephes' C1, C2).
-    (m + y) + e * S::splat(-2.121_944_4e-4) + e * S::splat(0.693_359_4)
+    e.mul_add(S::splat(0.693_359_4), e.mul_add(S::splat(-2.121_944_4e-4), m + y))
 }
 
 /// `exp(x)`, with `x` clamped to `[-87, 88]` (so it never overflows or goes subnormal).
 #[inline(always)]
 pub(crate) fn exp<S: Lanes>(x: S) -> S {
     let x = x.max(S::splat(-87.0)).min(S::splat(88.0));
-    let n = floor(x * S::splat(std::f32::consts::LOG2_E) + S::splat(0.5));
-    let r = x - n * S::splat(0.693_359_4) - n * S::splat(-2.121_944_4e-4);
+    let n = floor(x.mul_add(S::splat(std::f32::consts::LOG2_E), S::splat(0.5)));
+    let r = n.neg_mul_add(S::splat(-2.121_944_4e-4), n.neg_mul_add(S::splat(0.693_359_4), x));
     const P: [f32; 6] = [1.987_569_1e-4, 1.398_199_9e-3, 8.333_452e-3, 4.166_579_6e-2, 1.666_666_5e-1, 0.5];
-    let y = horner(r, &P) * (r * r) + r + S::splat(1.0);
+    let y = horner(r, &P).mul_add(r * r, r) + S::splat(1.0);
     // 2^n from its exponent bits, (n + 127) << 23.
     let two_n = ((n + S::splat(127.0)) * S::splat((1u32 << 23) as f32)).float_to_bits();
     y * two_n
@@ -99,7 +99,7 @@ fn atan_unit<S: Lanes>(t: S) -> S {
     let reduced = S::select(big, (t - S::splat(1.0)) / (t + S::splat(1.0)), t);
     let z = reduced * reduced;
     const P: [f32; 4] = [8.053_744_5e-2, -1.387_768_6e-1, 1.997_771_1e-1, -0.333_329_5];
-    let y = horner(z, &P) * z * reduced + reduced;
+    let y = (horner(z, &P) * z).mul_add(reduced, reduced);
     S::select(big, y + S::splat(FRAC_PI_4), y)
 }
 

@@ -228,13 +228,14 @@ pub(crate) fn s_series<S: Lanes>(w: S, one_minus_w: S) -> S {
         return horner(w, &SERIES);
     }
     let r = w.abs().sqrt();
-    // atanh(r) = (ln(1 + r) - ln(1 - w) / 2) for w > 0; atan(r) for w < 0. Only the forms some
-    // lane needs are evaluated.
+    // atanh(r) = ln((1 + r)^2 / (1 - w)) / 2 for w > 0 (one logarithm; 1 - w passed in
+    // exactly); atan(r) for w < 0. Only the forms some lane needs are evaluated.
     // (Functions, not closures: a closure is compiled without the SIMD features and would
     // keep the lane operations from inlining.)
     #[inline(always)]
     fn positive<S: Lanes>(w: S, r: S, one_minus_w: S) -> S {
-        (ln_1p(r) - splat::<S>(0.5) * ln(one_minus_w) - r) / (w * r)
+        let one_plus_r = splat::<S>(1.0) + r;
+        splat::<S>(0.5).mul_add(ln(one_plus_r * one_plus_r / one_minus_w), negate(r)) / (w * r)
     }
     #[inline(always)]
     fn negative<S: Lanes>(w: S, r: S) -> S {
