@@ -99,7 +99,7 @@ impl AzimuthLanes {
             bin = S::select(S::gather(&self.cdf, candidate).le(target), candidate, bin);
         }
         let (start, mass) = S::gather_pair(&self.start_mass, bin + bin);
-        let within = S::select(mass.gt(zero()), ((target - start) / mass).max(zero()).min(splat(1.0)), splat(0.5));
+        let within = S::select(mass.gt(zero()), quotient(target - start, mass).max(zero()).min(splat(1.0)), splat(0.5));
         // psi = start + delta, delta < 6.2e-3: its cosine and sine to f32 precision by Taylor.
         let delta = within * splat(BIN_WIDTH as f32);
         let d2 = delta * delta;
@@ -123,7 +123,7 @@ impl AzimuthLanes {
     fn density<S: Lanes>(&self, along: S, across: S, k2: S) -> S {
         let psi = atan2_positive(splat::<S>(self.b) * across.abs(), splat::<S>(self.a) * along.abs());
         let bin = floor(psi * splat((1.0 / BIN_WIDTH) as f32)).min(splat((BINS - 1) as f32));
-        S::gather(&self.density, bin) / k2
+        quotient(S::gather(&self.density, bin), k2)
     }
 }
 
@@ -235,11 +235,11 @@ pub(crate) fn s_series<S: Lanes>(w: S, one_minus_w: S) -> S {
     #[inline(always)]
     fn positive<S: Lanes>(w: S, r: S, one_minus_w: S) -> S {
         let one_plus_r = splat::<S>(1.0) + r;
-        splat::<S>(0.5).mul_add(ln(one_plus_r * one_plus_r / one_minus_w), negate(r)) / (w * r)
+        quotient(splat::<S>(0.5).mul_add(ln(quotient(one_plus_r * one_plus_r, one_minus_w)), negate(r)), w * r)
     }
     #[inline(always)]
     fn negative<S: Lanes>(w: S, r: S) -> S {
-        (r - atan2_positive(r, splat(1.0))) / (negate(w) * r)
+        quotient(r - atan2_positive(r, splat(1.0)), negate(w) * r)
     }
     let closed = if S::all(w.gt(zero())) {
         positive(w, r, one_minus_w)
@@ -254,7 +254,7 @@ pub(crate) fn s_series<S: Lanes>(w: S, one_minus_w: S) -> S {
 /// `G(x) = int_0^x t^2 / (k^2 - m t^2) dt`, `m = k^2 - 1`.
 #[cfg(test)]
 fn microfacet_partial<S: Lanes>(k2: S, x: S) -> S {
-    microfacet_partial_with(k2, splat::<S>(1.0) / k2, x)
+    microfacet_partial_with(k2, k2.fast_recip(), x)
 }
 
 /// `I(k) = G(1)`, the azimuthal marginal of the microfacet density.
@@ -267,7 +267,7 @@ fn i_integral<S: Lanes>(k2: S, inverse_k2: S) -> S {
 /// `x / (k^2 - m x^2)` (Ohira's conditional).
 #[inline(always)]
 fn inverse_log_cdf<S: Lanes>(k2: S, m: S, log_k2: S, u: S) -> S {
-    S::select(m.abs().gt(zero()), negate(exp_m1(negate(u) * log_k2)) * k2 / m, u)
+    S::select(m.abs().gt(zero()), quotient(negate(exp_m1(negate(u) * log_k2)) * k2, m), u)
 }
 
 /// [`microfacet_partial`] with `1 / k^2` given.
@@ -276,6 +276,13 @@ pub(crate) fn microfacet_partial_with<S: Lanes>(k2: S, inverse_k2: S, x: S) -> S
     let x2 = x * x;
     let q = x2 + k2 * (splat::<S>(1.0) - x2);
     x2 * x * inverse_k2 * s_series((k2 - splat(1.0)) * x2 * inverse_k2, q * inverse_k2)
+}
+
+/// `a / b` as `a` times [`Lanes::fast_recip`] of `b` (1e-6 relative): a vector division
+/// occupies the divider for 10-16 cycles, the estimate and its Newton step three operations.
+#[inline(always)]
+fn quotient<S: Lanes>(a: S, b: S) -> S {
+    a * b.fast_recip()
 }
 
 /// The lanes `mask` does not select.
@@ -312,14 +319,14 @@ fn ln_k2<S: Lanes>(k2: S, m: S) -> S {
 #[inline(always)]
 fn j_integral<S: Lanes>(k2: S) -> S {
     let m = k2 - splat(1.0);
-    splat::<S>(0.5) * S::select(m.abs().gt(zero()), ln_k2(k2, m) / m, splat(1.0))
+    splat::<S>(0.5) * S::select(m.abs().gt(zero()), quotient(ln_k2(k2, m), m), splat(1.0))
 }
 
 /// `k^2` of a direction from its tangent components (`min(A^2, B^2)` along the axis).
 #[inline(always)]
 fn k_squared<S: Lanes>(a2: f32, b2: f32, along: S, across: S) -> S {
     let s2 = along * along + across * across;
-    let value = (splat::<S>(a2) * along * along + splat::<S>(b2) * across * across) / s2;
+    let value = quotient((splat::<S>(a2) * along).mul_add(along, splat::<S>(b2) * across * across), s2);
     S::select(s2.gt(zero()), value, splat(a2.min(b2)))
 }
 
@@ -471,8 +478,8 @@ impl BsdfLanes {
                 let value = splat::<S>(*quarter_d_scale) * h.z * (q * masking).fast_recip();
                 let pdf = if PDF {
                     let k2 = k_squared(*a2, *b2, h.x, h.y);
-                    let i = i_integral(k2, splat::<S>(1.0) / k2);
-                    self.azimuth.density(h.x, h.y, k2) * h.z * h.z / (q * i) / (splat::<S>(4.0) * eh)
+                    let i = i_integral(k2, k2.fast_recip());
+                    self.azimuth.density(h.x, h.y, k2) * h.z * h.z * (splat::<S>(4.0) * q * i * eh).fast_recip()
                 } else {
                     zero()
                 };
@@ -486,7 +493,7 @@ impl BsdfLanes {
                 let value = S::select(lobe_ok, splat::<S>(*psi_scale) * d.z * q.fast_recip(), zero());
                 let pdf = if PDF {
                     let k2 = k_squared(*a2, *b2, d.x, d.y);
-                    S::select(lobe_ok, self.azimuth.density(d.x, d.y, k2) * d.z / (q * j_integral(k2)), zero())
+                    S::select(lobe_ok, quotient(self.azimuth.density(d.x, d.y, k2) * d.z, q * j_integral(k2)), zero())
                 } else {
                     zero()
                 };
@@ -556,7 +563,11 @@ impl BsdfLanes {
                 let m = k2 - splat(1.0);
                 let log_k2 = ln_k2(k2, m);
                 let x2 = inverse_log_cdf(k2, m, log_k2, u);
-                let y2 = S::select(m.abs().gt(zero()), exp_m1((splat::<S>(1.0) - u) * log_k2) / m, splat::<S>(1.0) - u);
+                let y2 = S::select(
+                    m.abs().gt(zero()),
+                    quotient(exp_m1((splat::<S>(1.0) - u) * log_k2), m),
+                    splat::<S>(1.0) - u,
+                );
                 let (x, sin) = (x2.max(zero()).min(splat(1.0)).sqrt(), y2.max(zero()).min(splat(1.0)).sqrt());
                 let frame = ohira_frame(e);
                 let l = frame.u.scale(sin * cos_az) + frame.v.scale(sin * sin_az) + frame.w.scale(x);
@@ -590,7 +601,7 @@ fn microfacet_partial_from_pole<S: Lanes>(k2: S, m: S, y: S) -> (S, S, S) {
     let one = splat::<S>(1.0);
     let x = (one - y).max(zero()).sqrt();
     let q = k2 * y + x * x;
-    let inverse_d = one / (k2 * y + x * (one + x));
+    let inverse_d = k2.mul_add(y, x * (one + x)).fast_recip();
     let e = y * inverse_d;
     let t = k2 * e;
     let scale = (one + x) * inverse_d;
@@ -634,7 +645,7 @@ fn horizon_step<S: Lanes>(k2: S, inverse_k2: S, x: S, target: S) -> (S, S, S) {
 fn invert_microfacet_cdf<S: Lanes>(k2: S, u: S, ok: S::Mask) -> (S, S, u32) {
     let one = splat::<S>(1.0);
     let m = k2 - one;
-    let inverse_k2 = one / k2;
+    let inverse_k2 = k2.fast_recip();
     let total = i_integral(k2, inverse_k2);
     // G(x) ~ x^3 / (3 k^2) near the horizon: x^3 ~ tail_cube.
     let tail_cube = splat::<S>(3.0) * k2 * u * total;
@@ -651,7 +662,7 @@ fn invert_microfacet_cdf<S: Lanes>(k2: S, u: S, ok: S::Mask) -> (S, S, u32) {
     let mut v = zero::<S>();
     if !S::all(from_horizon) {
         let two_m_target = (m + m) * target;
-        v = S::select(two_m_target.abs().gt(splat(1e-30)), exp_m1(two_m_target) / m, target + target);
+        v = S::select(two_m_target.abs().gt(splat(1e-30)), quotient(exp_m1(two_m_target), m), target + target);
     }
     if !S::all(from_pole) {
         let x = exp(splat::<S>(1.0 / 3.0) * ln(tail_cube));
@@ -748,7 +759,7 @@ impl Kernel<7> for SampleKernel<'_> {
         // f and pdf of the stored direction, exactly as the eval and pdf batches compute them
         // (the same frame and eye, made once).
         let value = bsdf.evaluate_in::<S, true>(&frame, e, view_ok, light);
-        let scale = value.cos_light / value.pdf;
+        let scale = quotient(value.cos_light, value.pdf);
         let weight = [value.f[0] * scale, value.f[1] * scale, value.f[2] * scale];
         // Uniform numbers that are not finite fail, as in the reference.
         let success = drawn
