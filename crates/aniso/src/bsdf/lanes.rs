@@ -8,7 +8,7 @@
 //! `J(k)` and the conditional CDFs in closed form through `ln`, `exp` and `atan` polynomials
 //! (`crate::lane_math`); the microfacet conditional is inverted for `sin^2(theta_h)` (or, near
 //! the horizon, `cos`) rather than `cos`, which `f32` cannot resolve inside sharp lobes
-//! ([`invert_microfacet_cdf`]). The sampler returns `f` and `pdf` of the very light direction it
+//! ([`invert_microfacet_cdf`]), by Halley steps from a per-BSDF table of starts ([`StartTable`]). The sampler returns `f` and `pdf` of the very light direction it
 //! stores, by the same operations as the `eval` and `pdf` batches, so `pdf` from the sample
 //! equals the `pdf` batch at that direction bit for bit at the same level.
 
@@ -20,6 +20,7 @@ use crate::lanes::{Lanes, V3};
 use crate::limits::{IN_RANGE_MAX, IN_RANGE_MIN, PARALLEL_SINE_SQUARED};
 use crate::lobe::{AzimuthTable, BINS};
 use crate::point::{Kernel, usable, zero};
+use crate::simd::{Level, Sweep, sweep};
 use crate::smith::{COLUMNS, FIRST_OCTAVE, OCTAVE_STEPS, ROWS, SmithTable};
 
 #[inline(always)]
@@ -204,6 +205,92 @@ impl SmithLanes {
         let t0 = fy.mul_add(t01 - t00, t00);
         let t1 = fy.mul_add(t11 - t10, t10);
         sin * fx.mul_add(t1 - t0, t0)
+    }
+}
+
+/// Cells of [`StartTable`] along `cos^2(az)` and along `sqrt(u)`.
+const START_ROWS: usize = 32;
+const START_COLUMNS: usize = 128;
+
+/// Where the microfacet sampler's Halley steps start ([`invert_microfacet_cdf`]): per BSDF,
+/// the solution `y = sin^2(theta_h)` on a grid over `(cos^2(az), sqrt(u))`, stored as
+/// `r = ln(1 + m y) / (2 m I(k))` (close to `1 - u`, smooth in both coordinates) and
+/// interpolated bilinearly. For the paper's lobes the start is then within 1e-2 of its scale
+/// nearly everywhere, so that one step converges (instead of two or three from the closed-form
+/// starts).
+#[derive(Debug, Clone, PartialEq)]
+struct StartTable {
+    /// Row-major, `(START_ROWS + 1) x (START_COLUMNS + 1)` grid points.
+    values: Vec<f32>,
+}
+
+impl StartTable {
+    /// Solves every grid point of the lobe `k^2 = a2 cos^2 + b2 sin^2` at `level`, from the
+    /// closed-form starts.
+    fn new(a2: f32, b2: f32, level: Level) -> Self {
+        let points = (START_ROWS + 1) * (START_COLUMNS + 1);
+        let padded = points.div_ceil(16) * 16;
+        let (mut k2, mut u) = (vec![1.0; padded], vec![0.5; padded]);
+        for (index, (k2, u)) in k2.iter_mut().zip(u.iter_mut()).enumerate().take(points) {
+            let (row, column) = (index / (START_COLUMNS + 1), index % (START_COLUMNS + 1));
+            let c2 = row as f32 / START_ROWS as f32;
+            *k2 = b2 + (a2 - b2) * c2;
+            let s = column as f32 / START_COLUMNS as f32;
+            *u = s * s;
+        }
+        let mut task = StartBuild { k2, u, values: vec![0.0; padded] };
+        sweep(level, &mut task).expect("a supported level");
+        task.values.truncate(points);
+        // Lobes the f32 lanes cannot resolve: the leading order, r = 1 - u (the Halley steps
+        // are safeguarded, so a start only changes their number).
+        for (value, u) in task.values.iter_mut().zip(&task.u) {
+            if !value.is_finite() {
+                *value = 1.0 - u;
+            }
+        }
+        Self { values: task.values }
+    }
+
+    /// The start `y` for `u` at `cos^2(az) = c2`, with the lane's `m = k^2 - 1` and `I(k)`.
+    #[inline(always)]
+    fn start<S: Lanes>(&self, c2: S, u: S, m: S, total: S) -> S {
+        let row = (c2 * splat(START_ROWS as f32)).max(zero());
+        let column = u.sqrt() * splat(START_COLUMNS as f32);
+        let i = row.truncate().min(splat((START_ROWS - 1) as f32));
+        let j = column.truncate().min(splat((START_COLUMNS - 1) as f32));
+        let (fx, fy) = (row - i, column - j);
+        let index = i.mul_add(splat((START_COLUMNS + 1) as f32), j);
+        let (r00, r01) = S::gather_pair(&self.values, index);
+        let (r10, r11) = S::gather_pair(&self.values, index + splat((START_COLUMNS + 1) as f32));
+        let r0 = fy.mul_add(r01 - r00, r00);
+        let r1 = fy.mul_add(r11 - r10, r10);
+        let two_total_r = (total + total) * fx.mul_add(r1 - r0, r0);
+        let exponent = m * two_total_r;
+        S::select(exponent.abs().gt(splat(1e-30)), quotient(exp_m1(exponent), m), two_total_r)
+    }
+}
+
+/// The grid points of a [`StartTable`], solved in lanes.
+struct StartBuild {
+    k2: Vec<f32>,
+    u: Vec<f32>,
+    values: Vec<f32>,
+}
+
+impl Sweep for StartBuild {
+    #[inline(always)]
+    fn sweep<S: Lanes>(&mut self) {
+        for start in (0..self.values.len()).step_by(S::WIDTH) {
+            let (k2, u) = (S::load(&self.k2[start..]), S::load(&self.u[start..]));
+            let ok = k2.ge(zero());
+            let (y, _, _) = invert_microfacet_cdf(k2, u, ok, None);
+            let m = k2 - splat(1.0);
+            let total = i_integral(k2, k2.fast_recip());
+            let my = m * y;
+            let two_total = total + total;
+            let r = S::select(my.abs().gt(splat(1e-30)), quotient(ln_1p(my), m * two_total), quotient(y, two_total));
+            r.store(&mut self.values[start..]);
+        }
     }
 }
 
@@ -397,7 +484,7 @@ impl<S: Lanes> LocalFrame<S> {
 #[derive(Debug, Clone, PartialEq)]
 enum LobeLanes {
     /// `D = 4 quarter_d_scale h_z / q`, `quarter_d_scale = 2c / (4 Z)`.
-    Takagi { a2: f32, b2: f32, quarter_d_scale: f32, smith: SmithLanes },
+    Takagi { a2: f32, b2: f32, quarter_d_scale: f32, smith: SmithLanes, starts: StartTable },
     /// `psi / Z_psi = psi_scale d_z / q`, `psi_scale = 2r / Z_psi`.
     Ohira { a2: f32, b2: f32, psi_scale: f32 },
 }
@@ -423,9 +510,11 @@ impl BsdfLanes {
         let (lobe, azimuth) = match lobe {
             Lobe::Takagi(ndf) => {
                 let (a, b) = ndf.azimuth().stretch();
+                let (a2, b2) = ((a * a) as f32, (b * b) as f32);
                 let lobe = LobeLanes::Takagi {
-                    a2: (a * a) as f32,
-                    b2: (b * b) as f32,
+                    a2,
+                    b2,
+                    starts: StartTable::new(a2, b2, Level::best()),
                     quarter_d_scale: (0.25 * ndf.two_c() / ndf.normalization()) as f32,
                     smith: SmithLanes::new(ndf.smith_table()),
                 };
@@ -549,8 +638,8 @@ impl BsdfLanes {
         };
         let k2 = splat::<S>(a2) * cos_az * cos_az + splat::<S>(b2) * sin_az * sin_az;
         match &self.lobe {
-            LobeLanes::Takagi { .. } => {
-                let (y, x, _) = invert_microfacet_cdf(k2, u, ok);
+            LobeLanes::Takagi { starts, .. } => {
+                let (y, x, _) = invert_microfacet_cdf(k2, u, ok, Some((starts, cos_az * cos_az)));
                 let sin = y.sqrt();
                 let h = V3 { x: sin * cos_az, y: sin * sin_az, z: x };
                 let eh = e.dot(h);
@@ -636,13 +725,14 @@ fn horizon_step<S: Lanes>(k2: S, inverse_k2: S, x: S, target: S) -> (S, S, S) {
 /// steps, each lane in the variable that keeps its `f32` resolution: `y = 1 - x^2` with
 /// `C(y) = (1 - u) G(1)` (sharp lobes are narrower than the spacing of `f32` near `x = 1`),
 /// except near the horizon (`x^2 < 0.01`, or `x^2 < 1/4` for `k^2 < 1`, lobes flattened
-/// towards the horizon) `x` with `G(x) = u G(1)`. A lane is done when its residual is below `2e-6`
-/// of `G(1)`, when a step falls below `1e-3` of its scale (the step after it would be below
-/// `1e-9`: Halley's error cubes), or when it reaches the rounding of its variable; at most
-/// eight steps. Lanes not `ok` are left alone. Also returns the number of evaluations of the
-/// CDF the lanes took together.
+/// towards the horizon) `x` with `G(x) = u G(1)`. The `y` lanes start from the BSDF's
+/// [`StartTable`] at `cos^2(az)` when `starts` gives one, else from closed forms. A lane is
+/// done when its residual is below `1e-6` of `G(1)`, when a step falls below `1e-2` of its
+/// scale (the error after it is of order `1e-6` of the scale: Halley's error cubes), or when
+/// it reaches the rounding of its variable; at most eight steps. Lanes not `ok` are left
+/// alone. Also returns the number of evaluations of the CDF the lanes took together.
 #[inline(always)]
-fn invert_microfacet_cdf<S: Lanes>(k2: S, u: S, ok: S::Mask) -> (S, S, u32) {
+fn invert_microfacet_cdf<S: Lanes>(k2: S, u: S, ok: S::Mask, starts: Option<(&StartTable, S)>) -> (S, S, u32) {
     let one = splat::<S>(1.0);
     let m = k2 - one;
     let inverse_k2 = k2.fast_recip();
@@ -652,17 +742,28 @@ fn invert_microfacet_cdf<S: Lanes>(k2: S, u: S, ok: S::Mask) -> (S, S, u32) {
     let horizon = tail_cube.lt(splat(1e-3)) | (tail_cube.lt(splat(0.125)) & k2.lt(one));
     let pole = not::<S>(horizon);
     let target = S::select(horizon, u * total, (one - u) * total);
-    // Starts: from G(x) ~ x^3 / (3 k^2) where x^2 < 1/4 or the lobe is near the sphere
-    // (|m| < 0.3 k^2); elsewhere from the density 1 / (2 (1 + m y)), which `sqrt(1 - y)` times
-    // it meets at the pole (`ln(1 + m y) / (2 m) = target`). Each is computed only if a lane
-    // needs it.
-    let near_sphere = splat::<S>(0.3) * k2;
-    let from_horizon = tail_cube.lt(splat(0.125)) | m.abs().lt(near_sphere);
+    // Closed-form starts: from G(x) ~ x^3 / (3 k^2) where x^2 < 1/4 or the lobe is near the
+    // sphere (|m| < 0.3 k^2); elsewhere from the density 1 / (2 (1 + m y)), which `sqrt(1 - y)`
+    // times it meets at the pole (`ln(1 + m y) / (2 m) = target`), and one Newton step on its
+    // first-order term in `y` (`C(y0) ~ target - (y0 - 2 target) / (4m)`). With a table, its
+    // start for every `y` lane. Each is computed only if a lane needs it.
+    let from_horizon = match starts {
+        Some(_) => horizon,
+        None => tail_cube.lt(splat(0.125)) | m.abs().lt(splat::<S>(0.3) * k2),
+    };
     let from_pole = not::<S>(from_horizon);
     let mut v = zero::<S>();
     if !S::all(from_horizon) {
-        let two_m_target = (m + m) * target;
-        v = S::select(two_m_target.abs().gt(splat(1e-30)), quotient(exp_m1(two_m_target), m), target + target);
+        v = match starts {
+            Some((table, c2)) => table.start(c2, u, m, total),
+            None => {
+                let two_target = target + target;
+                let two_m_target = m * two_target;
+                let y0 = S::select(two_m_target.abs().gt(splat(1e-30)), quotient(exp_m1(two_m_target), m), two_target);
+                let x0 = (one - y0).max(splat(1e-6)).sqrt();
+                y0 + (y0 - two_target) * m.mul_add(y0, one) * quotient(splat(0.5), m * x0)
+            }
+        };
     }
     if !S::all(from_pole) {
         let x = exp(splat::<S>(1.0 / 3.0) * ln(tail_cube));
@@ -683,7 +784,7 @@ fn invert_microfacet_cdf<S: Lanes>(k2: S, u: S, ok: S::Mask) -> (S, S, u32) {
             let (r1, s1, c1) = horizon_step(k2, inverse_k2, v, target);
             (S::select(horizon, r1, r0), S::select(horizon, s1, s0), S::select(horizon, c1, c0))
         };
-        done = done | residual.abs().le(splat::<S>(2e-6) * total);
+        done = done | residual.abs().le(splat::<S>(1e-6) * total);
         if S::all(done) {
             break;
         }
@@ -692,7 +793,7 @@ fn invert_microfacet_cdf<S: Lanes>(k2: S, u: S, ok: S::Mask) -> (S, S, u32) {
         let halley = v - step;
         let inside = halley.gt(low) & halley.lt(high);
         let next = S::select(inside, halley, splat::<S>(0.5) * (low + high));
-        let converged = inside & step.abs().le(splat::<S>(1e-3) * scale);
+        let converged = inside & step.abs().le(splat::<S>(1e-2) * scale);
         let at_rounding = (next - v).abs().le(splat::<S>(2.4e-7) * v);
         v = S::select(done, v, next);
         done = done | converged | at_rounding;
@@ -857,15 +958,68 @@ mod tests {
         assert!(worst.0 < 1e-5, "C: worst relative error {worst:?}");
     }
 
+    /// `(y, x)` from the inversion for `u` at `k2`: `x^2 + y = 1`, `y` in `[0, 1]`, and (when
+    /// `exact`) the `f64` CDF there within 3e-6 of its target, from whichever of `cos` and
+    /// `sin^2` is the more precise.
+    fn check_inverse(k2: f32, u: f32, y: f32, x: f32, exact: bool) {
+        let (x, y64) = (f64::from(x), f64::from(y));
+        assert!((x * x + y64 - 1.0).abs() <= 3e-7, "k^2 {k2}, u {u}: x {x}, y {y}");
+        assert!((0.0..=1.0).contains(&y), "k^2 {k2}, u {u}: y {y}");
+        let k2 = f64::from(k2);
+        let total = crate::lobe::i_integral(k2);
+        let (got, want) = if x < 0.5 {
+            (crate::lobe::microfacet_partial(k2, x), f64::from(u) * total)
+        } else {
+            (partial_from_pole_f64(k2, y64), (1.0 - f64::from(u)) * total)
+        };
+        assert!(!exact || (got - want).abs() <= 3e-6 * total, "k^2 {k2}, u {u}: y {y}, x {x}: {got} vs {want}");
+    }
+
+    /// Uniform numbers in `[0, 1)` from a linear congruential generator seeded with `seed`.
+    fn uniforms(seed: u64) -> impl FnMut() -> f32 {
+        let mut state = seed;
+        move || {
+            state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+            (state >> 40) as f32 / (1u64 << 24) as f32
+        }
+    }
+
+    /// From the BSDF's start table the inversion is as exact as from the closed forms, and one
+    /// evaluation converges nearly every lane (99.8% for the paper's lobe, 94% for the sharpest,
+    /// (0.1, 4, 40)), where the closed-form starts took two or three.
+    #[test]
+    fn the_start_table_makes_one_step_converge() {
+        let mut uniform = uniforms(0x2545_f491_4f6c_dd1du64);
+        for ((a, b, c), least) in [
+            ((1.0, 4.0, 40.0), 0.99),
+            ((0.1, 4.0, 40.0), 0.9),
+            ((4.0, 4.0, 40.0), 0.99),
+            ((1.0, 1.0, 1.0), 0.99),
+            ((20.0, 30.0, 40.0), 0.99),
+        ] {
+            let (a2, b2) = ((c / a) * (c / a), (c / b) * (c / b));
+            let table = StartTable::new(a2, b2, Level::Scalar);
+            let (mut lanes, mut one_step) = (0u32, 0u32);
+            for _ in 0..64 {
+                for _ in 0..64 {
+                    let (az, u) = (uniform() * std::f32::consts::TAU, uniform());
+                    let (cos, sin) = (az.cos(), az.sin());
+                    let k2 = a2 * cos * cos + b2 * sin * sin;
+                    let (y, x, n) = invert_microfacet_cdf(k2, u, true, Some((&table, cos * cos)));
+                    check_inverse(k2, u, y, x, true);
+                    (lanes, one_step) = (lanes + 1, one_step + u32::from(n == 1));
+                }
+            }
+            let share = f64::from(one_step) / f64::from(lanes);
+            assert!(share >= least, "({a},{b},{c}): {share} of the lanes in one step (at least {least})");
+        }
+    }
+
     #[test]
     fn the_conditional_inverse_is_exact_to_3e_6_of_the_cdf() {
         // The sample's CDF (in f64) against its target: the old inversion in x, at the f32
         // spacing near x = 1, missed by up to 1e-3 for k^2 = 1.6e5 ((0.1, 4, 40) along u).
-        let mut rng = 0x9e37_79b9_7f4a_7c15u64;
-        let mut uniform = || {
-            rng = rng.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
-            (rng >> 40) as f32 / (1u64 << 24) as f32
-        };
+        let mut uniform = uniforms(0x9e37_79b9_7f4a_7c15u64);
         // For k^2 in [1e-12, 1e7] (c/a and c/b up to 3000; the paper's regime a <= b <= c is
         // k^2 >= 1) to 3e-6; beyond, where the f64 reference itself cannot resolve the lobe,
         // only in range.
@@ -873,7 +1027,6 @@ mod tests {
         for k2 in
             [1e-12f32, 1e-8, 1e-6, 1e-4, 1e-3, 0.0625, 0.5, 1.0, 1.0 + 1e-4, 2.0, 100.0, 1600.0, 1.6e5, 1e7, 1e12, 1e30]
         {
-            let total = crate::lobe::i_integral(f64::from(k2));
             let within = k2 <= 1e7;
             for group in 0..200 {
                 let mut group_steps = 0;
@@ -884,22 +1037,9 @@ mod tests {
                         (0, 2) => 1e-7,
                         _ => uniform(),
                     };
-                    let (y, x, n) = invert_microfacet_cdf(k2, u, true);
-                    let (x, y64) = (f64::from(x), f64::from(y));
-                    assert!((x * x + y64 - 1.0).abs() <= 3e-7, "k^2 {k2}, u {u}: x {x}, y {y}");
+                    let (y, x, n) = invert_microfacet_cdf(k2, u, true, None);
                     group_steps = group_steps.max(n);
-                    assert!((0.0..=1.0).contains(&y), "k^2 {k2}, u {u}: y {y}");
-                    // The sample's CDF from whichever of cos and sin^2 is the more precise.
-                    let k2 = f64::from(k2);
-                    let (got, want) = if x < 0.5 {
-                        (crate::lobe::microfacet_partial(k2, x), f64::from(u) * total)
-                    } else {
-                        (partial_from_pole_f64(k2, y64), (1.0 - f64::from(u)) * total)
-                    };
-                    assert!(
-                        !within || (got - want).abs() <= 3e-6 * total,
-                        "k^2 {k2}, u {u}: y {y}, x {x}: {got} vs {want}"
-                    );
+                    check_inverse(k2, u, y, x, within);
                 }
                 if within {
                     steps += group_steps;
