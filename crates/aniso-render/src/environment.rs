@@ -3,7 +3,8 @@
 //! a piecewise-constant 2D distribution over its texels with the exact density.
 //!
 //! Mapping: `theta = acos(d.y)` from the zenith, `phi = atan2(d.z, d.x)` in `[0, 2 pi)`;
-//! texel `(phi / 2 pi, theta / pi)`, `sin theta = |(d.x, d.z)|`. Radiance is constant per
+//! texel `(phi / 2 pi, theta / pi)`, `sin theta = |(d.x, d.z)|` (computed without inverse
+//! trigonometry, `crate::latlong`). Radiance is constant per
 //! texel (nearest lookup), so the sampled density `p(u, v) / (2 pi^2 sin theta)` is exactly
 //! proportional to the map where the weights are `luminance sin theta`.
 
@@ -12,6 +13,7 @@ use std::path::Path;
 
 use aniso::glam::Vec3;
 
+use crate::latlong::LatLong;
 use crate::render::Image;
 use crate::sampling::Distribution2D;
 
@@ -47,6 +49,19 @@ pub struct Environment {
     /// Per texel, row by row: its radiance and its sampling density, side by side (one load).
     texels: Vec<Texel>,
     distribution: Distribution2D,
+    grid: LatLong,
+}
+
+/// Buffers for [`Environment::sample_all`] and [`Environment::lookup_all`], reused from call
+/// to call.
+#[derive(Debug, Default)]
+pub struct EnvironmentBuffers {
+    cells: Vec<([f32; 2], (usize, usize))>,
+    /// Per pair of uniform numbers, what [`Environment::sample`] returns.
+    pub samples: Vec<Option<(Vec3, Vec3, f32)>>,
+    texels: Vec<(usize, f32)>,
+    /// Per direction, what [`Environment::lookup`] returns.
+    pub lookups: Vec<(Vec3, f32)>,
 }
 
 /// One texel's radiance and the density over `(u, v)` with which the map is sampled there.
@@ -75,7 +90,7 @@ impl Environment {
         let distribution = Distribution2D::new(&weights, width, height);
         let texels =
             rgb.into_iter().enumerate().map(|(i, radiance)| Texel { radiance, density: distribution.cell_density(i) });
-        Self { width, height, texels: texels.collect(), distribution }
+        Self { width, height, texels: texels.collect(), distribution, grid: LatLong::new(width, height) }
     }
 
     /// Radiance `value` from every direction (the white furnace).
@@ -139,13 +154,31 @@ impl Environment {
     /// density with which [`Self::sample`] draws it: `p(u, v) / (2 pi^2 sin theta)`.
     #[inline]
     pub fn lookup(&self, direction: Vec3) -> (Vec3, f32) {
+        let (texel, sin) = self.texel_of(direction);
+        self.seen(texel, sin)
+    }
+
+    /// [`Self::lookup`] for every direction, into `into.lookups`: first every texel, then
+    /// their reads (which then overlap rather than wait behind the searches).
+    pub fn lookup_all(&self, directions: impl Iterator<Item = Vec3>, into: &mut EnvironmentBuffers) {
+        into.texels.clear();
+        into.texels.extend(directions.map(|direction| self.texel_of(direction)));
+        into.lookups.clear();
+        into.lookups.extend(into.texels.iter().map(|&(texel, sin)| self.seen(texel, sin)));
+    }
+
+    /// The texel (`row * width + column`) of `direction` and its `sin theta`.
+    #[inline]
+    fn texel_of(&self, direction: Vec3) -> (usize, f32) {
         let d = direction.normalize();
-        let theta = d.y.clamp(-1.0, 1.0).acos();
-        // atan2 is in [-pi, pi]: one turn added below 0 (as rem_euclid would, without its fmodf).
-        let phi = d.z.atan2(d.x);
-        let phi = if phi < 0.0 { phi + 2.0 * PI } else { phi };
-        let texel = self.texels[self.distribution.cell([phi / (2.0 * PI), theta / PI])];
-        let sin = (d.x * d.x + d.z * d.z).sqrt();
+        let (column, row) = self.grid.texel(d);
+        (row * self.width + column, (d.x * d.x + d.z * d.z).sqrt())
+    }
+
+    /// The radiance and density seen in `texel` at `sin theta`.
+    #[inline]
+    fn seen(&self, texel: usize, sin: f32) -> (Vec3, f32) {
+        let texel = self.texels[texel];
         (texel.radiance, if sin > 0.0 { texel.density / (2.0 * PI * PI * sin) } else { 0.0 })
     }
 
@@ -163,14 +196,27 @@ impl Environment {
     /// its radiance and its solid-angle density (`None` at the poles).
     #[inline]
     pub fn sample(&self, u1: f32, u2: f32) -> Option<(Vec3, Vec3, f32)> {
-        let ([u, v], pdf_uv, cell) = self.distribution.sample(u1, u2);
-        let (theta, phi) = (v * PI, u * 2.0 * PI);
-        let sin = theta.sin();
-        if !(sin > 0.0 && pdf_uv > 0.0) {
+        let (uv, cell) = self.distribution.sample(u1, u2);
+        self.direction_in(uv, cell)
+    }
+
+    /// [`Self::sample`] for every pair of `uniforms`, into `into.samples` (the table reads of
+    /// different pairs overlap: see `Distribution2D::sample_all`).
+    pub fn sample_all(&self, uniforms: &[[f32; 2]], into: &mut EnvironmentBuffers) {
+        self.distribution.sample_all(uniforms, &mut into.cells);
+        into.samples.clear();
+        into.samples.extend(into.cells.iter().map(|&(uv, cell)| self.direction_in(uv, cell)));
+    }
+
+    /// The direction at `uv` in texel `(column, row)`, its radiance and its density.
+    #[inline]
+    fn direction_in(&self, uv: [f32; 2], (column, row): (usize, usize)) -> Option<(Vec3, Vec3, f32)> {
+        let (direction, sin) = self.grid.direction((column, row), uv);
+        let texel = self.texels[row * self.width + column];
+        if !(sin > 0.0 && texel.density > 0.0) {
             return None;
         }
-        let direction = Vec3::new(sin * phi.cos(), theta.cos(), sin * phi.sin());
-        Some((direction, self.texels[cell].radiance, pdf_uv / (2.0 * PI * PI * sin)))
+        Some((direction, texel.radiance, texel.density / (2.0 * PI * PI * sin)))
     }
 }
 

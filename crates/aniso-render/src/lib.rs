@@ -8,6 +8,7 @@
 pub mod description;
 pub mod embree;
 pub mod environment;
+mod latlong;
 pub mod output;
 pub mod path;
 pub mod render;

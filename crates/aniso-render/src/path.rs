@@ -15,7 +15,7 @@ use aniso::{Bsdf, ModelKind, ShadingBuf, Soa3Buf};
 use rayon::prelude::*;
 
 use crate::embree::{Scene, TriangleMesh};
-use crate::environment::Environment;
+use crate::environment::{Environment, EnvironmentBuffers};
 use crate::render::{Image, PrimaryRays, RenderError, Renderer, TILE};
 use crate::sampling::{Counter, cosine_hemisphere_up, power_heuristic};
 use crate::settings::Settings;
@@ -216,6 +216,10 @@ struct Wavefront {
     /// The object's visible light samples: the BSDF's inputs, and per sample the path, `Le /
     /// pdf_light` and `pdf_light`.
     shading: ShadingBuf,
+    /// Per hit, the environment sample's two uniform numbers; the environment's samples and
+    /// lookups.
+    uniforms: Vec<[f32; 2]>,
+    environment: EnvironmentBuffers,
     pending: Vec<(usize, Vec3, f32)>,
     f: Soa3Buf,
     pdf: Vec<f32>,
@@ -421,7 +425,7 @@ impl Context<'_> {
     /// escaped paths see the environment and end.
     fn ends(&self, wavefront: &mut Wavefront, depth: u32) {
         let description = self.renderer.description();
-        let Wavefront { paths, found, hits, .. } = wavefront;
+        let Wavefront { paths, found, hits, environment, .. } = wavefront;
         hits.clear();
         hits.extend(paths.iter().zip(found.iter()).map(|(p, found)| {
             let (t, geometry) = (*found)?;
@@ -433,9 +437,13 @@ impl Context<'_> {
                 Hit::Object { p: point, normal, tangent: description.tangent(point, normal) }
             })
         }));
+        let escaped = |(p, hit): &(&PathState, &Option<Hit>)| p.alive && hit.is_none();
+        let directions = paths.iter().zip(hits.iter()).filter(escaped).map(|(p, _)| p.direction);
+        self.environment.lookup_all(directions, environment);
+        let mut seen = environment.lookups.iter();
         for (p, hit) in paths.iter_mut().zip(hits.iter()) {
             if p.alive && hit.is_none() {
-                let (radiance, light_pdf) = self.environment.lookup(p.direction);
+                let &(radiance, light_pdf) = seen.next().expect("a lookup per escaped path");
                 let weight = match (depth, self.path.strategy) {
                     (0, _) | (_, Strategy::Bsdf) => 1.0,
                     (_, Strategy::Light) => 0.0,
@@ -453,15 +461,25 @@ impl Context<'_> {
     /// then the contributions, the object's through the BSDF's batches.
     fn light_samples(&self, wavefront: &mut Wavefront, sums: &mut TileSums) {
         let shadow_offset = self.renderer.description().constants.shadow_offset;
-        let Wavefront { paths, hits, shadows, visible, shading, pending, f, pdf, .. } = wavefront;
+        let Wavefront { paths, hits, shadows, visible, shading, pending, f, pdf, uniforms, environment, .. } =
+            wavefront;
+        uniforms.clear();
+        uniforms.extend(paths.iter_mut().zip(hits.iter()).filter(|(_, hit)| hit.is_some()).map(|(p, _)| {
+            let u1 = p.rng.uniform();
+            [u1, p.rng.uniform()]
+        }));
+        let sampled = self.path.strategy != Strategy::Bsdf;
+        if sampled {
+            self.environment.sample_all(uniforms, environment);
+        }
+        let mut drawn = environment.samples.iter();
         shadows.clear();
-        for (index, (p, hit)) in paths.iter_mut().zip(hits.iter()).enumerate() {
+        for (index, hit) in hits.iter().enumerate() {
             let Some(hit) = *hit else { continue };
-            let (u1, u2) = (p.rng.uniform(), p.rng.uniform());
             let (point, normal) = hit.point_normal();
             let origin = point + normal * shadow_offset;
-            if self.path.strategy != Strategy::Bsdf
-                && let Some((direction, radiance, pdf)) = self.environment.sample(u1, u2)
+            if sampled
+                && let Some(&Some((direction, radiance, pdf))) = drawn.next()
                 && direction.dot(normal) > 0.0
             {
                 shadows.push(Shadow {

@@ -69,13 +69,25 @@ fn tabulate(weights: &[f32]) -> (Vec<f64>, Vec<f32>, Vec<u32>, f64) {
 }
 
 impl Piecewise<'_> {
-    /// `x` in `[0, 1)` for uniform `u`, with its density and bin.
+    /// `x` in `[0, 1)` for uniform `u`, and its bin.
     #[inline]
-    fn sample(self, u: f32) -> (f32, f32, usize) {
+    fn sample(self, u: f32) -> (f32, usize) {
+        self.search(u, self.guide_start(u))
+    }
+
+    /// Where the search for `u` starts: the guide table's bin for it.
+    #[inline]
+    fn guide_start(self, u: f32) -> usize {
         let n = self.density.len();
-        let u = u.clamp(0.0, 1.0);
-        let target = f64::from(u);
-        let mut bin = self.guide[((u * n as f32) as usize).min(n - 1)] as usize;
+        self.guide[((u.clamp(0.0, 1.0) * n as f32) as usize).min(n - 1)] as usize
+    }
+
+    /// [`Self::sample`] from the bin `start` of [`Self::guide_start`].
+    #[inline]
+    fn search(self, u: f32, start: usize) -> (f32, usize) {
+        let n = self.density.len();
+        let target = f64::from(u.clamp(0.0, 1.0));
+        let mut bin = start;
         while bin + 1 < n && self.cdf[bin + 1] <= target {
             bin += 1;
         }
@@ -86,8 +98,7 @@ impl Piecewise<'_> {
         } else {
             (bin as f64 + 0.5) / n as f64
         };
-        let x = x.min(1.0 - f64::EPSILON) as f32;
-        (x, self.density[bin], bin)
+        (x.min(1.0 - f64::EPSILON) as f32, bin)
     }
 
     /// The bin of `x` in `[0, 1]`.
@@ -135,7 +146,8 @@ impl Distribution1D {
 
     /// `x` in `[0, 1)` for uniform `u`, with its density and bin.
     pub fn sample(&self, u: f32) -> (f32, f32, usize) {
-        self.piecewise().sample(u)
+        let (x, bin) = self.piecewise().sample(u);
+        (x, self.density[bin], bin)
     }
 
     /// The density in bin `bin`.
@@ -186,12 +198,27 @@ impl Distribution2D {
         }
     }
 
-    /// `(u, v)`, its density and its cell (`row * width + column`) for two uniform numbers.
+    /// `(u, v)` and its cell `(column, row)` for two uniform numbers; its density is that
+    /// cell's [`Self::cell_density`] (kept with the caller's own per-cell data, one load fewer).
     #[inline]
-    pub fn sample(&self, u1: f32, u2: f32) -> ([f32; 2], f32, usize) {
-        let (v, pdf_v, row) = self.marginal.sample(u1);
-        let (u, pdf_u, column) = self.row(row).sample(u2);
-        ([u, v], pdf_v * pdf_u, row * self.width + column)
+    pub fn sample(&self, u1: f32, u2: f32) -> ([f32; 2], (usize, usize)) {
+        let (v, row) = self.marginal.piecewise().sample(u1);
+        let (u, column) = self.row(row).sample(u2);
+        ([u, v], (column, row))
+    }
+
+    /// [`Self::sample`] for every pair of `uniforms`, into `out`: first every row and its
+    /// guide table's start, then every search, so that the table reads of different pairs
+    /// overlap rather than wait for each other.
+    pub fn sample_all(&self, uniforms: &[[f32; 2]], out: &mut Vec<([f32; 2], (usize, usize))>) {
+        out.clear();
+        out.extend(uniforms.iter().map(|&[u1, u2]| {
+            let (v, row) = self.marginal.piecewise().sample(u1);
+            ([u2, v], (self.row(row).guide_start(u2), row))
+        }));
+        for ([u, _], (column, row)) in out.iter_mut() {
+            (*u, *column) = self.row(*row).search(*u, *column);
+        }
     }
 
     /// The density of cell `cell` (what [`Self::sample`] returns for a point in it).
@@ -253,10 +280,14 @@ mod tests {
         assert!((total - 1.0).abs() < 1e-5, "{total}");
         for i in 0..500 {
             let (u1, u2) = ((i as f32 * 0.618_034) % 1.0, (i as f32 * 0.414_213_5) % 1.0);
-            let (uv, pdf, cell) = d.sample(u1, u2);
-            assert!((d.pdf(uv) - pdf).abs() <= 1e-5 * pdf, "{uv:?}: {pdf} vs {}", d.pdf(uv));
+            let (uv, (column, row)) = d.sample(u1, u2);
+            let mut all = Vec::new();
+            d.sample_all(&[[u1, u2]], &mut all);
+            assert_eq!(all, [(uv, (column, row))]);
+            let cell = row * w + column;
+            let pdf = d.cell_density(cell);
+            assert_eq!(d.pdf(uv), pdf, "{uv:?}");
             assert_eq!(cell, (uv[1] * h as f32) as usize * w + (uv[0] * w as f32) as usize);
-            assert_eq!(d.cell_density(cell), pdf);
             assert!(weights[cell] > 0.0, "sampled a cell of weight 0");
         }
     }
