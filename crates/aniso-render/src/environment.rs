@@ -15,7 +15,7 @@ use aniso::glam::Vec3;
 
 use crate::latlong::LatLong;
 use crate::render::Image;
-use crate::sampling::Distribution2D;
+use crate::sampling::{Distribution2D, Draw};
 
 /// Errors loading an environment.
 #[derive(Debug, thiserror::Error)]
@@ -56,7 +56,7 @@ pub struct Environment {
 /// to call.
 #[derive(Debug, Default)]
 pub struct EnvironmentBuffers {
-    cells: Vec<([f32; 2], (usize, usize))>,
+    draws: Vec<Draw>,
     /// Per pair of uniform numbers, what [`Environment::sample`] returns.
     pub samples: Vec<Option<(Vec3, Vec3, f32)>>,
     texels: Vec<(usize, f32)>,
@@ -203,9 +203,9 @@ impl Environment {
     /// [`Self::sample`] for every pair of `uniforms`, into `into.samples` (the table reads of
     /// different pairs overlap: see `Distribution2D::sample_all`).
     pub fn sample_all(&self, uniforms: &[[f32; 2]], into: &mut EnvironmentBuffers) {
-        self.distribution.sample_all(uniforms, &mut into.cells);
+        self.distribution.sample_all(uniforms, &mut into.draws);
         into.samples.clear();
-        into.samples.extend(into.cells.iter().map(|&(uv, cell)| self.direction_in(uv, cell)));
+        into.samples.extend(into.draws.iter().map(|draw| self.direction_in(draw.uv, draw.cell)));
     }
 
     /// The direction at `uv` in texel `(column, row)`, its radiance and its density.

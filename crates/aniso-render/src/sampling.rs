@@ -85,14 +85,27 @@ impl Piecewise<'_> {
     /// [`Self::sample`] from the bin `start` of [`Self::guide_start`].
     #[inline]
     fn search(self, u: f32, start: usize) -> (f32, usize) {
+        self.search_from(u, start, self.around(start))
+    }
+
+    /// `cdf[bin]` and `cdf[bin + 1]`.
+    #[inline]
+    fn around(self, bin: usize) -> [f64; 2] {
+        [self.cdf[bin], self.cdf[bin + 1]]
+    }
+
+    /// [`Self::search`] with the CDF around `start` read ahead.
+    #[inline]
+    fn search_from(self, u: f32, start: usize, [mut low, mut high]: [f64; 2]) -> (f32, usize) {
         let n = self.density.len();
         let target = f64::from(u.clamp(0.0, 1.0));
         let mut bin = start;
-        while bin + 1 < n && self.cdf[bin + 1] <= target {
+        while bin + 1 < n && high <= target {
             bin += 1;
+            (low, high) = (high, self.cdf[bin + 1]);
         }
         // x = (bin + (target - cdf[bin]) / mass) / n, with one division.
-        let (start, mass) = (self.cdf[bin], self.cdf[bin + 1] - self.cdf[bin]);
+        let (start, mass) = (low, high - low);
         let x = if mass > 0.0 {
             (bin as f64 * mass + (target - start).clamp(0.0, mass)) / (mass * n as f64)
         } else {
@@ -161,6 +174,17 @@ impl Distribution1D {
     }
 }
 
+/// One draw of [`Distribution2D::sample_all`]: `(u, v)` and its cell `(column, row)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Draw {
+    /// The point in `[0, 1)^2`.
+    pub uv: [f32; 2],
+    /// Its cell, `(column, row)`.
+    pub cell: (usize, usize),
+    /// While drawing: the row's CDF around where its search starts, read ahead.
+    around: [f64; 2],
+}
+
 /// A piecewise-constant density over `[0, 1)^2` on a `width x height` grid of weights (rows
 /// top to bottom): the marginal over rows, then the row's conditional, the rows' tables side
 /// by side in three flat arrays.
@@ -208,16 +232,19 @@ impl Distribution2D {
     }
 
     /// [`Self::sample`] for every pair of `uniforms`, into `out`: first every row and its
-    /// guide table's start, then every search, so that the table reads of different pairs
-    /// overlap rather than wait for each other.
-    pub fn sample_all(&self, uniforms: &[[f32; 2]], out: &mut Vec<([f32; 2], (usize, usize))>) {
+    /// guide table's start, then the CDF there, then every search, so that the table reads of
+    /// different pairs overlap rather than wait for each other.
+    pub fn sample_all(&self, uniforms: &[[f32; 2]], out: &mut Vec<Draw>) {
         out.clear();
         out.extend(uniforms.iter().map(|&[u1, u2]| {
             let (v, row) = self.marginal.piecewise().sample(u1);
-            ([u2, v], (self.row(row).guide_start(u2), row))
+            Draw { uv: [u2, v], cell: (self.row(row).guide_start(u2), row), around: [0.0; 2] }
         }));
-        for ([u, _], (column, row)) in out.iter_mut() {
-            (*u, *column) = self.row(*row).search(*u, *column);
+        for draw in out.iter_mut() {
+            draw.around = self.row(draw.cell.1).around(draw.cell.0);
+        }
+        for Draw { uv: [u, _], cell: (column, row), around } in out.iter_mut() {
+            (*u, *column) = self.row(*row).search_from(*u, *column, *around);
         }
     }
 
@@ -283,7 +310,7 @@ mod tests {
             let (uv, (column, row)) = d.sample(u1, u2);
             let mut all = Vec::new();
             d.sample_all(&[[u1, u2]], &mut all);
-            assert_eq!(all, [(uv, (column, row))]);
+            assert_eq!((all[0].uv, all[0].cell), (uv, (column, row)));
             let cell = row * w + column;
             let pdf = d.cell_density(cell);
             assert_eq!(d.pdf(uv), pdf, "{uv:?}");
