@@ -20,7 +20,7 @@ struct Edges {
     start: Vec<(f32, f32)>,
     /// The bin's width in radians.
     width: f32,
-    /// `bins + 1` increasing keys.
+    /// `bins + 1` increasing keys, then infinity.
     keys: Vec<f32>,
     /// `guide[g]`: the last bin whose first key is at or below `lowest + g / scale`.
     guide: Vec<u32>,
@@ -32,8 +32,9 @@ impl Edges {
     /// `bins` bins of `width` radians from 0, keyed by `key(angle)` (increasing).
     fn new(bins: usize, width: f64, key: impl Fn(f64) -> f32) -> Self {
         let start = (0..bins).map(|i| ((i as f64 * width).cos() as f32, (i as f64 * width).sin() as f32)).collect();
-        let keys: Vec<f32> = (0..=bins).map(|i| key(i as f64 * width)).collect();
+        let mut keys: Vec<f32> = (0..=bins).map(|i| key(i as f64 * width)).collect();
         let (lowest, highest) = (keys[0], keys[bins]);
+        keys.push(f32::INFINITY);
         // Four guide cells per bin: the densest bins (near the poles in -cos theta) then hold a
         // few edges per cell.
         let cells = 4 * bins;
@@ -52,13 +53,16 @@ impl Edges {
     /// (NaN to the first).
     #[inline]
     fn bin(&self, key: f32) -> usize {
-        let bins = self.start.len();
         let cell = (((key - self.lowest) * self.scale) as usize).min(self.guide.len() - 1);
         let mut bin = self.guide[cell] as usize;
-        while bin + 1 < bins && self.keys[bin + 1] <= key {
+        // Two steps without a branch (a cell holds at most two edges away from the poles),
+        // then any left; the infinite last key ends every search.
+        bin += usize::from(self.keys[bin + 1] <= key);
+        bin += usize::from(self.keys[bin + 1] <= key);
+        while self.keys[bin + 1] <= key {
             bin += 1;
         }
-        bin
+        bin.min(self.start.len() - 1)
     }
 
     /// `(cos, sin)` of the angle `fraction` of the way through `bin`.

@@ -204,7 +204,8 @@ struct Shadow {
     pdf: f32,
 }
 
-/// The buffers of one tile's wavefront, reused from bounce to bounce and sample to sample.
+/// The buffers of one tile's wavefront, reused from bounce to bounce, sample to sample and
+/// tile to tile.
 #[derive(Default)]
 struct Wavefront {
     paths: Vec<PathState>,
@@ -287,10 +288,10 @@ impl Renderer {
         let run = || -> Vec<TileSums> {
             tiles
                 .par_iter()
-                .map(|&(x0, y0)| {
+                .map_init(Wavefront::default, |wavefront, &(x0, y0)| {
                     let context =
                         Context { renderer: self, scene: &scene, ground, bsdf: &bsdf, environment, settings, path };
-                    let sums = context.tile(x0, y0, &camera);
+                    let sums = context.tile(x0, y0, &camera, wavefront);
                     on_tile();
                     sums
                 })
@@ -332,7 +333,7 @@ struct Context<'a> {
 }
 
 impl Context<'_> {
-    fn tile(&self, x0: usize, y0: usize, camera: &PrimaryRays) -> TileSums {
+    fn tile(&self, x0: usize, y0: usize, camera: &PrimaryRays, wavefront: &mut Wavefront) -> TileSums {
         let started = Instant::now();
         let settings = self.settings;
         let (width, height) = (TILE.min(settings.width - x0), TILE.min(settings.height - y0));
@@ -346,7 +347,6 @@ impl Context<'_> {
             embree: Duration::ZERO,
             busy: Duration::ZERO,
         };
-        let mut wavefront = Wavefront::default();
         for sample in 0..self.path.spp {
             wavefront.paths.clear();
             wavefront.paths.extend((0..width * height).map(|i| {
@@ -367,7 +367,7 @@ impl Context<'_> {
                 }
             }));
             for depth in 0..=self.path.max_depth {
-                self.bounce(&mut wavefront, depth, &mut sums);
+                self.bounce(wavefront, depth, &mut sums);
                 if !wavefront.paths.iter().any(|p| p.alive) {
                     break;
                 }
