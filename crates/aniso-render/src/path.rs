@@ -191,6 +191,21 @@ struct TileSums {
     busy: Duration,
 }
 
+impl TileSums {
+    /// Adds the radiance of the paths that `ended` to their pixels and drops those paths.
+    fn retire(&mut self, paths: &mut Vec<PathState>, ended: impl Fn(&PathState) -> bool) {
+        paths.retain(|p| {
+            if !ended(p) {
+                return true;
+            }
+            let value = if p.radiance.is_finite() { p.radiance } else { Vec3::ZERO };
+            self.sum[p.pixel] += value;
+            self.sum2[p.pixel] += value * value;
+            false
+        });
+    }
+}
+
 /// A light sample and its shadow ray.
 struct Shadow {
     path: usize,
@@ -368,15 +383,14 @@ impl Context<'_> {
             }));
             for depth in 0..=self.path.max_depth {
                 self.bounce(wavefront, depth, &mut sums);
-                if !wavefront.paths.iter().any(|p| p.alive) {
+                // The paths that ended leave the wavefront (one per pixel and sample, so the
+                // pixels' sums are added in the same order whenever a path ends).
+                sums.retire(&mut wavefront.paths, |p| !p.alive);
+                if wavefront.paths.is_empty() {
                     break;
                 }
             }
-            for p in &wavefront.paths {
-                let value = if p.radiance.is_finite() { p.radiance } else { Vec3::ZERO };
-                sums.sum[p.pixel] += value;
-                sums.sum2[p.pixel] += value * value;
-            }
+            sums.retire(&mut wavefront.paths, |_| true);
         }
         sums.busy = started.elapsed();
         sums
