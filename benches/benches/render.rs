@@ -53,11 +53,24 @@ fn path(c: &mut Criterion) {
         settings.height = 128;
         settings.threads = Some(threads);
         group.throughput(Throughput::Elements((settings.width * settings.height) as u64 * u64::from(path.spp)));
+        let render = || renderer.render_path(ModelKind::Microfacet, &settings, &path, &environment, &|| {});
         group.bench_with_input(BenchmarkId::new("cylinder", format!("{threads}threads")), &threads, |b, _| {
-            b.iter(|| {
-                renderer.render_path(ModelKind::Microfacet, &settings, &path, &environment, &|| {}).expect("renders")
-            })
+            b.iter(|| render().expect("renders"))
         });
+        // What criterion does not report: rays per second and the share inside Embree, from
+        // ten more renders of the same run.
+        let outputs: Vec<_> = (0..10).map(|_| render().expect("renders")).collect();
+        let median = |mut values: Vec<f64>| {
+            values.sort_by(f64::total_cmp);
+            values[values.len() / 2]
+        };
+        let elapsed = median(outputs.iter().map(|o| o.elapsed.as_secs_f64()).collect());
+        println!(
+            "path/cylinder/{threads}threads: {:.2} Mrays/s, {:.0}% of the time in Embree, {:.2} M samples/s (medians of 10 renders)",
+            median(outputs.iter().map(|o| o.mrays_per_second()).collect()),
+            median(outputs.iter().map(|o| o.embree_percent()).collect()),
+            (settings.width * settings.height) as f64 * f64::from(path.spp) / elapsed / 1e6
+        );
     }
     group.finish();
 }

@@ -453,16 +453,14 @@ fn render_path(args: RenderArgs) -> Result<(), String> {
             .render_path(model, &settings, &path, &environment, &|| bar.inc(u64::from(path.spp)))
             .map_err(|e| e.to_string())?;
         bar.finish_and_clear();
-        let seconds = output.elapsed.as_secs_f64();
-        let share = 100.0 * output.embree.as_secs_f64() / output.busy.as_secs_f64().max(1e-9);
         say!(
             "rendered {}x{}, {} spp in {:.2} s ({:.2} Mrays/s, {:.0}% of the time in Embree)",
             settings.width,
             settings.height,
             path.spp,
-            seconds,
-            output.rays as f64 / seconds / 1e6,
-            share
+            output.elapsed.as_secs_f64(),
+            output.mrays_per_second(),
+            output.embree_percent()
         );
         let stem = format!("{}_{}_path", kind.name(), model.name());
         let display = aniso_render::output::tone_mapped(&output.image, settings.exposure);

@@ -91,6 +91,18 @@ pub struct PathOutput {
     pub busy: Duration,
 }
 
+impl PathOutput {
+    /// Rays traced per second of the render.
+    pub fn mrays_per_second(&self) -> f64 {
+        self.rays as f64 / self.elapsed.as_secs_f64().max(1e-9) / 1e6
+    }
+
+    /// The share of the tiles' time spent inside Embree, in percent.
+    pub fn embree_percent(&self) -> f64 {
+        100.0 * self.embree.as_secs_f64() / self.busy.as_secs_f64().max(1e-9)
+    }
+}
+
 /// One 16 x 16 tile's statistics of a [`PathOutput`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TileStatistics {
