@@ -8,7 +8,8 @@
 //! `J(k)` and the conditional CDFs in closed form through `ln`, `exp` and `atan` polynomials
 //! (`crate::lane_math`); the microfacet conditional is inverted for `sin^2(theta_h)` (or, near
 //! the horizon, `cos`) rather than `cos`, which `f32` cannot resolve inside sharp lobes
-//! ([`invert_microfacet_cdf`]), by Halley steps from a per-BSDF table of starts ([`StartTable`]). The sampler returns `f` and `pdf` of the very light direction it
+//! ([`invert_microfacet_cdf`]), by Halley steps from a per-BSDF table of starts
+//! ([`StartTable`]). The sampler returns `f` and `pdf` of the very light direction it
 //! stores, by the same operations as the `eval` and `pdf` batches, so `pdf` from the sample
 //! equals the `pdf` batch at that direction bit for bit at the same level.
 
@@ -208,33 +209,52 @@ impl SmithLanes {
     }
 }
 
-/// Cells of [`StartTable`] along `cos^2(az)` and along `sqrt(u)`.
+/// Cells of [`StartTable`] along `log2(k^2)` and along `sqrt(u)`.
 const START_ROWS: usize = 32;
 const START_COLUMNS: usize = 128;
 
+/// `log2(x)` to within 0.09 by the float's bits, `e + f` for `x = 2^e (1 + f)`: monotonic, and
+/// linear in `x` within each octave.
+#[inline(always)]
+fn pseudo_log2(x: f32) -> f32 {
+    x.to_bits() as f32 / 8_388_608.0 - 127.0
+}
+
+/// The inverse of [`pseudo_log2`].
+fn pseudo_exp2(p: f32) -> f32 {
+    let e = p.floor();
+    2f32.powi(e as i32) * (1.0 + p - e)
+}
+
 /// Where the microfacet sampler's Halley steps start ([`invert_microfacet_cdf`]): per BSDF,
-/// the solution `y = sin^2(theta_h)` on a grid over `(cos^2(az), sqrt(u))`, stored as
+/// the solution `y = sin^2(theta_h)` on a grid over `(log2(k^2), sqrt(u))` (rows in
+/// [`pseudo_log2`], from the lobe's least `k^2` to its greatest), stored as
 /// `r = ln(1 + m y) / (2 m I(k))` (close to `1 - u`, smooth in both coordinates) and
-/// interpolated bilinearly. For the paper's lobes the start is then within 1e-2 of its scale
-/// nearly everywhere, so that one step converges (instead of two or three from the closed-form
-/// starts).
+/// interpolated bilinearly. The start is then within 1e-2 of its scale nearly everywhere, so
+/// that one step converges (instead of two or three from the closed-form starts).
 #[derive(Debug, Clone, PartialEq)]
 struct StartTable {
     /// Row-major, `(START_ROWS + 1) x (START_COLUMNS + 1)` grid points.
     values: Vec<f32>,
+    /// The row coordinate: `pseudo_log2(k^2) row_scale + row_offset`.
+    row_scale: f32,
+    row_offset: f32,
 }
 
 impl StartTable {
     /// Solves every grid point of the lobe `k^2 = a2 cos^2 + b2 sin^2` at `level`, from the
     /// closed-form starts.
     fn new(a2: f32, b2: f32, level: Level) -> Self {
+        let (lowest, highest) = (pseudo_log2(a2.min(b2)), pseudo_log2(a2.max(b2)));
+        // One row's k^2 for a lobe of one k^2 (or one octave's rounding of it).
+        let span = highest - lowest;
+        let row_scale = if span > 0.0 { START_ROWS as f32 / span } else { 0.0 };
         let points = (START_ROWS + 1) * (START_COLUMNS + 1);
         let padded = points.div_ceil(16) * 16;
         let (mut k2, mut u) = (vec![1.0; padded], vec![0.5; padded]);
         for (index, (k2, u)) in k2.iter_mut().zip(u.iter_mut()).enumerate().take(points) {
             let (row, column) = (index / (START_COLUMNS + 1), index % (START_COLUMNS + 1));
-            let c2 = row as f32 / START_ROWS as f32;
-            *k2 = b2 + (a2 - b2) * c2;
+            *k2 = pseudo_exp2(lowest + span * row as f32 / START_ROWS as f32);
             let s = column as f32 / START_COLUMNS as f32;
             *u = s * s;
         }
@@ -248,13 +268,18 @@ impl StartTable {
                 *value = 1.0 - u;
             }
         }
-        Self { values: task.values }
+        Self { values: task.values, row_scale, row_offset: -lowest * row_scale }
     }
 
-    /// The start `y` for `u` at `cos^2(az) = c2`, with the lane's `m = k^2 - 1` and `I(k)`.
+    /// The start `y` for `u` at `k2`, with the lane's `m = k^2 - 1` and `I(k)`.
     #[inline(always)]
-    fn start<S: Lanes>(&self, c2: S, u: S, m: S, total: S) -> S {
-        let row = (c2 * splat(START_ROWS as f32)).max(zero());
+    fn start<S: Lanes>(&self, k2: S, u: S, m: S, total: S) -> S {
+        // pseudo_log2 in lanes: the bits as a number, 2^23 (127 + e + f).
+        let row = k2
+            .bits_to_float()
+            .mul_add(splat(self.row_scale / 8_388_608.0), splat(self.row_offset - 127.0 * self.row_scale))
+            .max(zero())
+            .min(splat(START_ROWS as f32));
         let column = u.sqrt() * splat(START_COLUMNS as f32);
         let i = row.truncate().min(splat((START_ROWS - 1) as f32));
         let j = column.truncate().min(splat((START_COLUMNS - 1) as f32));
@@ -639,7 +664,7 @@ impl BsdfLanes {
         let k2 = splat::<S>(a2) * cos_az * cos_az + splat::<S>(b2) * sin_az * sin_az;
         match &self.lobe {
             LobeLanes::Takagi { starts, .. } => {
-                let (y, x, _) = invert_microfacet_cdf(k2, u, ok, Some((starts, cos_az * cos_az)));
+                let (y, x, _) = invert_microfacet_cdf(k2, u, ok, Some(starts));
                 let sin = y.sqrt();
                 let h = V3 { x: sin * cos_az, y: sin * sin_az, z: x };
                 let eh = e.dot(h);
@@ -726,13 +751,13 @@ fn horizon_step<S: Lanes>(k2: S, inverse_k2: S, x: S, target: S) -> (S, S, S) {
 /// `C(y) = (1 - u) G(1)` (sharp lobes are narrower than the spacing of `f32` near `x = 1`),
 /// except near the horizon (`x^2 < 0.01`, or `x^2 < 1/4` for `k^2 < 1`, lobes flattened
 /// towards the horizon) `x` with `G(x) = u G(1)`. The `y` lanes start from the BSDF's
-/// [`StartTable`] at `cos^2(az)` when `starts` gives one, else from closed forms. A lane is
+/// [`StartTable`] when `starts` gives one, else from closed forms. A lane is
 /// done when its residual is below `1e-6` of `G(1)`, when a step falls below `1e-2` of its
 /// scale (the error after it is of order `1e-6` of the scale: Halley's error cubes), or when
 /// it reaches the rounding of its variable; at most eight steps. Lanes not `ok` are left
 /// alone. Also returns the number of evaluations of the CDF the lanes took together.
 #[inline(always)]
-fn invert_microfacet_cdf<S: Lanes>(k2: S, u: S, ok: S::Mask, starts: Option<(&StartTable, S)>) -> (S, S, u32) {
+fn invert_microfacet_cdf<S: Lanes>(k2: S, u: S, ok: S::Mask, starts: Option<&StartTable>) -> (S, S, u32) {
     let one = splat::<S>(1.0);
     let m = k2 - one;
     let inverse_k2 = k2.fast_recip();
@@ -755,7 +780,7 @@ fn invert_microfacet_cdf<S: Lanes>(k2: S, u: S, ok: S::Mask, starts: Option<(&St
     let mut v = zero::<S>();
     if !S::all(from_horizon) {
         v = match starts {
-            Some((table, c2)) => table.start(c2, u, m, total),
+            Some(table) => table.start(k2, u, m, total),
             None => {
                 let two_target = target + target;
                 let two_m_target = m * two_target;
@@ -985,14 +1010,15 @@ mod tests {
     }
 
     /// From the BSDF's start table the inversion is as exact as from the closed forms, and one
-    /// evaluation converges nearly every lane (99.8% for the paper's lobe, 94% for the sharpest,
-    /// (0.1, 4, 40)), where the closed-form starts took two or three.
+    /// evaluation converges nearly every lane (99.9% for the paper's lobe and for the sharpest,
+    /// (0.1, 4, 40), whose `k^2` spans 100 to 160 000), where the closed-form starts took two or
+    /// three.
     #[test]
     fn the_start_table_makes_one_step_converge() {
         let mut uniform = uniforms(0x2545_f491_4f6c_dd1du64);
         for ((a, b, c), least) in [
             ((1.0, 4.0, 40.0), 0.99),
-            ((0.1, 4.0, 40.0), 0.9),
+            ((0.1, 4.0, 40.0), 0.99),
             ((4.0, 4.0, 40.0), 0.99),
             ((1.0, 1.0, 1.0), 0.99),
             ((20.0, 30.0, 40.0), 0.99),
@@ -1005,7 +1031,7 @@ mod tests {
                     let (az, u) = (uniform() * std::f32::consts::TAU, uniform());
                     let (cos, sin) = (az.cos(), az.sin());
                     let k2 = a2 * cos * cos + b2 * sin * sin;
-                    let (y, x, n) = invert_microfacet_cdf(k2, u, true, Some((&table, cos * cos)));
+                    let (y, x, n) = invert_microfacet_cdf(k2, u, true, Some(&table));
                     check_inverse(k2, u, y, x, true);
                     (lanes, one_step) = (lanes + 1, one_step + u32::from(n == 1));
                 }
