@@ -82,13 +82,13 @@ fn sin_cos_within_quarter_turn(x: f32) -> (f32, f32) {
     if x.abs() > std::f32::consts::FRAC_PI_2 {
         return x.sin_cos();
     }
+    // Nested Horner, 1 - x^2 / ((2k)(2k + 1)) (1 - ...) for sin / x and 1 - x^2 / ((2k - 1)(2k))
+    // (1 - ...) for cos, the divisions by constants written as products.
+    const SIN: [f32; 6] = [1.0 / 6.0, 1.0 / 20.0, 1.0 / 42.0, 1.0 / 72.0, 1.0 / 110.0, 1.0 / 156.0];
+    const COS: [f32; 6] = [1.0 / 2.0, 1.0 / 12.0, 1.0 / 30.0, 1.0 / 56.0, 1.0 / 90.0, 1.0 / 132.0];
     let x2 = x * x;
-    let sin = x
-        * (1.0
-            - x2 / 6.0
-                * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0 * (1.0 - x2 / 110.0 * (1.0 - x2 / 156.0))))));
-    let cos = 1.0
-        - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0 * (1.0 - x2 / 90.0 * (1.0 - x2 / 132.0)))));
+    let nested = |reciprocals: &[f32; 6]| reciprocals.iter().rev().fold(1.0, |inner, &r| 1.0 - x2 * r * inner);
+    let (sin, cos) = (x * nested(&SIN), nested(&COS));
     (sin, cos)
 }
 

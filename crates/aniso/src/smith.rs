@@ -265,14 +265,14 @@ const MAX_RATIO: f64 = 1e4;
 
 /// `e + f` for `mu = 2^e (1 + f)`: the float bits of `mu` as a number, an exact inverse of
 /// [`pseudo_exp2`]. For `mu > 0`.
-fn pseudo_log2(mu: f64) -> f64 {
+pub(crate) fn pseudo_log2(mu: f64) -> f64 {
     let bits = mu.to_bits();
     let exponent = ((bits >> 52) & 0x7ff) as f64 - 1023.0;
     exponent + (bits & ((1u64 << 52) - 1)) as f64 / (1u64 << 52) as f64
 }
 
 /// `2^e (1 + f)` for `p = e + f`, `e = floor(p)`.
-fn pseudo_exp2(p: f64) -> f64 {
+pub(crate) fn pseudo_exp2(p: f64) -> f64 {
     let e = p.floor();
     2f64.powi(e as i32) * (1.0 + p - e)
 }

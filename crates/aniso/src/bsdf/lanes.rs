@@ -22,7 +22,7 @@ use crate::limits::{IN_RANGE_MAX, IN_RANGE_MIN, PARALLEL_SINE_SQUARED};
 use crate::lobe::{AzimuthTable, BINS};
 use crate::point::{Kernel, usable, zero};
 use crate::simd::{Level, Sweep, sweep};
-use crate::smith::{COLUMNS, FIRST_OCTAVE, OCTAVE_STEPS, ROWS, SmithTable};
+use crate::smith::{COLUMNS, FIRST_OCTAVE, OCTAVE_STEPS, ROWS, SmithTable, pseudo_exp2, pseudo_log2};
 
 #[inline(always)]
 fn splat<S: Lanes>(value: f32) -> S {
@@ -213,48 +213,36 @@ impl SmithLanes {
 const START_ROWS: usize = 32;
 const START_COLUMNS: usize = 128;
 
-/// `log2(x)` to within 0.09 by the float's bits, `e + f` for `x = 2^e (1 + f)`: monotonic, and
-/// linear in `x` within each octave.
-#[inline(always)]
-fn pseudo_log2(x: f32) -> f32 {
-    x.to_bits() as f32 / 8_388_608.0 - 127.0
-}
-
-/// The inverse of [`pseudo_log2`].
-fn pseudo_exp2(p: f32) -> f32 {
-    let e = p.floor();
-    2f32.powi(e as i32) * (1.0 + p - e)
-}
-
 /// Where the microfacet sampler's Halley steps start ([`invert_microfacet_cdf`]): per BSDF,
-/// the solution `y = sin^2(theta_h)` on a grid over `(log2(k^2), sqrt(u))` (rows in
-/// [`pseudo_log2`], from the lobe's least `k^2` to its greatest), stored as
-/// `r = ln(1 + m y) / (2 m I(k))` (close to `1 - u`, smooth in both coordinates) and
-/// interpolated bilinearly. The start is then within 1e-2 of its scale nearly everywhere, so
+/// the solution `y = sin^2(theta_h)` on a grid over `(log2(k^2), sqrt(u))` (rows uniform in
+/// `crate::smith`'s pseudo-logarithm, the float's bits, from the lobe's least `k^2` to its
+/// greatest), stored as `r = ln(1 + m y) / (2 m I(k))` (close to `1 - u`, smooth in both
+/// coordinates) and interpolated bilinearly. The start is then within 1e-2 of its scale nearly everywhere, so
 /// that one step converges (instead of two or three from the closed-form starts).
 #[derive(Debug, Clone, PartialEq)]
 struct StartTable {
     /// Row-major, `(START_ROWS + 1) x (START_COLUMNS + 1)` grid points.
     values: Vec<f32>,
-    /// The row coordinate: `pseudo_log2(k^2) row_scale + row_offset`.
-    row_scale: f32,
-    row_offset: f32,
+    /// The row coordinate from the bits of `k^2` read as a number, `2^23 (127 + e + f)` for
+    /// `k^2 = 2^e (1 + f)`: `bits bits_scale + bits_offset`.
+    bits_scale: f32,
+    bits_offset: f32,
 }
 
 impl StartTable {
     /// Solves every grid point of the lobe `k^2 = a2 cos^2 + b2 sin^2` at `level`, from the
     /// closed-form starts.
     fn new(a2: f32, b2: f32, level: Level) -> Self {
-        let (lowest, highest) = (pseudo_log2(a2.min(b2)), pseudo_log2(a2.max(b2)));
-        // One row's k^2 for a lobe of one k^2 (or one octave's rounding of it).
+        let (lowest, highest) = (pseudo_log2(f64::from(a2.min(b2))), pseudo_log2(f64::from(a2.max(b2))));
+        // A lobe of one k^2 (a = b) has every row at it.
         let span = highest - lowest;
-        let row_scale = if span > 0.0 { START_ROWS as f32 / span } else { 0.0 };
+        let row_scale = if span > 0.0 { START_ROWS as f64 / span } else { 0.0 };
         let points = (START_ROWS + 1) * (START_COLUMNS + 1);
         let padded = points.div_ceil(16) * 16;
         let (mut k2, mut u) = (vec![1.0; padded], vec![0.5; padded]);
         for (index, (k2, u)) in k2.iter_mut().zip(u.iter_mut()).enumerate().take(points) {
             let (row, column) = (index / (START_COLUMNS + 1), index % (START_COLUMNS + 1));
-            *k2 = pseudo_exp2(lowest + span * row as f32 / START_ROWS as f32);
+            *k2 = pseudo_exp2(lowest + span * row as f64 / START_ROWS as f64) as f32;
             let s = column as f32 / START_COLUMNS as f32;
             *u = s * s;
         }
@@ -268,16 +256,19 @@ impl StartTable {
                 *value = 1.0 - u;
             }
         }
-        Self { values: task.values, row_scale, row_offset: -lowest * row_scale }
+        Self {
+            values: task.values,
+            bits_scale: (row_scale / 8_388_608.0) as f32,
+            bits_offset: (-(127.0 + lowest) * row_scale) as f32,
+        }
     }
 
     /// The start `y` for `u` at `k2`, with the lane's `m = k^2 - 1` and `I(k)`.
     #[inline(always)]
     fn start<S: Lanes>(&self, k2: S, u: S, m: S, total: S) -> S {
-        // pseudo_log2 in lanes: the bits as a number, 2^23 (127 + e + f).
         let row = k2
             .bits_to_float()
-            .mul_add(splat(self.row_scale / 8_388_608.0), splat(self.row_offset - 127.0 * self.row_scale))
+            .mul_add(splat(self.bits_scale), splat(self.bits_offset))
             .max(zero())
             .min(splat(START_ROWS as f32));
         let column = u.sqrt() * splat(START_COLUMNS as f32);

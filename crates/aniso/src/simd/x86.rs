@@ -237,11 +237,35 @@ impl BitOr for VectorMask<__m256> {
     }
 }
 
-/// The lanes' integer table indices, clamped into `[0, len - 1]` (`len >= 1`).
-macro_rules! clamped_indices {
-    ($index:expr, $len:expr, $cvtt:ident, $max:ident, $min:ident, $set1:ident) => {
-        $min($max($cvtt($index), $set1(0)), $set1(($len - 1) as i32))
-    };
+/// The lanes' integer table indices, clamped into `[0, len - 1]` (`len >= 1`; NaN, which
+/// converts to `i32::MIN`, to 0).
+///
+/// # Safety
+/// AVX2 must be available (called inside its entry functions only).
+#[inline(always)]
+unsafe fn clamped_indices_256(index: __m256, len: usize) -> __m256i {
+    // SAFETY: the caller's.
+    unsafe {
+        _mm256_min_epi32(
+            _mm256_max_epi32(_mm256_cvttps_epi32(index), _mm256_set1_epi32(0)),
+            _mm256_set1_epi32((len - 1) as i32),
+        )
+    }
+}
+
+/// [`clamped_indices_256`] for 16 lanes.
+///
+/// # Safety
+/// AVX-512F must be available (called inside its entry functions only).
+#[inline(always)]
+unsafe fn clamped_indices_512(index: __m512, len: usize) -> __m512i {
+    // SAFETY: the caller's.
+    unsafe {
+        _mm512_min_epi32(
+            _mm512_max_epi32(_mm512_cvttps_epi32(index), _mm512_set1_epi32(0)),
+            _mm512_set1_epi32((len - 1) as i32),
+        )
+    }
 }
 
 impl Lanes for Avx2 {
@@ -339,14 +363,7 @@ impl Lanes for Avx2 {
         }
         // SAFETY: AVX2 detected (see `Lanes`); every index is clamped into `table`.
         Self(unsafe {
-            let index = clamped_indices!(
-                index.0,
-                table.len(),
-                _mm256_cvttps_epi32,
-                _mm256_max_epi32,
-                _mm256_min_epi32,
-                _mm256_set1_epi32
-            );
+            let index = clamped_indices_256(index.0, table.len());
             _mm256_i32gather_ps::<4>(table.as_ptr(), index)
         })
     }
@@ -357,14 +374,7 @@ impl Lanes for Avx2 {
         }
         // SAFETY: AVX2 detected (see `Lanes`); every index is clamped into `table`.
         unsafe {
-            let index = clamped_indices!(
-                index.0,
-                table.len(),
-                _mm256_cvttps_epi32,
-                _mm256_max_epi32,
-                _mm256_min_epi32,
-                _mm256_set1_epi32
-            );
+            let index = clamped_indices_256(index.0, table.len());
             let base = table.as_ptr().cast::<i64>();
             let low = _mm256_i32gather_epi64::<8>(base, _mm256_castsi256_si128(index));
             let high = _mm256_i32gather_epi64::<8>(base, _mm256_extracti128_si256::<1>(index));
@@ -537,14 +547,7 @@ impl Lanes for Avx512 {
         }
         // SAFETY: AVX-512F detected (see `Lanes`); every index is clamped into `table`.
         Self(unsafe {
-            let index = clamped_indices!(
-                index.0,
-                table.len(),
-                _mm512_cvttps_epi32,
-                _mm512_max_epi32,
-                _mm512_min_epi32,
-                _mm512_set1_epi32
-            );
+            let index = clamped_indices_512(index.0, table.len());
             _mm512_i32gather_ps::<4>(index, table.as_ptr())
         })
     }
@@ -555,14 +558,7 @@ impl Lanes for Avx512 {
         }
         // SAFETY: AVX-512F detected (see `Lanes`); every index is clamped into `table`.
         unsafe {
-            let index = clamped_indices!(
-                index.0,
-                table.len(),
-                _mm512_cvttps_epi32,
-                _mm512_max_epi32,
-                _mm512_min_epi32,
-                _mm512_set1_epi32
-            );
+            let index = clamped_indices_512(index.0, table.len());
             let base = table.as_ptr().cast::<i64>();
             let low = _mm512_i32gather_epi64::<8>(_mm512_castsi512_si256(index), base);
             let high = _mm512_i32gather_epi64::<8>(_mm512_extracti64x4_epi64::<1>(index), base);
@@ -595,14 +591,7 @@ impl Lanes for Avx512 {
         // SAFETY: AVX-512F detected (see `Lanes`); every index is clamped so that both
         // neighbours lie in `table` (8-byte loads at 4-byte steps need no alignment).
         unsafe {
-            let index = clamped_indices!(
-                index.0,
-                table.len() - 1,
-                _mm512_cvttps_epi32,
-                _mm512_max_epi32,
-                _mm512_min_epi32,
-                _mm512_set1_epi32
-            );
+            let index = clamped_indices_512(index.0, table.len() - 1);
             let base = table.as_ptr().cast::<i64>();
             let low = _mm512_castsi512_ps(_mm512_i32gather_epi64::<4>(_mm512_castsi512_si256(index), base));
             let high = _mm512_castsi512_ps(_mm512_i32gather_epi64::<4>(_mm512_extracti64x4_epi64::<1>(index), base));
