@@ -17,7 +17,7 @@ fn levels() -> [(&'static str, Level); 2] {
 fn bsdf(c: &mut Criterion) {
     let microfacet = Microfacet::default();
     let models = [
-        ("takagi", Specular::Microfacet(microfacet)),
+        ("takagi", Specular::Takagi(microfacet)),
         ("ohira", Specular::Ohira(Ohira::matched_to(&microfacet).expect("valid"))),
     ];
     let length = 1024;

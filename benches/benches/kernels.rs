@@ -11,7 +11,7 @@ type EvalFn = fn(&Specular, Level, &ShadingBatch<'_>, &mut [f32]);
 
 fn eval(model: &Specular, level: Level, batch: &ShadingBatch<'_>, out: &mut [f32]) {
     let result = match model {
-        Specular::Microfacet(m) => m.eval_batch_at(level, batch, out),
+        Specular::Takagi(m) => m.eval_batch_at(level, batch, out),
         Specular::Ohira(m) => m.eval_batch_at(level, batch, out),
     };
     result.expect("benchmark batches are well formed");
@@ -30,7 +30,7 @@ fn functions() -> Vec<(String, Level)> {
 /// The plain glam loop of `benches/src/textbook.rs`: the baseline a user would write.
 fn textbook(model: &Specular, batch: &ShadingBatch<'_>, out: &mut [f32]) {
     match model {
-        Specular::Microfacet(m) => {
+        Specular::Takagi(m) => {
             aniso_benches::textbook::each(batch, out, |n, t, l, v| aniso_benches::textbook::microfacet(m, n, t, l, v))
         }
         Specular::Ohira(m) => {
@@ -59,7 +59,7 @@ fn model_group(c: &mut Criterion, group_name: &str, model: Specular, run: EvalFn
 }
 
 fn microfacet(c: &mut Criterion) {
-    model_group(c, "microfacet", Specular::Microfacet(Microfacet::default()), eval);
+    model_group(c, "microfacet", Specular::Takagi(Microfacet::default()), eval);
 }
 
 fn ohira(c: &mut Criterion) {
@@ -69,7 +69,7 @@ fn ohira(c: &mut Criterion) {
 fn shade(c: &mut Criterion) {
     let microfacet = Microfacet::default();
     let plastic =
-        Material::plastic(Vec3::new(0.8, 0.25, 0.1), Specular::Microfacet(microfacet)).expect("valid material");
+        Material::plastic(Vec3::new(0.8, 0.25, 0.1), Specular::Takagi(microfacet)).expect("valid material");
     let materials = [
         ("microfacet", plastic),
         (

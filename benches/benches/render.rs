@@ -34,7 +34,7 @@ fn render(c: &mut Criterion) {
             ("single_rays_2048_segments", &former, true),
         ] {
             group.bench_with_input(BenchmarkId::new(name, format!("{threads}threads")), &threads, |b, _| {
-                b.iter(|| renderer.render(ModelKind::Microfacet, &settings, shade).expect("renders"))
+                b.iter(|| renderer.render(ModelKind::Takagi, &settings, shade).expect("renders"))
             });
         }
     }
@@ -53,7 +53,7 @@ fn path(c: &mut Criterion) {
         settings.height = 128;
         settings.threads = Some(threads);
         group.throughput(Throughput::Elements((settings.width * settings.height) as u64 * u64::from(path.spp)));
-        let render = || renderer.render_path(ModelKind::Microfacet, &settings, &path, &environment, &|| {});
+        let render = || renderer.render_path(ModelKind::Takagi, &settings, &path, &environment, &|| {});
         group.bench_with_input(BenchmarkId::new("cylinder", format!("{threads}threads")), &threads, |b, _| {
             b.iter(|| render().expect("renders"))
         });

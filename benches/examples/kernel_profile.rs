@@ -10,7 +10,7 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     let model = match args.get(1).map(String::as_str) {
         Some("ohira") => Specular::Ohira(Ohira::default()),
-        _ => Specular::Microfacet(Microfacet::default()),
+        _ => Specular::Takagi(Microfacet::default()),
     };
     let level = args.get(2).and_then(|l| Level::parse_choice(l).ok().flatten()).unwrap_or_else(Level::best);
     let length: usize = args.get(3).and_then(|n| n.parse().ok()).unwrap_or(1024);

@@ -56,7 +56,7 @@ pub fn shade(material: &Material, normal: Vec3, tangent: Vec3, light: Vec3, view
     let cos = n.dot(l).max(0.0);
     let factor = if n.dot(l) > 0.0 && n.dot(e) > 0.0 {
         match material.model() {
-            aniso::Specular::Microfacet(m) => microfacet(m, n, tangent, l, e),
+            aniso::Specular::Takagi(m) => microfacet(m, n, tangent, l, e),
             aniso::Specular::Ohira(m) => ohira(m, n, tangent, l, e),
         }
     } else {

@@ -12,11 +12,11 @@ fn textbook_loops_agree_with_the_library() {
     let n = points.len();
     let microfacet = Microfacet::default();
     let ohira = Ohira::matched_to(&microfacet).unwrap();
-    for (model, peak) in [(Specular::Microfacet(microfacet), 80.0), (Specular::Ohira(ohira), 40.0)] {
+    for (model, peak) in [(Specular::Takagi(microfacet), 80.0), (Specular::Ohira(ohira), 40.0)] {
         let (mut library, mut plain) = (vec![0.0; n], vec![0.0; n]);
         model.eval_batch(&batch, &mut library).unwrap();
         match model {
-            Specular::Microfacet(m) => {
+            Specular::Takagi(m) => {
                 textbook::each(&batch, &mut plain, |n, t, l, v| textbook::microfacet(&m, n, t, l, v))
             }
             Specular::Ohira(m) => textbook::each(&batch, &mut plain, |n, t, l, v| textbook::ohira(&m, n, t, l, v)),

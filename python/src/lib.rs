@@ -70,7 +70,7 @@ impl Model {
     /// The microfacet model of eq. 6-9 with semi-axes `a` (along the scratches), `b`, `c`.
     #[staticmethod]
     fn microfacet(a: f32, b: f32, c: f32) -> PyResult<Self> {
-        Ok(Self { inner: aniso::Specular::Microfacet(aniso::Microfacet::new(a, b, c).map_err(value_error)?) })
+        Ok(Self { inner: aniso::Specular::Takagi(aniso::Microfacet::new(a, b, c).map_err(value_error)?) })
     }
 
     /// Ohira's model of eq. 1-5 with semi-axes `p`, `q`, `r`.
@@ -83,7 +83,7 @@ impl Model {
     #[staticmethod]
     fn ohira_matched_to(microfacet: &Model) -> PyResult<Self> {
         match microfacet.inner {
-            aniso::Specular::Microfacet(m) => {
+            aniso::Specular::Takagi(m) => {
                 Ok(Self { inner: aniso::Specular::Ohira(aniso::Ohira::matched_to(&m).map_err(value_error)?) })
             }
             aniso::Specular::Ohira(_) => Err(PyTypeError::new_err("matched_to takes a Microfacet model")),

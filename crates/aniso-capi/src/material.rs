@@ -57,7 +57,7 @@ pub struct AnisoMaterial {
 /// (C enums are read as integers) is `ANISO_STATUS_INVALID_ARGUMENT`.
 pub(crate) fn model_kind(model: AnisoModel) -> Result<ModelKind, AnisoStatus> {
     match model {
-        ANISO_MODEL_MICROFACET => Ok(ModelKind::Microfacet),
+        ANISO_MODEL_MICROFACET => Ok(ModelKind::Takagi),
         ANISO_MODEL_OHIRA => Ok(ModelKind::Ohira),
         _ => Err(ANISO_STATUS_INVALID_ARGUMENT),
     }
@@ -67,7 +67,7 @@ impl AnisoSpecular {
     /// The model the `model` field selects, from the member for it (the other is ignored).
     pub(crate) fn model(&self) -> Result<Specular, AnisoStatus> {
         match model_kind(self.model)? {
-            ModelKind::Microfacet => self.microfacet.model(),
+            ModelKind::Takagi => self.microfacet.model(),
             ModelKind::Ohira => self.ohira.model(),
         }
     }

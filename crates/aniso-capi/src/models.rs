@@ -51,7 +51,7 @@ pub(crate) trait ModelParams: Copy + std::panic::RefUnwindSafe {
 }
 
 impl ModelParams for AnisoMicrofacetParams {
-    const KIND: ModelKind = ModelKind::Microfacet;
+    const KIND: ModelKind = ModelKind::Takagi;
     fn parameters(&self) -> [f32; 3] {
         [self.a, self.b, self.c]
     }

@@ -321,7 +321,7 @@ pub fn render_settings(args: &RenderArgs) -> Result<(SceneKind, Settings), Strin
     };
     let ohira = Ohira::new(args.p.unwrap_or(matched.p()), args.q.unwrap_or(matched.q()), args.r.unwrap_or(matched.r()))
         .map_err(|e| e.to_string())?;
-    settings.models.set(Specular::Microfacet(microfacet));
+    settings.models.set(Specular::Takagi(microfacet));
     settings.models.set(Specular::Ohira(ohira));
     if let Some(light) = args.light {
         settings.light = Light::Directional(light);

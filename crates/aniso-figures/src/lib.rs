@@ -100,7 +100,7 @@ pub fn generate(out: &Path, options: &Options, progress: &mut dyn FnMut(&str)) -
     step("figures 18-20", &mut figures, renders::figures_18_to_20(out, options))?;
     step("figures 15-16", &mut figures, renders::figures_15_16(out, options))?;
     step("figure 26", &mut figures, map::figure_26(out, options))?;
-    step("figures 22, 24, 25 (microfacet)", &mut figures, plots::figure(out, options, aniso::ModelKind::Microfacet))?;
+    step("figures 22, 24, 25 (microfacet)", &mut figures, plots::figure(out, options, aniso::ModelKind::Takagi))?;
     step("figures 22, 24, 25 (Ohira)", &mut figures, plots::figure(out, options, aniso::ModelKind::Ohira))?;
     step("path-traced renders", &mut figures, renders::path_traced(out, options))?;
     step("checks", &mut figures, Ok(Vec::new()))?;

@@ -40,7 +40,7 @@ pub fn curve(model: ModelKind, face: Face, samples: usize) -> Vec<(f32, f32)> {
             let frame = cylinder::frame(face, theta);
             // The textbook forms: eq. 9 of the half vector, eq. 5 in Ohira's lobe frame.
             let value = match specular {
-                Specular::Microfacet(microfacet) => microfacet.phi(h, &frame),
+                Specular::Takagi(microfacet) => microfacet.phi(h, &frame),
                 Specular::Ohira(ohira) => ohira.eval_in_frame(&frame, light, eye),
             };
             (theta.to_degrees(), value)
@@ -82,7 +82,7 @@ where
     let side = curve(model, Face::Side, samples);
     let peak = top.iter().chain(&side).map(|&(_, v)| v).fold(0.0f32, f32::max).max(1e-6) * 1.1;
     let (name, symbol) = match model {
-        ModelKind::Microfacet => ("microfacet model, a=1, b=4, c=40", "phi(H), eq. 9"),
+        ModelKind::Takagi => ("microfacet model, a=1, b=4, c=40", "phi(H), eq. 9"),
         ModelKind::Ohira => ("Ohira's model, p=1, q=4, r=20", "chord along E, eq. 5"),
     };
     let error = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
@@ -155,7 +155,7 @@ pub fn figure(out: &Path, options: &Options, model: ModelKind) -> Result<Vec<Fig
     let (top, side) =
         (argmax(&curve(model, Face::Top, options.samples)), argmax(&curve(model, Face::Side, options.samples)));
     let (title, finding) = match model {
-        ModelKind::Microfacet => (
+        ModelKind::Takagi => (
             "phi(H) against theta, microfacet model",
             "Both maxima sit at alpha (top also at alpha + 180°): eq. 18, eq. 22 and the appendix (eq. 26-31); \
              the side is 0 more than 90° from alpha (eq. 32-33).",

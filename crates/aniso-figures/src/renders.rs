@@ -66,7 +66,7 @@ pub fn figure_10(out: &Path, options: &Options) -> Result<Vec<Figure>, FigureErr
     let settings = settings(options);
     let renderer = Renderer::new(SceneDescription::new(SceneKind::Cylinder))?;
     let ohira = renderer.render(ModelKind::Ohira, &settings, true)?;
-    let microfacet = renderer.render(ModelKind::Microfacet, &settings, true)?;
+    let microfacet = renderer.render(ModelKind::Takagi, &settings, true)?;
     let alpha = settings.alpha().unwrap_or(0.0);
     let files = vec![
         save_strip(
@@ -141,7 +141,7 @@ pub fn figure_17(out: &Path, options: &Options) -> Result<Vec<Figure>, FigureErr
             if let Light::Directional(d) = settings.light {
                 settings.light = Light::Directional(rotation * d);
             }
-            images.push((label, renderer.render(ModelKind::Microfacet, &settings, true)?.image));
+            images.push((label, renderer.render(ModelKind::Takagi, &settings, true)?.image));
         }
         figures.push(Figure {
             number: format!("17{letter}"),
@@ -176,7 +176,7 @@ pub fn figures_18_to_20(out: &Path, options: &Options) -> Result<Vec<Figure>, Fi
         let mut settings = settings(options);
         settings.exposure = description.exposure;
         let renderer = Renderer::new(description)?;
-        let output = renderer.render(ModelKind::Microfacet, &settings, true)?;
+        let output = renderer.render(ModelKind::Takagi, &settings, true)?;
         figures.push(Figure {
             number: number.into(),
             title: title.into(),
@@ -203,12 +203,12 @@ pub fn figures_15_16(out: &Path, options: &Options) -> Result<Vec<Figure>, Figur
     let mut settings = grazing_settings(options);
     // Expose so that the microfacet image's brightest point is 0.9; Ohira's gets the same.
     settings.exposure = 1.0;
-    let probe = renderer.render(ModelKind::Microfacet, &settings, true)?;
-    let material = renderer.material(ModelKind::Microfacet, &settings)?;
+    let probe = renderer.render(ModelKind::Takagi, &settings, true)?;
+    let material = renderer.material(ModelKind::Takagi, &settings)?;
     let background = renderer.description().constants.background;
     let brightest = probe.image.rgb.iter().copied().filter(|&v| v != background).fold(0.0f32, f32::max).max(1e-12);
     settings.exposure = (0.9 / brightest).min(1e6);
-    let microfacet = renderer.render(ModelKind::Microfacet, &settings, true)?;
+    let microfacet = renderer.render(ModelKind::Takagi, &settings, true)?;
     let ohira = renderer.render(ModelKind::Ohira, &settings, true)?;
     let common = format!(
         "Brushed aluminium plate (2 x 2 at y = 0), scratches along x; a point light at (0, 0.2, 2.2), 5° above the \
@@ -255,7 +255,7 @@ pub fn path_traced(out: &Path, options: &Options) -> Result<Vec<Figure>, FigureE
         let settings = settings(options);
         let path = aniso_render::path::PathSettings { spp: options.path_spp, f0: metal.f0(), ..Default::default() };
         let mut images = Vec::new();
-        for model in [ModelKind::Microfacet, ModelKind::Ohira] {
+        for model in [ModelKind::Takagi, ModelKind::Ohira] {
             let output = renderer.render_path(model, &settings, &path, &environment, &|| {})?;
             images.push((model.name().to_owned(), aniso_render::output::tone_mapped(&output.image, 1.0)));
         }

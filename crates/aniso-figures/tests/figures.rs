@@ -84,8 +84,8 @@ fn plot_maxima_sit_at_alpha() {
     let (light, eye) = plots::light_eye();
     let alpha = cylinder::alpha((light + eye).normalize()).to_degrees().rem_euclid(360.0);
     let distance = |a: f32, b: f32| ((a - b + 540.0).rem_euclid(360.0) - 180.0).abs();
-    let top = plots::argmax(&plots::curve(ModelKind::Microfacet, Face::Top, samples));
-    let side = plots::argmax(&plots::curve(ModelKind::Microfacet, Face::Side, samples));
+    let top = plots::argmax(&plots::curve(ModelKind::Takagi, Face::Top, samples));
+    let side = plots::argmax(&plots::curve(ModelKind::Takagi, Face::Side, samples));
     assert!(distance(top, alpha).min(distance(top, alpha + 180.0)) <= step, "top max {top}, alpha {alpha}");
     assert!(distance(side, alpha) <= step, "side max {side}, alpha {alpha}");
     // Ohira's maxima leave alpha (figures 22-25's point).

@@ -136,7 +136,7 @@ fn capi_models_inner(u: &mut Unstructured<'_>) -> Result<()> {
     let model = if ohira {
         Ohira::new(a, b, c).map(Specular::Ohira)
     } else {
-        Microfacet::new(a, b, c).map(Specular::Microfacet)
+        Microfacet::new(a, b, c).map(Specular::Takagi)
     };
     let expected = if n == 0 {
         ANISO_STATUS_OK
@@ -199,7 +199,7 @@ fn capi_shade_inner(u: &mut Unstructured<'_>) -> Result<()> {
     // SAFETY: valid pointers to a descriptor and a handle slot.
     let status = unsafe { aniso_material_new(&desc, &mut handle) };
     let model = match kind {
-        capi::material::ANISO_MODEL_MICROFACET => Some(Microfacet::new(a, b, c).map(Specular::Microfacet)),
+        capi::material::ANISO_MODEL_MICROFACET => Some(Microfacet::new(a, b, c).map(Specular::Takagi)),
         capi::material::ANISO_MODEL_OHIRA => Some(Ohira::new(a, b, c).map(Specular::Ohira)),
         _ => None,
     };
@@ -328,7 +328,7 @@ fn core_levels_inner(u: &mut Unstructured<'_>) -> Result<()> {
     let n = u.int_in_range(0..=70usize)?;
     let columns = columns(u, n)?;
     let input = columns.batch();
-    let mut models = vec![Specular::Microfacet(microfacet)];
+    let mut models = vec![Specular::Takagi(microfacet)];
     models.extend(Ohira::matched_to(&microfacet).ok().map(Specular::Ohira));
     for model in models {
         let mut reference = vec![0.0; n];
@@ -403,7 +403,7 @@ fn capi_bsdf_inner(u: &mut Unstructured<'_>) -> Result<()> {
     let model = if ohira {
         Ohira::new(a, b, c).map(Specular::Ohira)
     } else {
-        Microfacet::new(a, b, c).map(Specular::Microfacet)
+        Microfacet::new(a, b, c).map(Specular::Takagi)
     };
     let valid = model.is_ok() && f0.iter().all(|v| v.is_finite() && (0.0..=1.0).contains(v));
     let sentinel = 0x10 as *mut AnisoBsdf;

@@ -270,14 +270,14 @@ impl Renderer {
     /// The material of the scene under `model`. The Ohira material's `k` is scaled so that its
     /// peak `2r` gives the same brightest highlight as the microfacet peak `2c`.
     pub fn material(&self, model: ModelKind, settings: &Settings) -> Result<Material, RenderError> {
-        let microfacet = settings.models.get(ModelKind::Microfacet);
+        let microfacet = settings.models.get(ModelKind::Takagi);
         let base = match self.description.finish {
             Finish::Metal(colour) => Material::metal(colour, microfacet),
             Finish::Plastic(colour) => Material::plastic(colour, microfacet),
         };
         // Every other model gets the microfacet material's brightest highlight.
         match model {
-            ModelKind::Microfacet => base,
+            ModelKind::Takagi => base,
             other => base.and_then(|base| base.with_model_matched_peak(settings.models.get(other))),
         }
         .map_err(|e| RenderError::Setting(e.to_string()))
@@ -548,7 +548,7 @@ mod tests {
                 if let Some(light) = light {
                     settings.light = light;
                 }
-                for model in [ModelKind::Microfacet, ModelKind::Ohira] {
+                for model in [ModelKind::Takagi, ModelKind::Ohira] {
                     let a = packets.render(model, &settings, true).unwrap();
                     let b = single.render(model, &settings, true).unwrap();
                     let what = format!("{kind:?} {size}px {model:?}");

@@ -23,7 +23,7 @@ fn parameter_sets() -> Vec<(&'static str, Vec<Specular>)> {
     let sharp = Microfacet::new(0.1, 4.0, 40.0).unwrap();
     vec![
         ("default", vec![]),
-        ("sharp", vec![Specular::Microfacet(sharp), Specular::Ohira(Ohira::matched_to(&sharp).unwrap())]),
+        ("sharp", vec![Specular::Takagi(sharp), Specular::Ohira(Ohira::matched_to(&sharp).unwrap())]),
     ]
 }
 
@@ -48,7 +48,7 @@ fn bsdf_sampling_light_sampling_and_mis_agree_in_every_tile() {
     let renderer = Renderer::new(SceneDescription::new(SceneKind::Cylinder)).unwrap();
     for (name, models) in parameter_sets() {
         let settings = settings(32, &models);
-        for model in [ModelKind::Microfacet, ModelKind::Ohira] {
+        for model in [ModelKind::Takagi, ModelKind::Ohira] {
             let run = |strategy, spp| {
                 let path = PathSettings { spp, max_depth: 1, strategy, ground: false, ..Default::default() };
                 tile_means(&render(&renderer, model, &settings, &path, &environment))
@@ -84,7 +84,7 @@ fn a_white_furnace_gives_the_directional_albedo() {
     let renderer = Renderer::new(SceneDescription::new(SceneKind::Cylinder)).unwrap();
     for (name, models) in parameter_sets() {
         let settings = settings(24, &models);
-        for model in [ModelKind::Microfacet, ModelKind::Ohira] {
+        for model in [ModelKind::Takagi, ModelKind::Ohira] {
             let path = PathSettings {
                 spp: 256,
                 max_depth: 1,
@@ -132,7 +132,7 @@ fn path_traced_images_do_not_depend_on_the_thread_count() {
     for threads in [Some(1), Some(2), Some(3)] {
         let mut settings = settings(40, &[]);
         settings.threads = threads;
-        images.push(render(&renderer, ModelKind::Microfacet, &settings, &path, &environment));
+        images.push(render(&renderer, ModelKind::Takagi, &settings, &path, &environment));
     }
     for other in &images[1..] {
         assert!(images[0].image.rgb.iter().zip(&other.image.rgb).all(|(a, b)| a.to_bits() == b.to_bits()));
@@ -151,7 +151,7 @@ fn golden_path_traced_images() {
     let environment = Environment::studio();
     let renderer = Renderer::new(SceneDescription::new(SceneKind::Cylinder)).unwrap();
     let path = PathSettings { spp: 16, ..Default::default() };
-    for model in [ModelKind::Microfacet, ModelKind::Ohira] {
+    for model in [ModelKind::Takagi, ModelKind::Ohira] {
         let output = render(&renderer, model, &settings(64, &[]), &path, &environment);
         let got = aniso_render::output::to_srgb(&aniso_render::output::tone_mapped(&output.image, 1.0));
         let name = format!("cylinder_{}_path_64", model.name());

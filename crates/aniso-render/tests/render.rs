@@ -15,7 +15,7 @@ fn small_settings(size: usize, threads: Option<usize>) -> aniso_render::Settings
 #[test]
 fn images_do_not_depend_on_the_thread_count() {
     let renderer = Renderer::new(SceneDescription::new(SceneKind::Cylinder)).unwrap();
-    for model in [ModelKind::Microfacet, ModelKind::Ohira] {
+    for model in [ModelKind::Takagi, ModelKind::Ohira] {
         let one = renderer.render(model, &small_settings(96, Some(1)), true).unwrap();
         let two = renderer.render(model, &small_settings(96, Some(2)), true).unwrap();
         let three = renderer.render(model, &small_settings(96, Some(3)), true).unwrap();
@@ -42,10 +42,10 @@ fn golden_images() {
     point.camera.fov_degrees = Some(40.0);
     point.camera.distance = 4.0;
     let cases = [
-        ("cylinder_microfacet_64", &cylinder, ModelKind::Microfacet, small_settings(64, None)),
+        ("cylinder_microfacet_64", &cylinder, ModelKind::Takagi, small_settings(64, None)),
         ("cylinder_ohira_64", &cylinder, ModelKind::Ohira, small_settings(64, None)),
-        ("cylinder_plastic_microfacet_64", &plastic, ModelKind::Microfacet, small_settings(64, None)),
-        ("cylinder_point_light_microfacet_64", &cylinder, ModelKind::Microfacet, point),
+        ("cylinder_plastic_microfacet_64", &plastic, ModelKind::Takagi, small_settings(64, None)),
+        ("cylinder_point_light_microfacet_64", &cylinder, ModelKind::Takagi, point),
     ];
     for (name, description, model, settings) in cases {
         let renderer = Renderer::new(description.clone()).unwrap();

@@ -14,7 +14,7 @@ fn degrees(theta: Option<f32>) -> String {
 fn main() {
     let microfacet = Microfacet::new(1.0, 4.0, 40.0).expect("valid parameters");
     let models = [
-        ("microfacet", Specular::Microfacet(microfacet)),
+        ("microfacet", Specular::Takagi(microfacet)),
         ("ohira", Specular::Ohira(Ohira::matched_to(&microfacet).expect("valid"))),
     ];
     let cases = [

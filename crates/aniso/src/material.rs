@@ -169,7 +169,7 @@ mod tests {
     use crate::{Microfacet, Ohira};
 
     fn plastic() -> Material {
-        Material::plastic(Vec3::new(0.8, 0.2, 0.1), Specular::Microfacet(Microfacet::default())).unwrap()
+        Material::plastic(Vec3::new(0.8, 0.2, 0.1), Specular::Takagi(Microfacet::default())).unwrap()
     }
 
     #[test]
@@ -177,7 +177,7 @@ mod tests {
         let m = plastic();
         let c = m.shade(Vec3::Y, Vec3::X, Vec3::new(0.0, -1.0, 0.2), Vec3::Y);
         assert_eq!(c, m.ambient() * m.colour());
-        let metal = Material::metal(Vec3::ONE, Specular::Microfacet(Microfacet::default())).unwrap();
+        let metal = Material::metal(Vec3::ONE, Specular::Takagi(Microfacet::default())).unwrap();
         assert_eq!(metal.shade(Vec3::Y, Vec3::X, -Vec3::Y, Vec3::Y), Vec3::ZERO);
     }
 
@@ -192,7 +192,7 @@ mod tests {
 
     #[test]
     fn mirror_configuration_peaks_at_the_preset_brightness() {
-        let m = Material::metal(Vec3::ONE, Specular::Microfacet(Microfacet::default())).unwrap();
+        let m = Material::metal(Vec3::ONE, Specular::Takagi(Microfacet::default())).unwrap();
         let c = m.shade(Vec3::Y, Vec3::X, Vec3::Y, Vec3::Y);
         let expected = (m.ambient() + m.diffuse()) * Material::SPECULAR_PER_PEAK;
         assert!((c.x - expected).abs() < 1e-5, "{c}");
@@ -200,7 +200,7 @@ mod tests {
 
     #[test]
     fn rejects_coefficients_that_overflow_eq_7() {
-        let model = Specular::Microfacet(Microfacet::default());
+        let model = Specular::Takagi(Microfacet::default());
         let err = Material::new(3e38, 3e38, 1.0, Vec3::ONE, Vec3::ONE, model).unwrap_err();
         assert!(matches!(err, ParamError::Overflow { .. }));
         assert!(Material::new(0.1, 0.9, 1e37, Vec3::ONE, Vec3::ONE, model).is_err());
@@ -209,7 +209,7 @@ mod tests {
 
     #[test]
     fn rejects_negative_coefficients() {
-        let model = Specular::Microfacet(Microfacet::default());
+        let model = Specular::Takagi(Microfacet::default());
         assert!(Material::new(-0.1, 1.0, 1.0, Vec3::ONE, Vec3::ONE, model).is_err());
         assert!(Material::new(0.1, f32::NAN, 1.0, Vec3::ONE, Vec3::ONE, model).is_err());
         assert!(Material::new(0.1, 1.0, 1.0, Vec3::new(0.0, -1.0, 0.0), Vec3::ONE, model).is_err());

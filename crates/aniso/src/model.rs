@@ -16,19 +16,19 @@ use crate::point::{Kernel, Point, point};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum ModelKind {
     /// The paper's microfacet model, eq. 9.
-    Microfacet,
+    Takagi,
     /// Ohira's model, eq. 5.
     Ohira,
 }
 
 impl ModelKind {
     /// Every model, in the order figures and files list them.
-    pub const ALL: [ModelKind; 2] = [ModelKind::Microfacet, ModelKind::Ohira];
+    pub const ALL: [ModelKind; 2] = [ModelKind::Takagi, ModelKind::Ohira];
 
     /// The model's name in file names, options and scene files.
     pub fn name(self) -> &'static str {
         match self {
-            Self::Microfacet => "microfacet",
+            Self::Takagi => "microfacet",
             Self::Ohira => "ohira",
         }
     }
@@ -42,7 +42,7 @@ impl ModelKind {
     /// `p, q, r` (eq. 5).
     pub fn parameter_names(self) -> [&'static str; 3] {
         match self {
-            Self::Microfacet => ["a", "b", "c"],
+            Self::Takagi => ["a", "b", "c"],
             Self::Ohira => ["p", "q", "r"],
         }
     }
@@ -50,7 +50,7 @@ impl ModelKind {
     /// The paper's equation of the specular factor.
     pub fn equation(self) -> &'static str {
         match self {
-            Self::Microfacet => "eq. 9",
+            Self::Takagi => "eq. 9",
             Self::Ohira => "eq. 5",
         }
     }
@@ -59,7 +59,7 @@ impl ModelKind {
     /// Ohira's lobe matched to it, `(p, q, r) = (1, 4, 20)`.
     pub fn paper_model(self) -> Specular {
         match self {
-            Self::Microfacet => Specular::Microfacet(Microfacet::default()),
+            Self::Takagi => Specular::Takagi(Microfacet::default()),
             Self::Ohira => Specular::Ohira(Ohira::default()),
         }
     }
@@ -67,7 +67,7 @@ impl ModelKind {
     /// The model with these parameters (in the order of [`Self::parameter_names`]).
     pub fn with_parameters(self, [x, y, z]: [f32; 3]) -> Result<Specular, ParamError> {
         match self {
-            Self::Microfacet => Microfacet::new(x, y, z).map(Specular::Microfacet),
+            Self::Takagi => Microfacet::new(x, y, z).map(Specular::Takagi),
             Self::Ohira => Ohira::new(x, y, z).map(Specular::Ohira),
         }
     }
@@ -83,7 +83,7 @@ impl std::fmt::Display for ModelKind {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Specular {
     /// The proposed microfacet model, eq. 9.
-    Microfacet(Microfacet),
+    Takagi(Microfacet),
     /// Ohira's model, eq. 5.
     Ohira(Ohira),
 }
@@ -93,7 +93,7 @@ impl Specular {
     #[inline]
     pub fn eval_in_frame(&self, frame: &Frame, light: Vec3, view: Vec3) -> f32 {
         match self {
-            Self::Microfacet(model) => model.eval_in_frame(frame, light, view),
+            Self::Takagi(model) => model.eval_in_frame(frame, light, view),
             Self::Ohira(model) => model.eval_in_frame(frame, light, view),
         }
     }
@@ -108,7 +108,7 @@ impl Specular {
     /// (`2 max(p, q, r)`). It is the peak [`Self::peak`] in the paper's regime `a, b <= c`.
     pub fn bound(&self) -> f64 {
         match self {
-            Self::Microfacet(m) => 2.0 * f64::from(m.a().max(m.b()).max(m.c())),
+            Self::Takagi(m) => 2.0 * f64::from(m.a().max(m.b()).max(m.c())),
             Self::Ohira(m) => 2.0 * f64::from(m.p().max(m.q()).max(m.r())),
         }
     }
@@ -116,7 +116,7 @@ impl Specular {
     /// The largest value the lobe reaches in the paper's regime: `2c` (eq. 9) or `2r` (eq. 5).
     pub fn peak(&self) -> f32 {
         match self {
-            Self::Microfacet(model) => model.two_c,
+            Self::Takagi(model) => model.two_c,
             Self::Ohira(model) => model.two_r,
         }
     }
@@ -126,7 +126,7 @@ impl Specular {
     /// Which model this is.
     pub fn kind(&self) -> ModelKind {
         match self {
-            Self::Microfacet(_) => ModelKind::Microfacet,
+            Self::Takagi(_) => ModelKind::Takagi,
             Self::Ohira(_) => ModelKind::Ohira,
         }
     }
@@ -134,7 +134,7 @@ impl Specular {
     /// Its three parameters, in the order of [`ModelKind::parameter_names`].
     pub fn parameters(&self) -> [f32; 3] {
         match self {
-            Self::Microfacet(m) => [m.a(), m.b(), m.c()],
+            Self::Takagi(m) => [m.a(), m.b(), m.c()],
             Self::Ohira(m) => [m.p(), m.q(), m.r()],
         }
     }
@@ -143,7 +143,7 @@ impl Specular {
     #[inline(always)]
     pub(crate) fn lanes<S: Lanes>(&self, p: &Point<S>) -> S {
         match self {
-            Self::Microfacet(model) => model.lanes(p),
+            Self::Takagi(model) => model.lanes(p),
             Self::Ohira(model) => model.lanes(p),
         }
     }
@@ -163,7 +163,7 @@ impl ModelSet {
     /// A microfacet model and Ohira's lobe matched to it ([`Ohira::matched_to`]).
     pub fn matched(microfacet: Microfacet) -> Result<Self, ParamError> {
         let mut set = Self::paper();
-        set.set(Specular::Microfacet(microfacet));
+        set.set(Specular::Takagi(microfacet));
         set.set(Specular::Ohira(Ohira::matched_to(&microfacet)?));
         Ok(set)
     }
@@ -180,8 +180,8 @@ impl ModelSet {
 
     /// The microfacet model.
     pub fn microfacet(&self) -> Microfacet {
-        match self.get(ModelKind::Microfacet) {
-            Specular::Microfacet(model) => model,
+        match self.get(ModelKind::Takagi) {
+            Specular::Takagi(model) => model,
             Specular::Ohira(_) => unreachable!("the microfacet slot holds the microfacet model"),
         }
     }
@@ -190,7 +190,7 @@ impl ModelSet {
     pub fn ohira(&self) -> Ohira {
         match self.get(ModelKind::Ohira) {
             Specular::Ohira(model) => model,
-            Specular::Microfacet(_) => unreachable!("the Ohira slot holds Ohira's model"),
+            Specular::Takagi(_) => unreachable!("the Ohira slot holds Ohira's model"),
         }
     }
 }

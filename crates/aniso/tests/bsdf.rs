@@ -286,7 +286,7 @@ fn takagi_is_reciprocal() {
     };
     for &(a, b, c) in &PARAMETERS {
         let bsdf =
-            Bsdf::conductor(Specular::Microfacet(Microfacet::new(a, b, c).unwrap()), Vec3::new(0.9, 0.6, 0.3)).unwrap();
+            Bsdf::conductor(Specular::Takagi(Microfacet::new(a, b, c).unwrap()), Vec3::new(0.9, 0.6, 0.3)).unwrap();
         for _ in 0..500 {
             let (l, e, t) = (unit_above(&mut rng), unit_above(&mut rng), Vec3::new(rng.random(), rng.random(), 0.0));
             let (forward, backward) = (bsdf.eval(Vec3::Z, t, l, e), bsdf.eval(Vec3::Z, t, e, l));
@@ -316,7 +316,7 @@ fn samples_are_consistent_with_eval_and_pdf() {
 
 #[test]
 fn degenerate_input_gives_zero_and_failed_samples() {
-    let bsdf = Bsdf::conductor(Specular::Microfacet(Microfacet::default()), Vec3::ONE).unwrap();
+    let bsdf = Bsdf::conductor(Specular::Takagi(Microfacet::default()), Vec3::ONE).unwrap();
     let (n, t, l, v) = (Vec3::Z, Vec3::X, Vec3::new(0.3, 0.1, 1.0), Vec3::new(-0.2, 0.0, 1.0));
     for (n, t, l, v) in [
         (Vec3::ZERO, t, l, v),
@@ -331,7 +331,7 @@ fn degenerate_input_gives_zero_and_failed_samples() {
     }
     assert!(bsdf.sample(n, t, v, f32::NAN, 0.5).is_none());
     assert!(bsdf.sample(n, t, Vec3::new(0.0, 0.0, -1.0), 0.3, 0.5).is_none());
-    assert!(Bsdf::conductor(Specular::Microfacet(Microfacet::default()), Vec3::new(1.5, 0.0, 0.0)).is_err());
+    assert!(Bsdf::conductor(Specular::Takagi(Microfacet::default()), Vec3::new(1.5, 0.0, 0.0)).is_err());
 }
 
 fn local(theta_deg: f64, az_deg: f64) -> aniso::glam::DVec3 {

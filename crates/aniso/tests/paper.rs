@@ -117,7 +117,7 @@ fn cylinder_light_eye() -> (Vec3, Vec3) {
 fn microfacet_highlights_on_top_and_side_line_up() {
     // Figure 10b: both centres at alpha.
     let (light, eye) = cylinder_light_eye();
-    let model = Specular::Microfacet(Microfacet::new(1.0, 4.0, 40.0).unwrap());
+    let model = Specular::Takagi(Microfacet::new(1.0, 4.0, 40.0).unwrap());
     let alpha = cylinder::alpha(light.normalize() + eye.normalize());
     let side = cylinder::highlight_centre(&model, Face::Side, light, eye, SAMPLES).unwrap();
     let top = cylinder::highlight_centre(&model, Face::Top, light, eye, SAMPLES).unwrap();
@@ -194,7 +194,7 @@ fn ohira_highlight_can_vanish_from_one_face() {
     let ohira = Specular::Ohira(Ohira::matched_to(&microfacet).unwrap());
     assert!(cylinder::highlight_centre(&ohira, Face::Top, light, eye, SAMPLES).is_none());
     assert!(cylinder::highlight_centre(&ohira, Face::Side, light, eye, SAMPLES).is_some());
-    let microfacet = Specular::Microfacet(microfacet);
+    let microfacet = Specular::Takagi(microfacet);
     assert!(cylinder::highlight_centre(&microfacet, Face::Top, light, eye, SAMPLES).is_some());
 }
 
@@ -222,7 +222,7 @@ fn grazing_highlight_is_a_real_highlight() {
     // 20 degrees to either side. The microfacet peak over these is at least 1% of 2c and at
     // least 10 times Ohira's (which is 0: the eye misses every ellipsoid about R); both from
     // the f64 textbook formulas.
-    let microfacet = Specular::Microfacet(Microfacet::new(1.0, 10.0, 40.0).unwrap());
+    let microfacet = Specular::Takagi(Microfacet::new(1.0, 10.0, 40.0).unwrap());
     let ohira = Specular::Ohira(Ohira::new(1.0, 10.0, 20.0).unwrap());
     let (normal, tangent) = (Vec3::Y, Vec3::X);
     let light = Vec3::new(0.0, 5f32.to_radians().sin(), 5f32.to_radians().cos());

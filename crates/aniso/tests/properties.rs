@@ -52,7 +52,7 @@ fn any_microfacet() -> impl Strategy<Value = Microfacet> {
 
 fn models() -> impl Strategy<Value = Specular> {
     prop_oneof![
-        any_microfacet().prop_map(Specular::Microfacet),
+        any_microfacet().prop_map(Specular::Takagi),
         any_microfacet().prop_map(|m| Specular::Ohira(Ohira::matched_to(&m).unwrap())),
     ]
 }
@@ -110,7 +110,7 @@ proptest! {
         n in unit_vector(), t in unit_vector(), l in unit_vector(), v in unit_vector()
     ) {
         let turn = Quat::from_axis_angle(axis, angle);
-        for model in [Specular::Microfacet(microfacet), Specular::Ohira(Ohira::matched_to(&microfacet).unwrap())] {
+        for model in [Specular::Takagi(microfacet), Specular::Ohira(Ohira::matched_to(&microfacet).unwrap())] {
             let before = model.eval(n, t, l, v);
             let after = model.eval(turn * n, turn * t, turn * l, turn * v);
             // Rounding of the rotated inputs (about 1e-7) is amplified at most c/a times, and by
@@ -147,7 +147,7 @@ proptest! {
         // Each vector scaled on its own, from subnormal (1e-40) to huge (1e37) lengths.
         let Some(frame) = Frame::new(n, t) else { return Ok(()) };
         let [sn, st, sl, sv] = scales;
-        for model in [Specular::Microfacet(microfacet), Specular::Ohira(Ohira::matched_to(&microfacet).unwrap())] {
+        for model in [Specular::Takagi(microfacet), Specular::Ohira(Ohira::matched_to(&microfacet).unwrap())] {
             // The scaled vectors are the input: their own f64 truth (a subnormal keeps few bits).
             let (ns, ts, ls, vs) = (n * sn, t * st, l * sl, v * sv);
             let production = model.eval(ns, ts, ls, vs);
@@ -175,7 +175,7 @@ proptest! {
         microfacet in paper_microfacet(), n in unit_vector(), t in unit_vector(), l in unit_vector(), scale in 1e-3f32..1e3
     ) {
         prop_assume!(Frame::new(n, t).is_some());
-        let model = Specular::Microfacet(microfacet);
+        let model = Specular::Takagi(microfacet);
         prop_assert_eq!(model.eval(n, t, l, -l * scale), 0.0);
         let batch_in = [n, t, l, -l * scale].map(|v| v.to_array());
         let column = |k: usize, c: usize| [batch_in[k][c]];

@@ -81,7 +81,7 @@ fn models() -> Vec<Specular> {
     let mut out = Vec::new();
     for (a, b, c) in [(1.0, 4.0, 40.0), (0.1, 5.0, 40.0), (1.0, 10.0, 120.0), (0.5, 2.0, 60.0), (1.0, 1.0, 1.0)] {
         let m = Microfacet::new(a, b, c).unwrap();
-        out.push(Specular::Microfacet(m));
+        out.push(Specular::Takagi(m));
         out.push(Specular::Ohira(Ohira::matched_to(&m).unwrap()));
     }
     out
@@ -89,7 +89,7 @@ fn models() -> Vec<Specular> {
 
 fn eval_batch(model: &Specular, level: Level, batch: &ShadingBatch<'_>, out: &mut [f32]) -> Result<(), BatchError> {
     match model {
-        Specular::Microfacet(m) => m.eval_batch_at(level, batch, out),
+        Specular::Takagi(m) => m.eval_batch_at(level, batch, out),
         Specular::Ohira(m) => m.eval_batch_at(level, batch, out),
     }
 }
@@ -186,7 +186,7 @@ fn suite(level: Level) {
     let mut long = vec![-1.0f32; 34];
     assert!(Ohira::default().eval_batch_at(level, &good.batch(), &mut long).is_err());
     let (mut r, mut g, mut b) = (vec![-1.0f32; 33], vec![-1.0f32; 32], vec![-1.0f32; 33]);
-    let material = Material::plastic(Vec3::ONE, Specular::Microfacet(Microfacet::default())).unwrap();
+    let material = Material::plastic(Vec3::ONE, Specular::Takagi(Microfacet::default())).unwrap();
     assert!(material.shade_batch_at(level, &good.batch(), Soa3Mut::new(&mut r, &mut g, &mut b)).is_err());
     assert!(out.iter().chain(&long).chain(&r).chain(&g).chain(&b).all(|&x| x == -1.0));
 }

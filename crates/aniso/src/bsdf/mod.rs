@@ -126,7 +126,7 @@ impl Bsdf {
     pub fn conductor(model: Specular, f0: Vec3) -> Result<Self, ParamError> {
         let fresnel = Schlick::new(f0)?;
         let lobe = match &model {
-            Specular::Microfacet(m) => Lobe::Takagi(Box::new(TakagiNdf::new(m))),
+            Specular::Takagi(m) => Lobe::Takagi(Box::new(TakagiNdf::new(m))),
             Specular::Ohira(m) => Lobe::Ohira(OhiraLobe::new(m)),
         };
         let lanes = lanes::BsdfLanes::new(&lobe, &fresnel);

@@ -12,7 +12,7 @@ pub fn models() -> Vec<Specular> {
         .iter()
         .flat_map(|&(a, b, c)| {
             let m = Microfacet::new(a, b, c).unwrap();
-            [Specular::Microfacet(m), Specular::Ohira(Ohira::matched_to(&m).unwrap())]
+            [Specular::Takagi(m), Specular::Ohira(Ohira::matched_to(&m).unwrap())]
         })
         .collect()
 }

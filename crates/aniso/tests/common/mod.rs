@@ -24,7 +24,7 @@ pub fn truth(model: &Specular, n: Vec3, t: Vec3, l: Vec3, v: Vec3) -> f64 {
     let (n, t, l, v) = (n.as_dvec3().normalize(), t.as_dvec3(), l.as_dvec3().normalize(), v.as_dvec3().normalize());
     let u = (t - n * t.dot(n)).normalize();
     match model {
-        Specular::Microfacet(m) => {
+        Specular::Takagi(m) => {
             let h = l + v;
             if h.length() < 1e-5 {
                 return 0.0; // opposite light and eye: no half vector (eq. 14)
