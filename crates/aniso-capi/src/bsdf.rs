@@ -6,34 +6,22 @@
 //! is below the surface (both models), so that the integral of `pdf` equals the share of
 //! successful samples. Degenerate input gives `f = 0`, `pdf = 0` and a failed sample.
 
-use aniso_core::{Bsdf, Metal};
+use aniso_core::Bsdf;
 
+use crate::fresnel::{self, AnisoFresnelDesc, AnisoMetal};
 use crate::guard;
 use crate::material::AnisoSpecular;
 use crate::models::write_one;
 use crate::pointers::{self, components, components_mut, read, writable};
+use crate::registry::AnisoModelDesc;
 use crate::soa::{AnisoShadingSoa, AnisoSoa3, AnisoSoa3Mut, AnisoVec3};
-use crate::status::{self, ANISO_STATUS_INVALID_ARGUMENT, AnisoStatus};
+use crate::status::{self, AnisoStatus};
 
 /// An immutable BSDF. Create with `aniso_bsdf_new_*`, release with `aniso_bsdf_free`; it may
 /// be used from many threads at once.
 pub struct AnisoBsdf {
     bsdf: Bsdf,
 }
-
-/// A measured metal for `aniso_bsdf_new_metal` (its `F0` from the complex index of refraction
-/// at 650, 550 and 450 nm; see the README).
-pub type AnisoMetal = u32;
-/// Aluminium.
-pub const ANISO_METAL_ALUMINIUM: AnisoMetal = 1;
-/// Steel (iron).
-pub const ANISO_METAL_STEEL: AnisoMetal = 2;
-/// Chromium.
-pub const ANISO_METAL_CHROME: AnisoMetal = 3;
-/// Gold.
-pub const ANISO_METAL_GOLD: AnisoMetal = 4;
-/// Copper.
-pub const ANISO_METAL_COPPER: AnisoMetal = 5;
 
 /// The inputs of `aniso_bsdf_sample`: per point a normal, a tangent, a view direction and two
 /// uniform numbers in `[0, 1)`.
@@ -124,19 +112,33 @@ pub unsafe extern "C" fn aniso_bsdf_new_metal(
     metal: AnisoMetal,
     out: *mut *mut AnisoBsdf,
 ) -> AnisoStatus {
-    let make = |specular| {
-        let metal = match metal {
-            ANISO_METAL_ALUMINIUM => Metal::Aluminium,
-            ANISO_METAL_STEEL => Metal::Steel,
-            ANISO_METAL_CHROME => Metal::Chrome,
-            ANISO_METAL_GOLD => Metal::Gold,
-            ANISO_METAL_COPPER => Metal::Copper,
-            _ => return Err(ANISO_STATUS_INVALID_ARGUMENT),
-        };
-        Bsdf::metal(specular, metal).map_err(status::from_param)
-    };
+    let make = |specular| Bsdf::metal(specular, fresnel::metal(metal)?).map_err(status::from_param);
     // SAFETY: the caller's contract.
     unsafe { construct(model, out, make) }
+}
+
+/// A conductor BSDF of the model `*model` (any model with the BSDF form) with the Fresnel
+/// term `*fresnel`; it builds the model's tables. On success `*out` receives the handle; on
+/// any error `*out` is untouched. Errors, checked in this order: a NULL `model`, `fresnel` or
+/// `out`: `NULL_POINTER`; an unknown model or Fresnel kind, or a parameter count other than
+/// the kind's: `INVALID_ARGUMENT`; parameters out of their domain: `INVALID_PARAMETERS`.
+/// Thread-safe.
+///
+/// # Safety
+/// `model`, `fresnel` and `out` must be NULL or valid.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn aniso_bsdf_new(
+    model: *const AnisoModelDesc,
+    fresnel: *const AnisoFresnelDesc,
+    out: *mut *mut AnisoBsdf,
+) -> AnisoStatus {
+    guard::status(|| {
+        // SAFETY: the caller's contract.
+        let (model, fresnel) = unsafe { (read(model)?, read(fresnel)?) };
+        writable(out)?;
+        let (model, fresnel) = (model.model()?, fresnel.fresnel()?);
+        publish(out, Bsdf::with_fresnel(model, fresnel))
+    })
 }
 
 /// Releases a BSDF. NULL is accepted and ignored. Not concurrently with its use.

@@ -6,7 +6,10 @@
 //! - [`status`]: the result codes, never renumbered;
 //! - [`version`]: version macros and string;
 //! - [`soa`]: the structure-of-arrays layouts;
-//! - [`models`]: eq. 9 and eq. 5 over batches and single points;
+//! - [`registry`]: every model as a kind and a parameter array (ABI 2): names, parameters,
+//!   ranges, defaults and forms, and the local shading of any model;
+//! - [`models`]: eq. 9 and eq. 5 over batches and single points (ABI 1);
+//! - [`fresnel`]: the Fresnel term as a kind and parameters (ABI 2), the metal presets;
 //! - [`material`]: eq. 7 behind an opaque handle;
 //! - [`tangent`]: the brush tangent fields;
 //! - [`bsdf`]: both models as physically based BSDFs (eval, pdf, sample);
@@ -15,11 +18,13 @@
 //! Private: `guard` (the panic boundary) and `pointers` (every pointer check).
 
 pub mod bsdf;
+pub mod fresnel;
 mod guard;
 pub mod material;
 pub mod models;
 pub mod plugin;
 mod pointers;
+pub mod registry;
 pub mod soa;
 pub mod status;
 pub mod tangent;

@@ -5,22 +5,17 @@ use aniso_core::{Material, ModelKind, Specular};
 use crate::guard;
 use crate::models::{AnisoMicrofacetParams, AnisoOhiraParams, ModelParams, write_one};
 use crate::pointers::{self, read, writable};
+use crate::registry::{AnisoModel, model_kind};
 use crate::soa::{AnisoShadingSoa, AnisoSoa3Mut, AnisoVec3};
 use crate::status::{self, ANISO_STATUS_INVALID_ARGUMENT, AnisoStatus};
-
-/// Which specular model a material uses.
-pub type AnisoModel = u32;
-/// The paper's microfacet model, eq. 9.
-pub const ANISO_MODEL_MICROFACET: AnisoModel = 1;
-/// Ohira's model, eq. 5.
-pub const ANISO_MODEL_OHIRA: AnisoModel = 2;
 
 /// A specular model and its parameters: `microfacet` is read when `model` is
 /// `ANISO_MODEL_MICROFACET`, `ohira` when it is `ANISO_MODEL_OHIRA`.
 #[repr(C)]
 #[derive(Debug, Clone, Copy)]
 pub struct AnisoSpecular {
-    /// `ANISO_MODEL_MICROFACET` or `ANISO_MODEL_OHIRA`; anything else is `INVALID_ARGUMENT`.
+    /// `ANISO_MODEL_MICROFACET` or `ANISO_MODEL_OHIRA`; anything else (`ANISO_MODEL_GGX`
+    /// included: describe it with an `AnisoModelDesc`) is `INVALID_ARGUMENT`.
     pub model: AnisoModel,
     /// Parameters of the microfacet model.
     pub microfacet: AnisoMicrofacetParams,
@@ -53,22 +48,15 @@ pub struct AnisoMaterial {
     material: Material,
 }
 
-/// The one mapping from the C model values to the core's list of models; an unknown value
-/// (C enums are read as integers) is `ANISO_STATUS_INVALID_ARGUMENT`.
-pub(crate) fn model_kind(model: AnisoModel) -> Result<ModelKind, AnisoStatus> {
-    match model {
-        ANISO_MODEL_MICROFACET => Ok(ModelKind::Takagi),
-        ANISO_MODEL_OHIRA => Ok(ModelKind::Ohira),
-        _ => Err(ANISO_STATUS_INVALID_ARGUMENT),
-    }
-}
-
 impl AnisoSpecular {
     /// The model the `model` field selects, from the member for it (the other is ignored).
     pub(crate) fn model(&self) -> Result<Specular, AnisoStatus> {
         match model_kind(self.model)? {
             ModelKind::Takagi => self.microfacet.model(),
             ModelKind::Ohira => self.ohira.model(),
+            // This ABI 1 struct holds the paper's two models only: others come as an
+            // `AnisoModelDesc`.
+            _ => Err(ANISO_STATUS_INVALID_ARGUMENT),
         }
     }
 }

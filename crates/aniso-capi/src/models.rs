@@ -6,12 +6,12 @@
 //! No hemisphere masking (that is the material's job). A point with a zero or non-finite
 //! vector, or a tangent parallel to the normal, gets 0. Values are finite and `>= 0`.
 
-use aniso_core::{ModelKind, Specular};
+use aniso_core::{ModelKind, ShadingBatch, Specular};
 
 use crate::guard;
 use crate::pointers::{self, read, writable};
 use crate::soa::{AnisoShadingSoa, AnisoVec3};
-use crate::status::{self, AnisoStatus};
+use crate::status::{self, ANISO_STATUS_NO_SUCH_FORM, AnisoStatus};
 
 /// The ellipsoid of facet normals, eq. 6: semi-axes `a` along the scratches, `b` across them,
 /// `c` along the normal. Each finite and > 0; the paper's regime is `a <= b <= c`.
@@ -46,7 +46,7 @@ pub(crate) trait ModelParams: Copy + std::panic::RefUnwindSafe {
     fn parameters(&self) -> [f32; 3];
 
     fn model(&self) -> Result<Specular, AnisoStatus> {
-        Self::KIND.with_parameters(self.parameters()).map_err(status::from_param)
+        Self::KIND.with_parameters(&self.parameters()).map_err(status::from_param)
     }
 }
 
@@ -81,8 +81,25 @@ unsafe fn eval_batch<P: ModelParams>(
         // SAFETY: the caller's contract (a NULL `input` or `out` is `NULL_POINTER` there,
         // before any layout check).
         let (batch, [out]) = unsafe { pointers::shading_batch(input, [out], n)? };
-        params.model()?.eval_batch(&batch, out).map_err(status::from_batch)
+        shade_batch(params.model()?, &batch, out)
     })
+}
+
+/// The local-shading factor of `model` over `batch`; `ANISO_STATUS_NO_SUCH_FORM` for a model
+/// without it.
+pub(crate) fn shade_batch(model: Specular, batch: &ShadingBatch<'_>, out: &mut [f32]) -> Result<(), AnisoStatus> {
+    local_shading(model)?.eval_batch(batch, out).map_err(status::from_batch)
+}
+
+/// The local-shading factor of `model` at one point.
+pub(crate) fn shade_one(model: Specular, vectors: [AnisoVec3; 4]) -> Result<f32, AnisoStatus> {
+    let [normal, tangent, light, view] = vectors;
+    Ok(local_shading(model)?.eval(normal.into(), tangent.into(), light.into(), view.into()))
+}
+
+/// `model`, when it has the local-shading form.
+fn local_shading(model: Specular) -> Result<Specular, AnisoStatus> {
+    if model.kind().has_local_shading() { Ok(model) } else { Err(ANISO_STATUS_NO_SUCH_FORM) }
 }
 
 /// The body of both single-point entry points.
@@ -95,9 +112,7 @@ unsafe fn eval_one<P: ModelParams>(params: *const P, vectors: [AnisoVec3; 4], ou
         // SAFETY: the caller's contract.
         let params = unsafe { read(params)? };
         writable(out)?;
-        let model = params.model()?;
-        let [normal, tangent, light, view] = vectors;
-        write_one(out, model.eval(normal.into(), tangent.into(), light.into(), view.into()))
+        write_one(out, shade_one(params.model()?, vectors)?)
     })
 }
 

@@ -3,9 +3,11 @@
 
 use std::ffi::c_char;
 
-use crate::bsdf::{AnisoBsdf, AnisoMetal, AnisoSampleOut, AnisoSampleSoa};
+use crate::bsdf::{AnisoBsdf, AnisoSampleOut, AnisoSampleSoa};
+use crate::fresnel::{AnisoFresnelDesc, AnisoMetal};
 use crate::material::{AnisoMaterial, AnisoMaterialDesc, AnisoSpecular};
 use crate::models::{AnisoMicrofacetParams, AnisoOhiraParams};
+use crate::registry::{AnisoModel, AnisoModelDesc, AnisoModelInfo};
 use crate::soa::{AnisoShadingSoa, AnisoSoa3, AnisoSoa3Mut, AnisoVec3};
 use crate::status::AnisoStatus;
 use crate::tangent::{AnisoLinearField, AnisoSpiralField, AnisoSpunField};
@@ -13,8 +15,9 @@ use crate::version::ANISO_ABI_VERSION;
 
 /// The plugin table. A host checks `abi_version` (equal to `ANISO_ABI_VERSION` of the header
 /// it was built with) and `struct_size` (at least the size it knows) before using the rest.
-/// Later versions only append fields (0.2 appended the `bsdf_*` entries, `bsdf_eval_pdf`
-/// last), within ABI 1.
+/// Later versions only append fields, within ABI 1: 0.2 appended the `bsdf_*` entries up to
+/// `bsdf_eval_pdf`, 0.3 the model registry's entries from `model_count` to `bsdf_new`. A host
+/// uses a field only when `struct_size` covers it.
 #[repr(C)]
 pub struct AnisoPlugin {
     /// `ANISO_ABI_VERSION` of the library.
@@ -119,6 +122,30 @@ pub struct AnisoPlugin {
         *const AnisoSoa3Mut,
         *mut f32,
     ) -> AnisoStatus,
+    /// `aniso_model_count`.
+    pub model_count: extern "C" fn() -> u32,
+    /// `aniso_model_info`.
+    pub model_info: unsafe extern "C" fn(u32, *mut AnisoModelInfo) -> AnisoStatus,
+    /// `aniso_model_find`.
+    pub model_find: unsafe extern "C" fn(*const c_char, *mut AnisoModel) -> AnisoStatus,
+    /// `aniso_model_default`.
+    pub model_default: unsafe extern "C" fn(AnisoModel, *mut AnisoModelDesc) -> AnisoStatus,
+    /// `aniso_model_eval`.
+    pub model_eval: unsafe extern "C" fn(*const AnisoModelDesc, *const AnisoShadingSoa, usize, *mut f32) -> AnisoStatus,
+    /// `aniso_model_eval_one`.
+    pub model_eval_one: unsafe extern "C" fn(
+        *const AnisoModelDesc,
+        AnisoVec3,
+        AnisoVec3,
+        AnisoVec3,
+        AnisoVec3,
+        *mut f32,
+    ) -> AnisoStatus,
+    /// `aniso_fresnel_metal`.
+    pub fresnel_metal: unsafe extern "C" fn(AnisoMetal, *mut AnisoFresnelDesc) -> AnisoStatus,
+    /// `aniso_bsdf_new`.
+    pub bsdf_new:
+        unsafe extern "C" fn(*const AnisoModelDesc, *const AnisoFresnelDesc, *mut *mut AnisoBsdf) -> AnisoStatus,
 }
 
 // SAFETY: the table is immutable and its pointers refer to static text and functions.
@@ -150,6 +177,14 @@ static PLUGIN: AnisoPlugin = AnisoPlugin {
     bsdf_pdf: crate::bsdf::aniso_bsdf_pdf,
     bsdf_sample: crate::bsdf::aniso_bsdf_sample,
     bsdf_eval_pdf: crate::bsdf::aniso_bsdf_eval_pdf,
+    model_count: crate::registry::aniso_model_count,
+    model_info: crate::registry::aniso_model_info,
+    model_find: crate::registry::aniso_model_find,
+    model_default: crate::registry::aniso_model_default,
+    model_eval: crate::registry::aniso_model_eval,
+    model_eval_one: crate::registry::aniso_model_eval_one,
+    fresnel_metal: crate::fresnel::aniso_fresnel_metal,
+    bsdf_new: crate::bsdf::aniso_bsdf_new,
 };
 
 /// The plugin table: static, immutable, never NULL. Thread-safe.

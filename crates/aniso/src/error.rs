@@ -51,6 +51,22 @@ pub enum ParamError {
         /// The bound that overflowed (as `f64`).
         value: f64,
     },
+    /// A model was given the wrong number of parameters.
+    #[error("{model} takes {expected} parameters, got {found}")]
+    Count {
+        /// The model.
+        model: &'static str,
+        /// How many it takes.
+        expected: usize,
+        /// How many were given.
+        found: usize,
+    },
+    /// The model has no local-shading form of eq. 7 (only a BSDF).
+    #[error("{model} has no local-shading form (eq. 7); use its BSDF")]
+    NoLocalShading {
+        /// The model.
+        model: &'static str,
+    },
     /// The parameters are individually valid but a ratio the model needs overflows `f32`.
     #[error("{model} parameters give {ratio} = {value}, which is not a finite f32")]
     RatioOverflow {

@@ -1,9 +1,11 @@
 //! The local shading frame of section 3, and the unit direction of a vector (the rules that
-//! make an input degenerate are in [`crate::limits`]).
+//! make an input degenerate are in [`crate::limits`]); both also in lanes.
 
 use glam::Vec3;
 
-use crate::limits::{PARALLEL_SINE_SQUARED, is_usable_length_squared, prescaled};
+use crate::lanes::{Lanes, V3};
+use crate::limits::{IN_RANGE_MAX, IN_RANGE_MIN, PARALLEL_SINE_SQUARED, is_usable_length_squared, prescaled};
+use crate::point::{usable, zero};
 
 /// The unit vector along `v`, or `None` when `v` is degenerate (zero, NaN, ±inf).
 #[inline]
@@ -58,6 +60,72 @@ impl Frame {
     #[inline]
     pub fn to_local(&self, d: Vec3) -> Vec3 {
         Vec3::new(d.dot(self.u), d.dot(self.v), d.dot(self.w))
+    }
+}
+
+/// `v` prescaled into range (see `crate::point`) unless every lane already is, its squared
+/// length and whether it has a direction (every lane does when all are in range).
+#[inline(always)]
+pub(crate) fn in_range<S: Lanes>(v: V3<S>) -> (V3<S>, S, S::Mask) {
+    let length_squared = v.fused_dot(v);
+    if S::all(length_squared.ge(S::splat(IN_RANGE_MIN)) & length_squared.le(S::splat(IN_RANGE_MAX))) {
+        return (v, length_squared, zero::<S>().le(zero()));
+    }
+    let v = v.prescaled();
+    let length_squared = v.fused_dot(v);
+    (v, length_squared, usable(length_squared))
+}
+
+/// The unit vector along `v` and whether `v` has a direction, in lanes.
+#[inline(always)]
+pub(crate) fn unit<S: Lanes>(v: V3<S>) -> (V3<S>, S::Mask) {
+    let (v, length_squared, ok) = in_range(v);
+    (v.scale(length_squared.fast_rsqrt()), ok)
+}
+
+/// [`Frame`] in lanes (`u` along the scratches, `w` the normal), with the lanes where it
+/// exists.
+#[derive(Clone, Copy)]
+pub(crate) struct LaneFrame<S: Lanes> {
+    pub(crate) u: V3<S>,
+    pub(crate) v: V3<S>,
+    pub(crate) w: V3<S>,
+    pub(crate) ok: S::Mask,
+}
+
+impl<S: Lanes> LaneFrame<S> {
+    #[inline(always)]
+    pub(crate) fn new(normal: V3<S>, tangent: V3<S>) -> Self {
+        let (w, normal_ok) = unit(normal);
+        let (tangent, tangent2, tangent_ok) = in_range(tangent);
+        let along = tangent.fused_dot(w);
+        let across = V3 {
+            x: w.x.neg_mul_add(along, tangent.x),
+            y: w.y.neg_mul_add(along, tangent.y),
+            z: w.z.neg_mul_add(along, tangent.z),
+        };
+        let across2 = across.fused_dot(across);
+        // A usable tangent is at least 2^-8 long squared, so this also makes `across` usable.
+        let ok = normal_ok & tangent_ok & across2.gt(S::splat(PARALLEL_SINE_SQUARED) * tangent2);
+        let u = across.scale(across2.fast_rsqrt());
+        Self { u, v: w.fused_cross(u), w, ok }
+    }
+
+    /// The components of `d` in this frame.
+    #[inline(always)]
+    pub(crate) fn to_local(self, d: V3<S>) -> V3<S> {
+        V3 { x: d.fused_dot(self.u), y: d.fused_dot(self.v), z: d.fused_dot(self.w) }
+    }
+
+    /// The vector with components `d` in this frame.
+    #[inline(always)]
+    pub(crate) fn to_world(self, d: V3<S>) -> V3<S> {
+        let (u, v, w) = (self.u, self.v, self.w);
+        V3 {
+            x: u.x.mul_add(d.x, v.x.mul_add(d.y, w.x * d.z)),
+            y: u.y.mul_add(d.x, v.y.mul_add(d.y, w.y * d.z)),
+            z: u.z.mul_add(d.x, v.z.mul_add(d.y, w.z * d.z)),
+        }
     }
 }
 

@@ -111,6 +111,61 @@ pub(crate) fn atan2_positive<S: Lanes>(y: S, x: S) -> S {
     S::select(y.gt(x), S::splat(FRAC_PI_2) - angle, angle)
 }
 
+/// `value` in every lane.
+#[inline(always)]
+pub(crate) fn splat<S: Lanes>(value: f32) -> S {
+    S::splat(value)
+}
+
+/// `-x`.
+#[inline(always)]
+pub(crate) fn negate<S: Lanes>(x: S) -> S {
+    S::splat(0.0) - x
+}
+
+/// `a / b` as `a` times [`Lanes::fast_recip`] of `b` (1e-6 relative): a vector division
+/// occupies the divider for 10-16 cycles, the estimate and its Newton step three operations.
+#[inline(always)]
+pub(crate) fn quotient<S: Lanes>(a: S, b: S) -> S {
+    a * b.fast_recip()
+}
+
+/// The lanes `mask` does not select.
+#[inline(always)]
+pub(crate) fn not<S: Lanes>(mask: S::Mask) -> S::Mask {
+    S::select(mask, S::splat(0.0), S::splat(1.0)).gt(S::splat(0.5))
+}
+
+/// Whether the lanes are finite (not NaN, not infinite).
+#[inline(always)]
+pub(crate) fn finite<S: Lanes>(x: S) -> S::Mask {
+    x.ge(S::splat(-f32::MAX)) & x.le(S::splat(f32::MAX))
+}
+
+/// Whether the lanes are finite and `>= 0`.
+#[inline(always)]
+pub(crate) fn finite_non_negative<S: Lanes>(x: S) -> S::Mask {
+    x.ge(S::splat(0.0)) & x.le(S::splat(f32::MAX))
+}
+
+/// `(cos, sin)` of `2 pi t` for `t` in `[0, 1]`, within 2e-7: the nearest quarter turn, then
+/// Taylor series of the rest (at most `pi/4`) to `x^9` and `x^8`.
+#[inline(always)]
+pub(crate) fn cos_sin_turns<S: Lanes>(t: S) -> (S, S) {
+    const SIN: [f32; 5] = [1.0 / 362_880.0, -1.0 / 5_040.0, 1.0 / 120.0, -1.0 / 6.0, 1.0];
+    const COS: [f32; 5] = [1.0 / 40_320.0, -1.0 / 720.0, 1.0 / 24.0, -0.5, 1.0];
+    let quarters = t * S::splat(4.0);
+    let quadrant = floor(quarters + S::splat(0.5));
+    let x = (quarters - quadrant) * S::splat(FRAC_PI_2);
+    let x2 = x * x;
+    let (c, s) = (horner(x2, &COS), horner(x2, &SIN) * x);
+    // Quadrant 0 to 4 (4 is a whole turn): rotate (c, s) by that many quarter turns.
+    let odd = (quadrant - S::splat(2.0) * floor(quadrant * S::splat(0.5))).gt(S::splat(0.5));
+    let (c, s) = (S::select(odd, negate(s), c), S::select(odd, c, s));
+    let half = quadrant.gt(S::splat(1.5)) & quadrant.lt(S::splat(3.5));
+    (S::select(half, negate(c), c), S::select(half, negate(s), s))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -190,5 +245,17 @@ mod tests {
         for (x, want) in [(2.5f32, 2.0f32), (-2.5, -3.0), (3.0, 3.0), (-0.0, 0.0), (0.99, 0.0), (-1.0, -1.0)] {
             assert_eq!(floor(x), want, "{x}");
         }
+    }
+
+    #[test]
+    fn cos_sin_turns_match_f64() {
+        let mut worst = 0.0f64;
+        for i in 0..=100_000 {
+            let t = i as f32 / 100_000.0;
+            let (c, s) = cos_sin_turns(t);
+            let angle = std::f64::consts::TAU * f64::from(t);
+            worst = worst.max((f64::from(c) - angle.cos()).abs()).max((f64::from(s) - angle.sin()).abs());
+        }
+        assert!(worst < 4e-7, "cos/sin: worst error {worst}");
     }
 }

@@ -1,5 +1,5 @@
 //! The mathematics both ellipsoid lobes share once normalized (beyond the paper; see
-//! `PAPER.md`, "Towards a BSDF"), in `f64`.
+//! `PAPER.md`, "Towards a BSDF"), in `f64` and in lanes.
 //!
 //! Eq. 9 and eq. 5 have one shape: for a unit direction at `x = cos(theta)` from the lobe's
 //! axis and azimuth `az` from its first tangent axis, the value is
@@ -11,7 +11,8 @@
 //!
 //! The azimuth is sampled through the stretch `tan(psi) = (B/A) tan(az)`, under which the
 //! density `1/k^2` is uniform (`d az / d psi = k^2 / (A B)`), so that what is left to tabulate,
-//! `k^2 I(k)` or `k^2 J(k)`, varies slowly: [`AzimuthTable`].
+//! `k^2 I(k)` or `k^2 J(k)`, varies slowly: [`AzimuthTable`]. The lane forms of the same
+//! functions stand beside them in [`lanes`].
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -168,6 +169,216 @@ impl AzimuthTable {
     }
 }
 
+/// The same functions in `f32` lanes, for the BSDFs' lane forms: closed forms through
+/// `crate::lane_math`'s `ln`, `exp` and `atan`, and the azimuth table normalized to 1.
+pub(crate) mod lanes {
+    use std::f64::consts::FRAC_PI_2;
+
+    use super::{AzimuthTable, BINS};
+    use crate::lane_math::{atan2_positive, floor, horner, ln, ln_1p, negate, quotient, splat};
+    use crate::lanes::Lanes;
+    use crate::point::zero;
+
+    /// The azimuth table of `crate::lobe` in `f32`: the CDF normalized to 1, each bin's mass, its
+    /// density factor (`mass A B / (4 width)`: the density per radian of azimuth is that over
+    /// `k^2`) and the cosine and sine of the stretched angle where it starts.
+    #[derive(Debug, Clone, PartialEq)]
+    pub(crate) struct AzimuthLanes {
+        a: f32,
+        b: f32,
+        /// `A^2`, `B^2` of the lobe's `k^2`.
+        a2: f32,
+        b2: f32,
+        pub(super) cdf: Vec<f32>,
+        /// Per bin, side by side for one 64-bit gather each: `(cdf, mass)` and the `(cos, sin)` of
+        /// the bin's starting angle.
+        start_mass: Vec<f32>,
+        start_trig: Vec<f32>,
+        density: Vec<f32>,
+        /// A guide table: `guide[j]` is the last bin starting at or below `j / BINS`, so the bin
+        /// of any `t` lies at most `guide_steps` bins after `guide[floor(t BINS)]`.
+        pub(super) guide: Vec<f32>,
+        pub(super) guide_steps: usize,
+    }
+
+    const BIN_WIDTH: f64 = FRAC_PI_2 / BINS as f64;
+
+    impl AzimuthLanes {
+        pub(crate) fn new(table: &AzimuthTable) -> Self {
+            let (a, b) = table.stretch();
+            let total = table.cdf()[BINS];
+            let mut cdf: Vec<f32> = table.cdf().iter().map(|&c| (c / total) as f32).collect();
+            cdf[BINS] = 1.0;
+            let mass: Vec<f32> = cdf.windows(2).map(|pair| pair[1] - pair[0]).collect();
+            let density = mass.iter().map(|&m| (0.25 * f64::from(m) / BIN_WIDTH * a * b) as f32).collect();
+            let start = |i: usize| i as f64 * BIN_WIDTH;
+            // The last bin with cdf <= j / BINS, the first of those the CDF can reach in that cell.
+            let guide: Vec<usize> = (0..BINS)
+                .map(|j| cdf[..BINS].partition_point(|&c| c <= j as f32 / BINS as f32).saturating_sub(1))
+                .collect();
+            let last_in_cell = |j: usize| {
+                let end = (j + 1) as f32 / BINS as f32;
+                cdf[..BINS].partition_point(|&c| c < end).saturating_sub(1)
+            };
+            let guide_steps = (0..BINS).map(|j| last_in_cell(j) - guide[j]).max().unwrap_or(0);
+            Self {
+                a: a as f32,
+                b: b as f32,
+                a2: (a * a) as f32,
+                b2: (b * b) as f32,
+                start_mass: (0..BINS).flat_map(|i| [cdf[i], mass[i]]).collect(),
+                start_trig: (0..BINS).flat_map(|i| [start(i).cos() as f32, start(i).sin() as f32]).collect(),
+                cdf,
+                density,
+                guide: guide.iter().map(|&g| g as f32).collect(),
+                guide_steps,
+            }
+        }
+
+        /// `(cos, sin)` of an azimuth drawn with `u` in `[0, 1)`, as the reference draws it: the
+        /// quadrant from `4u`, the bin (through a guide table), the stretched angle uniform in it.
+        #[inline(always)]
+        pub(crate) fn sample<S: Lanes>(&self, u: S) -> (S, S) {
+            const BELOW_ONE: f32 = 1.0 - f32::EPSILON / 2.0;
+            let scaled = u.max(zero()).min(splat(BELOW_ONE)) * splat(4.0);
+            let quadrant = floor(scaled);
+            let target = scaled - quadrant;
+            // The bin: from the guide table, then forward while the next bin starts at or below t.
+            let cell = floor(target * splat(BINS as f32)).min(splat((BINS - 1) as f32));
+            let mut bin = S::gather(&self.guide, cell);
+            for _ in 0..self.guide_steps {
+                let candidate = (bin + splat(1.0)).min(splat((BINS - 1) as f32));
+                bin = S::select(S::gather(&self.cdf, candidate).le(target), candidate, bin);
+            }
+            let (start, mass) = S::gather_pair(&self.start_mass, bin + bin);
+            let within =
+                S::select(mass.gt(zero()), quotient(target - start, mass).max(zero()).min(splat(1.0)), splat(0.5));
+            // psi = start + delta, delta < 6.2e-3: its cosine and sine to f32 precision by Taylor.
+            let delta = within * splat(BIN_WIDTH as f32);
+            let d2 = delta * delta;
+            let cos_delta = splat::<S>(1.0) - d2 * (splat::<S>(0.5) - d2 * splat(1.0 / 24.0));
+            let sin_delta = delta * (splat::<S>(1.0) - d2 * (splat::<S>(1.0 / 6.0) - d2 * splat(1.0 / 120.0)));
+            let (c0, s0) = S::gather_pair(&self.start_trig, bin + bin);
+            let (cos_psi, sin_psi) = (c0 * cos_delta - s0 * sin_delta, s0 * cos_delta + c0 * sin_delta);
+            // tan(az) = (A/B) tan(psi).
+            let (x, y) = (splat::<S>(self.b) * cos_psi, splat::<S>(self.a) * sin_psi);
+            let scale = (x * x + y * y).fast_rsqrt();
+            let (cos, sin) = (x * scale, y * scale);
+            // Quadrants 1 and 2 negate the cosine, 2 and 3 the sine.
+            let negative_cos = quadrant.gt(splat(0.5)) & quadrant.lt(splat(2.5));
+            let negative_sin = quadrant.gt(splat(1.5));
+            (S::select(negative_cos, negate(cos), cos), S::select(negative_sin, negate(sin), sin))
+        }
+
+        /// The density per radian with which [`Self::sample`] draws the azimuth of a direction
+        /// with tangent components `along`, `across` and that direction's `k^2`.
+        #[inline(always)]
+        pub(crate) fn density<S: Lanes>(&self, along: S, across: S, k2: S) -> S {
+            let psi = atan2_positive(splat::<S>(self.b) * across.abs(), splat::<S>(self.a) * along.abs());
+            let bin = floor(psi * splat((1.0 / BIN_WIDTH) as f32)).min(splat((BINS - 1) as f32));
+            quotient(S::gather(&self.density, bin), k2)
+        }
+
+        /// An azimuth drawn with `u` ([`Self::sample`]) and the lobe's `k^2` there.
+        #[inline(always)]
+        pub(crate) fn sample_with_k2<S: Lanes>(&self, u: S) -> (S, S, S) {
+            let (cos, sin) = self.sample(u);
+            (cos, sin, splat::<S>(self.a2) * cos * cos + splat::<S>(self.b2) * sin * sin)
+        }
+
+        /// The lobe's `k^2` of a direction with tangent components `along`, `across`.
+        #[inline(always)]
+        pub(crate) fn k_squared<S: Lanes>(&self, along: S, across: S) -> S {
+            k_squared(self.a2, self.b2, along, across)
+        }
+    }
+
+    /// `S(w) = sum w^n / (2n + 3)` of `crate::lobe` (its closed forms away from 0), with
+    /// `one_minus_w = 1 - w` passed in exactly.
+    #[inline(always)]
+    pub(crate) fn s_series<S: Lanes>(w: S, one_minus_w: S) -> S {
+        const SERIES: [f32; 10] = [
+            1.0 / 21.0,
+            1.0 / 19.0,
+            1.0 / 17.0,
+            1.0 / 15.0,
+            1.0 / 13.0,
+            1.0 / 11.0,
+            1.0 / 9.0,
+            1.0 / 7.0,
+            1.0 / 5.0,
+            1.0 / 3.0,
+        ];
+        let small = w.abs().lt(splat(0.1));
+        if S::all(small) {
+            return horner(w, &SERIES);
+        }
+        let r = w.abs().sqrt();
+        // atanh(r) = ln((1 + r)^2 / (1 - w)) / 2 for w > 0 (one logarithm; 1 - w passed in
+        // exactly); atan(r) for w < 0. Only the forms some lane needs are evaluated.
+        // (Functions, not closures: a closure is compiled without the SIMD features and would
+        // keep the lane operations from inlining.)
+        #[inline(always)]
+        fn positive<S: Lanes>(w: S, r: S, one_minus_w: S) -> S {
+            let one_plus_r = splat::<S>(1.0) + r;
+            quotient(splat::<S>(0.5).mul_add(ln(quotient(one_plus_r * one_plus_r, one_minus_w)), negate(r)), w * r)
+        }
+        #[inline(always)]
+        fn negative<S: Lanes>(w: S, r: S) -> S {
+            quotient(r - atan2_positive(r, splat(1.0)), negate(w) * r)
+        }
+        let closed = if S::all(w.gt(zero())) {
+            positive(w, r, one_minus_w)
+        } else if S::all(w.lt(zero())) {
+            negative(w, r)
+        } else {
+            S::select(w.gt(zero()), positive(w, r, one_minus_w), negative(w, r))
+        };
+        if S::all(w.abs().ge(splat(0.1))) { closed } else { S::select(small, horner(w, &SERIES), closed) }
+    }
+
+    /// `G(x) = int_0^x t^2 / (k^2 - m t^2) dt`, `m = k^2 - 1`.
+    #[cfg(test)]
+    pub(crate) fn microfacet_partial<S: Lanes>(k2: S, x: S) -> S {
+        microfacet_partial_with(k2, k2.fast_recip(), x)
+    }
+
+    /// `I(k) = G(1)`, the azimuthal marginal of the microfacet density.
+    #[inline(always)]
+    pub(crate) fn i_integral<S: Lanes>(k2: S, inverse_k2: S) -> S {
+        microfacet_partial_with(k2, inverse_k2, splat(1.0))
+    }
+
+    /// [`microfacet_partial`] with `1 / k^2` given.
+    #[inline(always)]
+    pub(crate) fn microfacet_partial_with<S: Lanes>(k2: S, inverse_k2: S, x: S) -> S {
+        let x2 = x * x;
+        let q = x2 + k2 * (splat::<S>(1.0) - x2);
+        x2 * x * inverse_k2 * s_series((k2 - splat(1.0)) * x2 * inverse_k2, q * inverse_k2)
+    }
+
+    /// `ln(k^2)` given `k^2` and `m = k^2 - 1`, accurate both near `k^2 = 1` and far from it.
+    #[inline(always)]
+    pub(crate) fn ln_k2<S: Lanes>(k2: S, m: S) -> S {
+        S::select(m.abs().lt(splat(0.5)), ln_1p(m), ln(k2))
+    }
+
+    /// `J(k) = ln(k^2) / (2 (k^2 - 1))`, `1/2` at `k = 1`.
+    #[inline(always)]
+    pub(crate) fn j_integral<S: Lanes>(k2: S) -> S {
+        let m = k2 - splat(1.0);
+        splat::<S>(0.5) * S::select(m.abs().gt(zero()), quotient(ln_k2(k2, m), m), splat(1.0))
+    }
+
+    /// `k^2` of a direction from its tangent components (`min(A^2, B^2)` along the axis).
+    #[inline(always)]
+    pub(crate) fn k_squared<S: Lanes>(a2: f32, b2: f32, along: S, across: S) -> S {
+        let s2 = along * along + across * across;
+        let value = quotient((splat::<S>(a2) * along).mul_add(along, splat::<S>(b2) * across * across), s2);
+        S::select(s2.gt(zero()), value, splat(a2.min(b2)))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -257,5 +468,45 @@ mod tests {
         let quadrants: Vec<(bool, bool)> =
             [0.1, 0.3, 0.6, 0.9].iter().map(|&u| table.sample(u)).map(|(c, s)| (c > 0.0, s > 0.0)).collect();
         assert_eq!(quadrants, vec![(true, true), (false, true), (false, false), (true, false)]);
+    }
+
+    #[test]
+    fn the_guide_table_finds_the_bin_of_every_target() {
+        for (a, b) in [(40.0, 10.0), (400.0, 10.0), (1.0, 1.0), (2.0, 1.333), (0.5, 3.0)] {
+            let table = lanes::AzimuthLanes::new(&AzimuthTable::new(a, b, i_integral));
+            assert!(table.guide_steps <= 4, "({a}, {b}): {} steps", table.guide_steps);
+            for i in 0..20_000 {
+                let t = i as f32 / 20_000.0;
+                let want = table.cdf[..BINS].partition_point(|&c| c <= t) - 1;
+                let cell = ((t * BINS as f32) as usize).min(BINS - 1);
+                let mut bin = table.guide[cell] as usize;
+                for _ in 0..table.guide_steps {
+                    if table.cdf[(bin + 1).min(BINS - 1)] <= t {
+                        bin = (bin + 1).min(BINS - 1);
+                    }
+                }
+                assert_eq!(bin, want, "({a}, {b}) t = {t}");
+            }
+        }
+    }
+
+    #[test]
+    fn lane_closed_forms_match_the_f64_forms() {
+        let mut worst = (0.0f64, 0.0f64, 0.0);
+        for i in 0..=4000 {
+            let k2 = 10f64.powf(-3.0 + 9.0 * f64::from(i) / 4000.0);
+            for x in [0.01f64, 0.2, 0.7, 0.95, 0.999, 1.0] {
+                let want = microfacet_partial(k2, x);
+                let got = f64::from(lanes::microfacet_partial(k2 as f32, x as f32));
+                let e = (got - want).abs() / want;
+                if e > worst.0 {
+                    worst = (e, k2, x);
+                }
+            }
+            let want = j_integral(k2);
+            let got = f64::from(lanes::j_integral(k2 as f32));
+            assert!((got - want).abs() <= 1e-6 * want, "J({k2}) = {got} vs {want}");
+        }
+        assert!(worst.0 < 1e-5, "G: worst relative error {worst:?}");
     }
 }

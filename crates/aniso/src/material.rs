@@ -53,6 +53,7 @@ impl Material {
     pub const SPECULAR_PER_PEAK: f32 = 0.9;
 
     /// A material from eq. 7's coefficients; each must be finite and `>= 0`, colours too, and
+    /// the model one with the local-shading form ([`crate::ModelKind::has_local_shading`]);
     /// together they must keep eq. 7 finite: `(d + k_d) (max C_d + k bound max C_s)` within
     /// `f32` (see [`Specular::bound`]).
     pub fn new(
@@ -63,6 +64,9 @@ impl Material {
         specular_colour: Vec3,
         model: Specular,
     ) -> Result<Self, ParamError> {
+        if !model.kind().has_local_shading() {
+            return Err(ParamError::NoLocalShading { model: model.kind().name() });
+        }
         let material = Self {
             ambient: non_negative("d", ambient)?,
             diffuse: non_negative("k_d", diffuse)?,

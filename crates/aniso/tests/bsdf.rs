@@ -222,7 +222,10 @@ fn furnace(form: Form, case: &Case) -> Result<(), String> {
             (f64::from(f.x) * f64::from(light.z), f64::from(pdf))
         };
         let accept = |value: f64| 1e-6f64.max(1e-5 * value.abs());
-        let albedo: f64 = over_cells(&|c, a| integrand(c, a).0, 4, 8, &accept).iter().sum();
+        let albedo_on = |cells: (usize, usize)| -> f64 {
+            over_cells(&|c, a| integrand(c, a).0, cells.0, cells.1, &accept).iter().sum()
+        };
+        let mut albedo = albedo_on((4, 8));
         let pdf_mass: f64 = over_cells(&|c, a| integrand(c, a).1, 4, 8, &accept).iter().sum();
         // Monte Carlo: the mean weight (failures count as 0) and the share of failures.
         let mut rng = Pcg64::seed_from_u64(11);
@@ -242,6 +245,11 @@ fn furnace(form: Form, case: &Case) -> Result<(), String> {
         let success = 1.0 - failed as f64 / n as f64;
         let success_error = (success * (1.0 - success) / n as f64).sqrt();
         let mut problems = Vec::new();
+        // A lobe narrower than the first cells can fool the cubature's error estimate (GGX with
+        // alpha 0.01 at 89 degrees): where the two disagree, integrate again from finer cells.
+        if (mean - albedo).abs() > 3.0 * error + 1e-4 {
+            albedo = albedo_on((16, 64));
+        }
         if albedo > 1.0 + 1e-3 {
             problems.push(format!("albedo {albedo} > 1"));
         }
@@ -279,19 +287,18 @@ fn the_ndf_is_normalized_and_proportional_to_phi() {
 }
 
 #[test]
-fn takagi_is_reciprocal() {
+fn the_microfacet_models_are_reciprocal() {
     let mut rng = Pcg64::seed_from_u64(5);
     let unit_above = |rng: &mut Pcg64| {
         Vec3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(0.02..1.0)).normalize()
     };
-    for &(a, b, c) in &PARAMETERS {
-        let bsdf =
-            Bsdf::conductor(Specular::Takagi(Microfacet::new(a, b, c).unwrap()), Vec3::new(0.9, 0.6, 0.3)).unwrap();
+    for model in models().into_iter().filter(|m| !matches!(m, Specular::Ohira(_))) {
+        let bsdf = Bsdf::conductor(model, Vec3::new(0.9, 0.6, 0.3)).unwrap();
         for _ in 0..500 {
             let (l, e, t) = (unit_above(&mut rng), unit_above(&mut rng), Vec3::new(rng.random(), rng.random(), 0.0));
             let (forward, backward) = (bsdf.eval(Vec3::Z, t, l, e), bsdf.eval(Vec3::Z, t, e, l));
             let scale = forward.max_element().max(1e-30);
-            assert!((forward - backward).abs().max_element() <= 1e-5 * scale, "({a},{b},{c}): {forward} vs {backward}");
+            assert!((forward - backward).abs().max_element() <= 1e-5 * scale, "{model:?}: {forward} vs {backward}");
         }
     }
 }

@@ -91,6 +91,7 @@ fn eval_batch(model: &Specular, level: Level, batch: &ShadingBatch<'_>, out: &mu
     match model {
         Specular::Takagi(m) => m.eval_batch_at(level, batch, out),
         Specular::Ohira(m) => m.eval_batch_at(level, batch, out),
+        Specular::Ggx(_) => unreachable!("GGX has no local-shading form"),
     }
 }
 

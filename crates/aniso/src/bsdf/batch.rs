@@ -1,11 +1,44 @@
 //! The BSDF over structure-of-arrays batches, at every SIMD level (the lane form of
-//! `super::lanes`). Every length is checked before anything is written.
+//! `super::kernels`). Every length is checked before anything is written.
 
 use super::Bsdf;
-use super::lanes::{EvalKernel, EvalPdfKernel, PdfKernel, SampleKernel};
+use super::kernels::{EvalKernel, EvalPdfKernel, PdfKernel, SampleKernel, Shape};
 use crate::error::BatchError;
+use crate::reflection::{Reflection, SchlickLanes, Visit};
 use crate::simd::{self, Level};
 use crate::soa::{ShadingBatch, Soa3, Soa3Mut, check_length};
+
+/// A batch of one kernel over the reflection a BSDF holds: `simd::run` at `level` with the
+/// kernel made for the reflection's type.
+struct Run<'a, 'b, const K: usize> {
+    level: Level,
+    input: &'a ShadingBatch<'b>,
+    out: [&'a mut [f32]; K],
+    fresnel: &'a SchlickLanes,
+}
+
+/// A [`Visit`] for each kernel: the reflection's type picks the monomorphized kernel.
+macro_rules! kernel_runs {
+    ($($visitor:ident: $kernel:ident, $outputs:literal;)*) => {$(
+        struct $visitor<'a, 'b>(Run<'a, 'b, $outputs>);
+
+        impl Visit for $visitor<'_, '_> {
+            type Output = Result<(), BatchError>;
+
+            fn visit<R: Reflection>(self, reflection: &R) -> Self::Output {
+                let Run { level, input, out, fresnel } = self.0;
+                simd::run(level, &$kernel(Shape { reflection, fresnel }), input, out)
+            }
+        }
+    )*};
+}
+
+kernel_runs! {
+    EvalRun: EvalKernel, 3;
+    PdfRun: PdfKernel, 1;
+    EvalPdfRun: EvalPdfKernel, 4;
+    SampleRun: SampleKernel, 7;
+}
 
 /// The inputs of a batch of samples: normal, tangent, view, and two uniform numbers in
 /// `[0, 1)` per point.
@@ -58,7 +91,7 @@ impl Bsdf {
     pub fn eval_batch_at(&self, level: Level, input: &ShadingBatch<'_>, out: Soa3Mut<'_>) -> Result<(), BatchError> {
         let n = input.checked_len()?;
         out.check(["out.r", "out.g", "out.b"], n)?;
-        simd::run(level, &EvalKernel(&self.lanes), input, [out.x, out.y, out.z])
+        self.reflector.visit(EvalRun(self.run(level, input, [out.x, out.y, out.z])))
     }
 
     /// `out[i] = pdf(L_i | E_i)`, at [`simd::active_level`].
@@ -70,7 +103,7 @@ impl Bsdf {
     pub fn pdf_batch_at(&self, level: Level, input: &ShadingBatch<'_>, out: &mut [f32]) -> Result<(), BatchError> {
         let n = input.checked_len()?;
         check_length("pdf", out.len(), n)?;
-        simd::run(level, &PdfKernel(&self.lanes), input, [out])
+        self.reflector.visit(PdfRun(self.run(level, input, [out])))
     }
 
     /// [`Self::eval_batch`] and [`Self::pdf_batch`] in one pass (what a path tracer's light
@@ -91,7 +124,7 @@ impl Bsdf {
         let n = input.checked_len()?;
         f.check(["f.r", "f.g", "f.b"], n)?;
         check_length("pdf", pdf.len(), n)?;
-        simd::run(level, &EvalPdfKernel(&self.lanes), input, [f.x, f.y, f.z, pdf])
+        self.reflector.visit(EvalPdfRun(self.run(level, input, [f.x, f.y, f.z, pdf])))
     }
 
     /// One sample per point, at [`simd::active_level`].
@@ -113,11 +146,17 @@ impl Bsdf {
             light: Soa3::new(input.u1, input.u2, input.u1),
             view: input.view,
         };
-        simd::run(
-            level,
-            &SampleKernel(&self.lanes),
-            &driven,
-            [light.x, light.y, light.z, pdf, weight.x, weight.y, weight.z],
-        )
+        let out = [light.x, light.y, light.z, pdf, weight.x, weight.y, weight.z];
+        self.reflector.visit(SampleRun(self.run(level, &driven, out)))
+    }
+
+    /// The batch of `input` into `out` at `level`, with this BSDF's Fresnel term.
+    fn run<'a, 'b, const K: usize>(
+        &'a self,
+        level: Level,
+        input: &'a ShadingBatch<'b>,
+        out: [&'a mut [f32]; K],
+    ) -> Run<'a, 'b, K> {
+        Run { level, input, out, fresnel: &self.fresnel_lanes }
     }
 }

@@ -7,17 +7,18 @@
 //! or `E` is below the surface, or any input is degenerate, `f = 0` and `pdf = 0`, and a
 //! sample fails, so that `int pdf dw` is the share of successful samples.
 //!
-//! - **Takagi** (eq. 9 as an NDF): `f = F(E.h) D(h) G2(L, E) / (4 |n.L| |n.E|)`,
-//!   `h = normalize(L + E)`, `D = phi / Z` ([`TakagiNdf`]), Smith's height-correlated
-//!   `G2 = 1 / (1 + Lambda(L) + Lambda(E))`. Reciprocal. Sampling draws `h` with density
-//!   `D cos(theta_h)` and reflects `E` about it: `pdf = p(h) / (4 |E.h|)`.
-//! - **Ohira** (eq. 5 as a lobe): `f = F(E.h) psi(L) / Z_psi` about the mirror direction of
-//!   the eye, `R = 2(n.E)n - E` (eq. 5 with `L` and `E` exchanged so that `L` can be sampled
-//!   from `E`), in the frame `W = R`, `V = normalize(W x T)`, `U = V x W` ([`OhiraLobe`]). Not
-//!   reciprocal, in either order: the lobe follows the mirror direction of one of the two.
+//! - **microfacet models** (Takagi's eq. 9 as an NDF, GGX): the conductor of
+//!   [`crate::reflection::conductor`], `f = F(E.h) D(h) G2(L, E) / (4 |n.L| |n.E|)`, Smith's
+//!   height-correlated `G2`. Reciprocal. Takagi's `h` is drawn with density `D cos(theta_h)`,
+//!   GGX's from its visible normals; `pdf = p(h) / (4 |E.h|)`.
+//! - **lobe models** (Ohira's eq. 5): a normalized lobe about the mirror direction of the eye
+//!   ([`crate::reflection::mirror`]), `f = F(E.h) psi(L) / Z_psi`. Not reciprocal.
 //! - `F` is a conductor's Schlick Fresnel ([`Schlick`], [`Metal`]).
 //!
-//! The azimuth of either lobe is sampled from a table (piecewise constant in a stretched
+//! Which model a BSDF holds is the registry's business ([`crate::model`]); this module runs
+//! any of them through [`crate::reflection::Reflection`].
+//!
+//! The azimuth of Takagi's and Ohira's lobes is sampled from a table (piecewise constant in a stretched
 //! angle), so the sampling density differs slightly from `D cos` or `psi / Z`: `pdf` returns
 //! exactly the density sampled (the estimator stays unbiased), while `f` keeps the exact
 //! lobe.
@@ -31,17 +32,13 @@ use glam::{DVec3, Vec3};
 
 use crate::error::ParamError;
 use crate::frame::{Frame, direction};
-use crate::microfacet::TakagiNdf;
-use crate::model::Specular;
-use crate::ohira::OhiraLobe;
+use crate::model::{Reflector, Specular};
+use crate::reflection::{Reflection, SchlickLanes, Visit};
 
 mod batch;
-pub mod fresnel;
-mod lanes;
+mod kernels;
 
-/// The lane forms of the lobes' shared integrals, for the Smith table's builder.
-pub(crate) use lanes::{microfacet_partial_with, s_series};
-
+pub use crate::reflection::fresnel;
 pub use batch::{SampleBatch, SampleOut};
 
 /// The agreement of the batches (every SIMD level) with the `f64` reference, for `f` and
@@ -57,21 +54,15 @@ pub use batch::{SampleBatch, SampleOut};
 pub const TOLERANCE: f32 = 5e-3;
 pub use fresnel::{Metal, Schlick};
 
-/// A model's normalized lobe, made from the one list of models ([`Specular`]).
-#[derive(Debug, Clone, PartialEq)]
-enum Lobe {
-    Takagi(Box<TakagiNdf>),
-    Ohira(OhiraLobe),
-}
-
-/// A conductor BSDF of either model. Immutable; share it between threads freely.
+/// A conductor BSDF of any model with the BSDF form. Immutable; share it between threads
+/// freely.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Bsdf {
     model: Specular,
-    lobe: Lobe,
     fresnel: Schlick,
-    /// The same in `f32`, for the batches.
-    lanes: lanes::BsdfLanes,
+    /// The model's shape with its tables, in `f64` and in `f32`.
+    reflector: Reflector,
+    fresnel_lanes: SchlickLanes,
 }
 
 /// A drawn direction: `light` unit, `pdf` as [`Bsdf::pdf`] gives it, `weight = f |n.L| / pdf`.
@@ -110,27 +101,16 @@ impl Local {
     }
 }
 
-/// Ohira's lobe frame about the eye's mirror direction `R = (-e_u, -e_v, e_w)`:
-/// `W = R`, `V = normalize(W x T)` with `T = u`, `U = V x W`; where `R` is parallel to the
-/// scratches, `V = normalize(W x N)` (as the `Ohira` model does).
-fn lobe_frame(view: DVec3) -> (DVec3, DVec3, DVec3) {
-    let w = DVec3::new(-view.x, -view.y, view.z);
-    let across = w.cross(DVec3::X);
-    let v = if across.length_squared() > 1e-20 { across.normalize() } else { w.cross(DVec3::Z).normalize() };
-    (v.cross(w), v, w)
-}
-
 impl Bsdf {
-    /// A conductor with Schlick's Fresnel of `f0` (each component in `[0, 1]`), for either
-    /// model; builds the model's tables (azimuth, and Smith's `Lambda` for Takagi).
+    /// A conductor with Schlick's Fresnel of `f0` (each component in `[0, 1]`); builds the
+    /// model's tables (for Takagi: the azimuth, Smith's `Lambda` and the sampler's starts).
     pub fn conductor(model: Specular, f0: Vec3) -> Result<Self, ParamError> {
-        let fresnel = Schlick::new(f0)?;
-        let lobe = match &model {
-            Specular::Takagi(m) => Lobe::Takagi(Box::new(TakagiNdf::new(m))),
-            Specular::Ohira(m) => Lobe::Ohira(OhiraLobe::new(m)),
-        };
-        let lanes = lanes::BsdfLanes::new(&lobe, &fresnel);
-        Ok(Self { model, lobe, fresnel, lanes })
+        Ok(Self::with_fresnel(model, Schlick::new(f0)?))
+    }
+
+    /// A conductor with the Fresnel term `fresnel`; builds the model's tables.
+    pub fn with_fresnel(model: Specular, fresnel: Schlick) -> Self {
+        Self { model, fresnel, reflector: model.reflector(), fresnel_lanes: fresnel.lanes() }
     }
 
     /// A conductor of a measured metal ([`Metal::f0`]).
@@ -155,19 +135,8 @@ impl Bsdf {
         }
         let h = (light + view).normalize();
         let fresnel = self.fresnel.eval(view.dot(h));
-        match &self.lobe {
-            Lobe::Takagi(ndf) => {
-                let d = ndf.phi(h) / ndf.normalization();
-                let g2 = 1.0 / (1.0 + ndf.lambda(light) + ndf.lambda(view));
-                let f = fresnel * (d * g2 / (4.0 * light.z * view.z));
-                (f, if with_pdf { ndf.sample_density(h) / (4.0 * view.dot(h)) } else { 0.0 })
-            }
-            Lobe::Ohira(lobe) => {
-                let (u, v, w) = lobe_frame(view);
-                let d = DVec3::new(light.dot(u), light.dot(v), light.dot(w));
-                (fresnel * (lobe.psi(d) / lobe.normalization()), if with_pdf { lobe.sample_density(d) } else { 0.0 })
-            }
-        }
+        let (value, pdf) = self.reflector.visit(ValuePdf { light, view, h, with_pdf });
+        (fresnel * value, pdf)
     }
 
     /// The shared body of the public evaluations.
@@ -227,21 +196,7 @@ impl Bsdf {
             return None;
         }
         let (u1, u2) = (f64::from(u1), f64::from(u2));
-        let light = match &self.lobe {
-            Lobe::Takagi(ndf) => {
-                let h = ndf.sample(u1, u2);
-                let eh = e.dot(h);
-                if !(eh > 0.0) {
-                    return None;
-                }
-                h * (2.0 * eh) - e
-            }
-            Lobe::Ohira(lobe) => {
-                let (u, v, w) = lobe_frame(e);
-                let d = lobe.sample(u1, u2);
-                u * d.x + v * d.y + w * d.z
-            }
-        };
+        let light = self.reflector.visit(Sample { view: e, u1, u2 })?;
         if !(light.z > 0.0) {
             return None;
         }
@@ -253,6 +208,35 @@ impl Bsdf {
         }
         let weight = (f.as_dvec3() * cos / f64::from(pdf)).as_vec3();
         weight.is_finite().then_some(BsdfSample { light: world, pdf, weight })
+    }
+}
+
+/// The `f64` value and pdf of [`Reflection::value_pdf`] for the BSDF's model.
+struct ValuePdf {
+    light: DVec3,
+    view: DVec3,
+    h: DVec3,
+    with_pdf: bool,
+}
+
+impl Visit for ValuePdf {
+    type Output = (f64, f64);
+    fn visit<R: Reflection>(self, reflection: &R) -> (f64, f64) {
+        reflection.value_pdf(self.light, self.view, self.h, self.with_pdf)
+    }
+}
+
+/// A light direction drawn by [`Reflection::sample`] for the BSDF's model.
+struct Sample {
+    view: DVec3,
+    u1: f64,
+    u2: f64,
+}
+
+impl Visit for Sample {
+    type Output = Option<DVec3>;
+    fn visit<R: Reflection>(self, reflection: &R) -> Option<DVec3> {
+        reflection.sample(self.view, self.u1, self.u2)
     }
 }
 

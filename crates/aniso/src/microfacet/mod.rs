@@ -14,6 +14,8 @@ use crate::lanes::{Lanes, V3};
 use crate::limits::{MIN_HALF_VECTOR_LENGTH_SQUARED, is_usable_length_squared};
 use crate::point::{Kernel, Point, ellipsoid_chord, guarded_quotient, point, zero};
 
+pub(crate) mod distribution;
+mod inversion;
 pub mod ndf;
 mod smith_table;
 

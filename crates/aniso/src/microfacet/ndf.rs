@@ -5,7 +5,7 @@
 use glam::DVec3;
 
 use super::Microfacet;
-use super::smith_table;
+use super::{inversion, smith_table};
 use crate::lobe::{AzimuthTable, i_integral, k_squared, microfacet_partial, s_series};
 use crate::simd::Level;
 use crate::smith::{Ndf, SmithTable};
@@ -82,7 +82,7 @@ impl TakagiNdf {
     pub fn sample(&self, u1: f64, u2: f64) -> DVec3 {
         let (cos_az, sin_az) = self.azimuth.sample(u1);
         let k2 = self.k_squared(cos_az, sin_az);
-        let x = invert_cdf(k2, u2.clamp(0.0, 1.0));
+        let x = inversion::invert_cdf(k2, u2.clamp(0.0, 1.0));
         let sin = ((1.0 - x) * (1.0 + x)).max(0.0).sqrt();
         DVec3::new(sin * cos_az, sin * sin_az, x)
     }
@@ -120,40 +120,6 @@ impl Ndf for TakagiNdf {
     }
 }
 
-/// The `x` in `[0, 1]` with `G(x) = u G(1)`, `G` of [`microfacet_partial`].
-fn invert_cdf(k2: f64, u: f64) -> f64 {
-    let total = microfacet_partial(k2, 1.0);
-    let target = u * total;
-    // Start from the closed-form inverse of the neighbouring density x / (k^2 - m x^2).
-    let w = (k2 - 1.0) / k2;
-    let mut x = if w.abs() < 1e-12 { u.sqrt() } else { (-(u * (-w).ln_1p()).exp_m1() / w).max(0.0).sqrt() };
-    let (mut lo, mut hi) = (0.0f64, 1.0f64);
-    for _ in 0..100 {
-        let residual = microfacet_partial(k2, x) - target;
-        // Converged to 1e-13 of the CDF (Newton gets there in about six steps).
-        if residual.abs() <= 1e-13 * total {
-            return x;
-        }
-        if residual > 0.0 {
-            hi = x;
-        } else {
-            lo = x;
-        }
-        let x2 = x * x;
-        let slope = x2 / (x2 + k2 * (1.0 - x2));
-        let mut next = if slope > 0.0 { x - residual / slope } else { 0.5 * (lo + hi) };
-        if !(next > lo && next < hi) {
-            next = 0.5 * (lo + hi);
-        }
-        // At the rounding floor of x or of the bracket.
-        if (next - x).abs() <= 2e-16 * x || hi - lo <= 2e-16 {
-            return next.clamp(0.0, 1.0);
-        }
-        x = next;
-    }
-    x.clamp(0.0, 1.0)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -177,16 +143,5 @@ mod tests {
         }
         // The sphere a = b = c: phi = 2c cos, Z = 4 pi c / 3 exactly.
         assert!((ndf(2.0, 2.0, 2.0).normalization() - 8.0 * std::f64::consts::PI / 3.0).abs() < 1e-9);
-    }
-
-    #[test]
-    fn the_conditional_inverse_is_exact() {
-        for k2 in [0.25, 1.0, 4.0, 100.0, 160000.0] {
-            for u in [0.0, 1e-6, 0.1, 0.5, 0.9, 0.999999, 1.0] {
-                let x = invert_cdf(k2, u);
-                let cdf = microfacet_partial(k2, x) / microfacet_partial(k2, 1.0);
-                assert!((cdf - u).abs() < 1e-10, "k^2 {k2}, u {u}: x {x}, cdf {cdf}");
-            }
-        }
     }
 }

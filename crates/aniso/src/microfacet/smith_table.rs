@@ -1,15 +1,17 @@
 //! Smith's table of eq. 9's NDF ([`SmithTable`]), built in lanes at the best SIMD level:
 //! the rows (`theta_w`) side by side in lanes, each entry the azimuth quadrature of
 //! [`crate::smith`] over the closed-form inner integral of [`TakagiNdf`]'s
-//! `facing_away` (the same formulas, in `f32`).
+//! `facing_away` (the same formulas, in `f32`); and the table as the BSDF's lanes read it
+//! ([`SmithLanes`]).
 
 use super::TakagiNdf;
-use crate::bsdf::{microfacet_partial_with, s_series};
-use crate::lanes::Lanes;
+use crate::lane_math::splat;
+use crate::lanes::{Lanes, V3};
+use crate::lobe::lanes::{microfacet_partial_with, s_series};
 use crate::lobe::s_series as s_series_f64;
 use crate::point::zero;
 use crate::simd::{Level, Sweep, sweep};
-use crate::smith::{AwayNodes, COLUMNS, Columns, Ndf, ROWS, SmithTable, azimuth_rule};
+use crate::smith::{AwayNodes, COLUMNS, Columns, FIRST_OCTAVE, Ndf, OCTAVE_STEPS, ROWS, SmithTable, azimuth_rule};
 
 /// One node of a column's quadrature, in `f32`.
 struct Node {
@@ -104,6 +106,86 @@ impl Sweep for Build {
     }
 }
 
+/// Smith's table for the lanes: per cell of the bilinear interpolation, its four corners as
+/// 16-bit floats in one 64-bit record (one gather per lookup), the table scaled by a power of
+/// two into the 16-bit range. Relative rounding 2^-11 of `T`, far inside `crate::bsdf::TOLERANCE`.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct SmithLanes {
+    /// Record `i COLUMNS + j`: `T` at `(i, j)`, `(i, j + 1)`, `(i + 1, j)`, `(i + 1, j + 1)`,
+    /// lowest bits first.
+    cells: Vec<u64>,
+    /// What turns a decoded record back into `T` (see `crate::lanes::decode_f16`).
+    multiplier: f32,
+    /// `r^2 - 1` and `sqrt(r + 1) COLUMNS` of the column coordinate, and whether it starts
+    /// from `y`.
+    ratio_squared_minus_one: f32,
+    column_scale: f32,
+    swapped: bool,
+}
+
+impl SmithLanes {
+    pub(crate) fn new(table: &SmithTable) -> Self {
+        let columns = table.columns();
+        let r = columns.ratio;
+        let values = table.values();
+        // The largest value to [2^14, 2^15): binary16 holds up to 65504.
+        let largest = values.iter().copied().filter(|v| v.is_finite()).fold(0.0f64, f64::max);
+        let exponent = if largest > 0.0 { (14 - largest.log2().floor() as i32).clamp(-15, 126) } else { 0 };
+        let scale = 2f64.powi(exponent);
+        let half = |v: f64| u64::from(half::f16::from_f64((v * scale).clamp(0.0, 65504.0)).to_bits());
+        let at = |i: usize, j: usize| half(values[i * (COLUMNS + 1) + j]);
+        let cells = (0..ROWS - 1)
+            .flat_map(|i| (0..COLUMNS).map(move |j| (i, j)))
+            .map(|(i, j)| at(i, j) | at(i, j + 1) << 16 | at(i + 1, j) << 32 | at(i + 1, j + 1) << 48)
+            .collect();
+        Self {
+            cells,
+            multiplier: (2f64.powi(112) / scale) as f32,
+            ratio_squared_minus_one: (r * r - 1.0) as f32,
+            column_scale: ((r + 1.0).sqrt() * COLUMNS as f64) as f32,
+            swapped: columns.swapped,
+        }
+    }
+
+    /// `cos(theta_w) Lambda(w) = sin(theta_w) T` for a unit local `w` with `w.z > 0`, by
+    /// [`SmithTable::lambda`]'s interpolation, with no division: `G2 / (4 L.z E.z) = 1 / (4
+    /// (L.z E.z + E.z cos_lambda(L) + L.z cos_lambda(E)))`. Finite for every `w`.
+    #[inline(always)]
+    pub(crate) fn cos_lambda<S: Lanes>(&self, w: V3<S>) -> S {
+        let one = splat::<S>(1.0);
+        // Kept above 2^-120 so that its 1/sqrt stays finite; sin and s are then 0 at the normal.
+        let tangent2 = w.x.mul_add(w.x, w.y * w.y).max(splat(f32::from_bits(0x0380_0000)));
+        let inverse_sin = tangent2.rsqrt_estimate();
+        let sin = tangent2 * inverse_sin;
+        // At most 2^60 (NaN or negative only in lanes masked out later: the row's clamps
+        // keep them in the table).
+        let mu = w.z * inverse_sin;
+        // The float bits of mu as a number, 2^23 (127 + e + f) for mu = 2^e (1 + f): rows
+        // uniform in e + f.
+        let row = (mu.bits_to_float().mul_add(
+            splat(OCTAVE_STEPS as f32 / 8_388_608.0),
+            splat(-((OCTAVE_STEPS as i32 * (127 + FIRST_OCTAVE)) as f32)),
+        ))
+        .max(zero())
+        .min(splat((ROWS - 1) as f32));
+        // sqrt(v) = s sqrt((r + 1) / (h + 1)), h = sqrt(1 + (r^2 - 1) s^2), s = sin(az).
+        let across = if self.swapped { w.x } else { w.y };
+        let s = across.abs() * inverse_sin;
+        let x = (splat::<S>(self.ratio_squared_minus_one) * s).mul_add(s, one);
+        let h = x * x.rsqrt_estimate();
+        // At most COLUMNS up to the estimates' rounding (j is clamped below).
+        let column = s * splat::<S>(self.column_scale) * (h + one).rsqrt_estimate();
+        // Both coordinates are >= 0, so truncation is their floor.
+        let i = row.truncate().min(splat((ROWS - 2) as f32));
+        let j = column.truncate().min(splat((COLUMNS - 1) as f32));
+        let (fx, fy) = (row - i, column - j);
+        let [t00, t01, t10, t11] = S::gather_f16x4(&self.cells, i.mul_add(splat(COLUMNS as f32), j), self.multiplier);
+        let t0 = fy.mul_add(t01 - t00, t00);
+        let t1 = fy.mul_add(t11 - t10, t10);
+        sin * fx.mul_add(t1 - t0, t0)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -140,6 +222,32 @@ mod tests {
             let ndf = TakagiNdf::new(&Microfacet::new(a, b, c).unwrap());
             let columns = ndf.smith_table().columns();
             assert!(columns.ratio.is_finite() && columns.ratio >= 1.0, "({a},{b},{c}): {columns:?}");
+        }
+    }
+
+    /// The 16-bit records hold every value of Smith's table to binary16's rounding (2^-11
+    /// relative; absolute below its normal range), each corner where the lookup expects it.
+    #[test]
+    fn smith_records_hold_the_table_to_half_precision() {
+        for (a, b, c) in [(1.0, 4.0, 40.0), (0.1, 4.0, 40.0), (4.0, 4.0, 40.0), (1.0, 1.0, 1.0), (20.0, 30.0, 40.0)] {
+            let ndf = TakagiNdf::new(&crate::Microfacet::new(a, b, c).unwrap());
+            let (table, lanes) = (ndf.smith_table(), SmithLanes::new(ndf.smith_table()));
+            let largest = table.values().iter().copied().fold(0.0, f64::max);
+            let value = |i: usize, j: usize| table.values()[i * (COLUMNS + 1) + j];
+            for i in 0..ROWS - 1 {
+                for j in 0..COLUMNS {
+                    let record = lanes.cells[i * COLUMNS + j];
+                    let corners = [value(i, j), value(i, j + 1), value(i + 1, j), value(i + 1, j + 1)];
+                    for (part, want) in corners.into_iter().enumerate() {
+                        let got = f64::from(crate::lanes::decode_f16(record >> (16 * part), lanes.multiplier));
+                        let bound = want.abs() * 2f64.powi(-11) + largest * 2f64.powi(-38);
+                        assert!(
+                            (got - want).abs() <= bound,
+                            "({a}, {b}, {c}) cell ({i}, {j}) corner {part}: {got} vs {want}"
+                        );
+                    }
+                }
+            }
         }
     }
 }

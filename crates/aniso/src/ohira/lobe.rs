@@ -1,11 +1,17 @@
 //! Ohira's lobe normalized (beyond the paper): the ellipsoid chord of eq. 5 as a density of
 //! directions about its axis, `psi / Z_psi`, and its importance sampling, in `f64`, in the
-//! lobe frame (`x` along `U`, `y` along `V`, `z` along `W`, the axis).
+//! lobe frame (`x` along `U`, `y` along `V`, `z` along `W`, the axis); and the same in lanes
+//! ([`OhiraMirrorLobe`]).
 
 use glam::DVec3;
 
 use super::Ohira;
+use crate::lane_math::{exp_m1, negate, quotient, splat};
+use crate::lanes::{Lanes, V3};
+use crate::lobe::lanes::{AzimuthLanes, j_integral as j_integral_lanes, ln_k2};
 use crate::lobe::{AzimuthTable, j_integral, k_squared};
+use crate::point::zero;
+use crate::reflection::MirrorLobe;
 
 /// `psi(d) = 2r x / (x^2 + k^2 (1 - x^2))`, `x = d.W`, normalized over the hemisphere about
 /// `W`: `Z_psi = 2r int_0^{2 pi} J(k(az)) daz`, `J(k) = ln(k) / (k^2 - 1)`.
@@ -73,6 +79,82 @@ impl OhiraLobe {
         let q = d.z * d.z + self.a2 * d.x * d.x + self.b2 * d.y * d.y;
         self.azimuth.density(d.x, d.y, k2) * d.z / (q * j_integral(k2))
     }
+}
+
+/// Ohira's lobe with its tables, in `f64` and in `f32`, as the mirror lobe of its BSDF.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct OhiraMirrorLobe {
+    lobe: OhiraLobe,
+    /// `A^2`, `B^2` in `f32`.
+    a2: f32,
+    b2: f32,
+    /// `psi / Z_psi = psi_scale d_z / q`, `psi_scale = 2r / Z_psi`.
+    psi_scale: f32,
+    azimuth: AzimuthLanes,
+}
+
+impl OhiraMirrorLobe {
+    /// The normalized lobe of `model` and its tables.
+    pub(crate) fn new(model: &Ohira) -> Self {
+        let lobe = OhiraLobe::new(model);
+        let (a, b) = lobe.azimuth().stretch();
+        Self {
+            a2: (a * a) as f32,
+            b2: (b * b) as f32,
+            psi_scale: (lobe.two_r() / lobe.normalization()) as f32,
+            azimuth: AzimuthLanes::new(lobe.azimuth()),
+            lobe,
+        }
+    }
+}
+
+impl MirrorLobe for OhiraMirrorLobe {
+    fn value(&self, d: DVec3) -> f64 {
+        self.lobe.psi(d) / self.lobe.normalization()
+    }
+
+    fn density(&self, d: DVec3) -> f64 {
+        self.lobe.sample_density(d)
+    }
+
+    fn sample(&self, u1: f64, u2: f64) -> DVec3 {
+        self.lobe.sample(u1, u2)
+    }
+
+    #[inline(always)]
+    fn value_density_lanes<S: Lanes, const PDF: bool>(&self, d: V3<S>) -> (S, S) {
+        let q = d.z.mul_add(d.z, (splat::<S>(self.a2) * d.x).mul_add(d.x, splat::<S>(self.b2) * d.y * d.y));
+        let value = splat::<S>(self.psi_scale) * d.z * q.fast_recip();
+        let density = if PDF {
+            let k2 = self.azimuth.k_squared(d.x, d.y);
+            quotient(self.azimuth.density(d.x, d.y, k2) * d.z, q * j_integral_lanes(k2))
+        } else {
+            zero()
+        };
+        (value, density)
+    }
+
+    #[inline(always)]
+    fn sample_lanes<S: Lanes>(&self, u1: S, u2: S) -> V3<S> {
+        let (cos_az, sin_az, k2) = self.azimuth.sample_with_k2(u1);
+        let u = u2.max(zero()).min(splat(1.0));
+        // The conditional CDF inverted for x^2 and for 1 - x^2 (each accurate where it is
+        // small).
+        let m = k2 - splat(1.0);
+        let log_k2 = ln_k2(k2, m);
+        let x2 = inverse_log_cdf(k2, m, log_k2, u);
+        let y2 =
+            S::select(m.abs().gt(zero()), quotient(exp_m1((splat::<S>(1.0) - u) * log_k2), m), splat::<S>(1.0) - u);
+        let (x, sin) = (x2.max(zero()).min(splat(1.0)).sqrt(), y2.max(zero()).min(splat(1.0)).sqrt());
+        V3 { x: sin * cos_az, y: sin * sin_az, z: x }
+    }
+}
+
+/// `x^2` with `ln(1 - w x^2) / ln(1 - w) = u`, `w = m / k^2`: the inverse CDF of the density
+/// `x / (k^2 - m x^2)` (Ohira's conditional).
+#[inline(always)]
+fn inverse_log_cdf<S: Lanes>(k2: S, m: S, log_k2: S, u: S) -> S {
+    S::select(m.abs().gt(zero()), quotient(negate(exp_m1(negate(u) * log_k2)) * k2, m), u)
 }
 
 #[cfg(test)]

@@ -1,18 +1,20 @@
 //! The BSDF issue's parameter sets, shared by the BSDF test suites.
 
-use aniso::{Microfacet, Ohira, Specular};
+use aniso::{Ggx, Microfacet, Ohira, Specular};
 
 /// Takagi `(a, b, c)`; Ohira gets `(a, b, c/2)` of each.
 pub const PARAMETERS: [(f32, f32, f32); 5] =
     [(1.0, 4.0, 40.0), (0.1, 4.0, 40.0), (4.0, 4.0, 40.0), (1.0, 1.0, 1.0), (20.0, 30.0, 40.0)];
 
-/// Both models for every parameter set, Takagi first.
+/// GGX `(alpha_u, alpha_v)`: brushed (sharp along, rough across), the reverse, isotropic,
+/// the sharpest accepted range and a rough lobe.
+pub const GGX_PARAMETERS: [(f32, f32); 5] = [(0.05, 0.3), (0.3, 0.05), (0.5, 0.5), (0.01, 0.2), (1.0, 0.6)];
+
+/// Takagi and Ohira for every parameter set (Takagi first), then GGX.
 pub fn models() -> Vec<Specular> {
-    PARAMETERS
-        .iter()
-        .flat_map(|&(a, b, c)| {
-            let m = Microfacet::new(a, b, c).unwrap();
-            [Specular::Takagi(m), Specular::Ohira(Ohira::matched_to(&m).unwrap())]
-        })
-        .collect()
+    let paper = PARAMETERS.iter().flat_map(|&(a, b, c)| {
+        let m = Microfacet::new(a, b, c).unwrap();
+        [Specular::Takagi(m), Specular::Ohira(Ohira::matched_to(&m).unwrap())]
+    });
+    paper.chain(GGX_PARAMETERS.iter().map(|&(u, v)| Specular::Ggx(Ggx::new(u, v).unwrap()))).collect()
 }

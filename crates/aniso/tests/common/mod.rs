@@ -33,5 +33,7 @@ pub fn truth(model: &Specular, n: Vec3, t: Vec3, l: Vec3, v: Vec3) -> f64 {
             chord(local, m.a() as f64, m.b() as f64, m.c() as f64)
         }
         Specular::Ohira(m) => ohira_f64(m.p() as f64, m.q() as f64, m.r() as f64, n, u, l, v),
+        // No local-shading form: its factor is 0 by definition.
+        Specular::Ggx(_) => 0.0,
     }
 }

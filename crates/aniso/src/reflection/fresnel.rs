@@ -4,6 +4,9 @@
 use glam::{DVec3, Vec3};
 
 use crate::error::ParamError;
+use crate::lane_math::splat;
+use crate::lanes::Lanes;
+use crate::point::zero;
 
 /// Schlick's `F = F0 + (1 - F0) (1 - cos)^5`; `F0 = (1, 1, 1)` gives `F = 1` exactly.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,6 +36,38 @@ impl Schlick {
         let m = (1.0 - cos.clamp(0.0, 1.0)).powi(5);
         self.f0 + (DVec3::ONE - self.f0) * m
     }
+
+    /// The same in `f32` lanes.
+    pub(crate) fn lanes(&self) -> SchlickLanes {
+        SchlickLanes { f0: self.f0().to_array() }
+    }
+}
+
+/// [`Schlick`] in lanes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct SchlickLanes {
+    f0: [f32; 3],
+}
+
+impl SchlickLanes {
+    /// `F(cos)` per channel, `cos = E.h`.
+    #[inline(always)]
+    pub(crate) fn eval<S: Lanes>(&self, cos: S) -> [S; 3] {
+        // cos = E.h >= 0 up to rounding wherever the result is used.
+        let m = (splat::<S>(1.0) - cos).max(zero());
+        let m2 = m * m;
+        let m5 = m2 * m2 * m;
+        // Written out: array `map` is a function of its own, compiled without the SIMD
+        // features, so the lane operations inside it would not inline.
+        let [r, g, b] = self.f0;
+        [schlick(r, m5), schlick(g, m5), schlick(b, m5)]
+    }
+}
+
+/// Schlick's `F0 + (1 - F0) m5` for one channel, `m5 = (1 - cos)^5`.
+#[inline(always)]
+fn schlick<S: Lanes>(f0: f32, m5: S) -> S {
+    splat::<S>(1.0 - f0).mul_add(m5, splat(f0))
 }
 
 /// Metals with measured complex indices of refraction `n + ik` near the RGB primaries,

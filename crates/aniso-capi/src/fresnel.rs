@@ -1,0 +1,93 @@
+//! A conductor's Fresnel term as a kind and a parameter array (ABI 2), so that new kinds add a
+//! constant, never a field.
+
+use aniso_core::bsdf::Schlick;
+use aniso_core::{Metal, glam::Vec3};
+
+use crate::guard;
+use crate::models::write_one;
+use crate::pointers::writable;
+use crate::status::{self, ANISO_STATUS_INVALID_ARGUMENT, AnisoStatus};
+
+/// Which Fresnel term: `ANISO_FRESNEL_*`. Values are never reused.
+pub type AnisoFresnel = u32;
+/// Schlick's `F = F0 + (1 - F0) (1 - cos)^5`; parameters `F0` red, green, blue, each in
+/// `[0, 1]` (`parameter_count` 3).
+pub const ANISO_FRESNEL_SCHLICK: AnisoFresnel = 1;
+
+/// The most parameters a Fresnel kind has: the length of [`AnisoFresnelDesc::parameters`].
+pub const ANISO_MAX_FRESNEL_PARAMETERS: u32 = 16;
+
+/// A Fresnel term and its parameters. Entries past `parameter_count` are ignored. An unknown
+/// `kind` or a `parameter_count` other than the kind's is `ANISO_STATUS_INVALID_ARGUMENT`; a
+/// parameter outside its domain `ANISO_STATUS_INVALID_PARAMETERS`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AnisoFresnelDesc {
+    /// `ANISO_FRESNEL_*`.
+    pub kind: AnisoFresnel,
+    /// How many of `parameters` are set.
+    pub parameter_count: u32,
+    /// The parameters.
+    pub parameters: [f32; ANISO_MAX_FRESNEL_PARAMETERS as usize],
+}
+
+/// A measured metal (`ANISO_METAL_*`; its `F0` from the complex index of refraction at 650,
+/// 550 and 450 nm, see `docs/bsdf.md`).
+pub type AnisoMetal = u32;
+/// Aluminium.
+pub const ANISO_METAL_ALUMINIUM: AnisoMetal = 1;
+/// Steel (iron).
+pub const ANISO_METAL_STEEL: AnisoMetal = 2;
+/// Chromium.
+pub const ANISO_METAL_CHROME: AnisoMetal = 3;
+/// Gold.
+pub const ANISO_METAL_GOLD: AnisoMetal = 4;
+/// Copper.
+pub const ANISO_METAL_COPPER: AnisoMetal = 5;
+
+/// The core's metal of a C value; an unknown value is `INVALID_ARGUMENT`.
+pub(crate) fn metal(value: AnisoMetal) -> Result<Metal, AnisoStatus> {
+    match value {
+        ANISO_METAL_ALUMINIUM => Ok(Metal::Aluminium),
+        ANISO_METAL_STEEL => Ok(Metal::Steel),
+        ANISO_METAL_CHROME => Ok(Metal::Chrome),
+        ANISO_METAL_GOLD => Ok(Metal::Gold),
+        ANISO_METAL_COPPER => Ok(Metal::Copper),
+        _ => Err(ANISO_STATUS_INVALID_ARGUMENT),
+    }
+}
+
+impl AnisoFresnelDesc {
+    /// Schlick's term of `f0`.
+    pub(crate) fn schlick(f0: Vec3) -> Self {
+        let mut parameters = [0.0; ANISO_MAX_FRESNEL_PARAMETERS as usize];
+        parameters[..3].copy_from_slice(&f0.to_array());
+        Self { kind: ANISO_FRESNEL_SCHLICK, parameter_count: 3, parameters }
+    }
+
+    /// The Fresnel term it describes: the kind, then the count, then the parameters.
+    pub(crate) fn fresnel(&self) -> Result<Schlick, AnisoStatus> {
+        match (self.kind, self.parameter_count) {
+            (ANISO_FRESNEL_SCHLICK, 3) => {
+                let [r, g, b, ..] = self.parameters;
+                Schlick::new(Vec3::new(r, g, b)).map_err(status::from_param)
+            }
+            _ => Err(ANISO_STATUS_INVALID_ARGUMENT),
+        }
+    }
+}
+
+/// The Fresnel descriptor of a measured metal (`ANISO_METAL_*`): Schlick's term of its `F0`.
+/// Errors (nothing written), in this order: a NULL `out`: `NULL_POINTER`; an unknown metal:
+/// `INVALID_ARGUMENT`. Thread-safe.
+///
+/// # Safety
+/// `out` must be NULL or valid.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn aniso_fresnel_metal(value: AnisoMetal, out: *mut AnisoFresnelDesc) -> AnisoStatus {
+    guard::status(|| {
+        writable(out)?;
+        write_one(out, AnisoFresnelDesc::schlick(metal(value)?.f0()))
+    })
+}
