@@ -1,5 +1,5 @@
 # The C++ Embree host: builds the default cylinder scene in Embree 4 itself and shades every
-# hit through libaniso's C ABI. Two programs from one source:
+# hit through libaniso's C ABI. Two programs from the same sources:
 #   cpp_host         links libaniso (find_package(aniso)) and calls its functions;
 #   cpp_host_plugin  links nothing of aniso: it dlopen()s libaniso.so and uses aniso_plugin().
 cmake_minimum_required(VERSION 3.16)
@@ -38,15 +38,26 @@ else()
   set(ANISO_EMBREE embree4_imported)
 endif()
 
-function(aniso_host name)
-  add_executable(${name} main.cpp)
+# The sources both programs share, compiled once; api.cpp is compiled per program (linked
+# library or plugin table).
+add_library(cpp_host_common OBJECT
+  direct.cpp embree.cpp environment.cpp main.cpp options.cpp path.cpp png_output.cpp sampling.cpp scene.cpp
+  tessellation.cpp tiles.cpp)
+function(aniso_host_flags name)
   target_compile_options(${name} PRIVATE -Wall -Wextra -Werror)
-  target_include_directories(${name} PRIVATE ${STB_INCLUDE_DIR})
-  target_link_libraries(${name} PRIVATE ${ANISO_EMBREE} PNG::PNG OpenEXR::OpenEXR ${STB_LIBRARY} Threads::Threads ${CMAKE_DL_LIBS})
+  target_include_directories(${name} PRIVATE ${STB_INCLUDE_DIR} $<TARGET_PROPERTY:aniso::aniso,INTERFACE_INCLUDE_DIRECTORIES>)
   if(ANISO_SANITIZE)
     target_compile_options(${name} PRIVATE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
     target_link_options(${name} PRIVATE -fsanitize=address,undefined)
   endif()
+endfunction()
+aniso_host_flags(cpp_host_common)
+target_link_libraries(cpp_host_common PUBLIC ${ANISO_EMBREE} PNG::PNG OpenEXR::OpenEXR ${STB_LIBRARY} Threads::Threads)
+
+function(aniso_host name)
+  add_executable(${name} api.cpp)
+  aniso_host_flags(${name})
+  target_link_libraries(${name} PRIVATE cpp_host_common ${CMAKE_DL_LIBS})
 endfunction()
 
 aniso_host(cpp_host)
@@ -54,4 +65,3 @@ target_compile_definitions(cpp_host PRIVATE ANISO_HOST_LINKED=1)
 target_link_libraries(cpp_host PRIVATE aniso::aniso)
 
 aniso_host(cpp_host_plugin)
-target_include_directories(cpp_host_plugin PRIVATE $<TARGET_PROPERTY:aniso::aniso,INTERFACE_INCLUDE_DIRECTORIES>)

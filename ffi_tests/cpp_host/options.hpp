@@ -1,0 +1,20 @@
+// The command line of cpp_host and cpp_host_plugin (see main.cpp).
+#pragma once
+
+#include "path.hpp"
+
+#include <string>
+
+namespace cpp_host {
+
+struct Options {
+    std::string scene = "scenes/default.scene", model = "microfacet", out, plugin, integrator = "direct";
+    int width = 0, height = 0;  // 0: the scene file's
+    unsigned threads = 1;
+    PathOptions path;  // --spp, --max-depth, --env, --tile-stats
+};
+
+// The options of `argv`, checked; exits with a message on an unknown or invalid one.
+Options parse_options(int argc, char **argv);
+
+}  // namespace cpp_host
