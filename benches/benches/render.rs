@@ -1,13 +1,12 @@
 //! The cylinder at 512x512, at 1 and 2 threads: `trace_only` (one primary and one shadow ray
 //! per pixel in 16-ray packets, no shading: the Embree limit) against `full` (the same rays,
-//! shaded), `full_single_rays` (one ray at a time), and `single_rays_2048_segments`: the
-//! direct render as it was before 2026-12-15, one ray at a time through the former
-//! tessellation (2048 steps around, 16 rings per unit).
+//! shaded), `full_single_rays` (one ray at a time), and `single_rays_2048_segments`: one ray
+//! at a time through a finer tessellation (2048 steps around, 16 rings per unit).
 //! And the group `path`: the cylinder on the ground in the studio, path-traced at 128x128,
 //! 4 spp, 5 bounces, at 1 and 2 threads (throughput in samples).
 
 use aniso_render::environment::Environment;
-use aniso_render::path::PathSettings;
+use aniso_render::integrator::path::PathSettings;
 use aniso_render::{ModelKind, Renderer, SceneDescription, SceneKind, description};
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 
@@ -18,7 +17,7 @@ fn render(c: &mut Criterion) {
     let mut fine = SceneDescription::new(SceneKind::Cylinder);
     fine.constants.segments = 2048;
     fine.constants.rings_per_unit = 16.0;
-    let former = Renderer::new(fine).expect("Embree builds the scene").with_packets(false);
+    let fine_single = Renderer::new(fine).expect("Embree builds the scene").with_packets(false);
     let mut group = c.benchmark_group("render");
     group.sample_size(20);
     for threads in [1usize, 2] {
@@ -31,7 +30,7 @@ fn render(c: &mut Criterion) {
             ("trace_only", &renderer, false),
             ("full", &renderer, true),
             ("full_single_rays", &single, true),
-            ("single_rays_2048_segments", &former, true),
+            ("single_rays_2048_segments", &fine_single, true),
         ] {
             group.bench_with_input(BenchmarkId::new(name, format!("{threads}threads")), &threads, |b, _| {
                 b.iter(|| renderer.render(ModelKind::Takagi, &settings, shade).expect("renders"))

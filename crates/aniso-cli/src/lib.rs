@@ -8,8 +8,8 @@ use std::process::ExitCode;
 use aniso::glam::Vec3;
 use aniso::{Microfacet, Ohira, Specular};
 use aniso_render::environment::Environment;
+use aniso_render::integrator::path::PathSettings;
 use aniso_render::output::{write_exr, write_hdr, write_png, write_side_by_side};
-use aniso_render::path::PathSettings;
 use aniso_render::{Light, ModelKind, Renderer, SceneDescription, SceneKind, Settings, description};
 use clap::builder::TypedValueParser;
 use clap::{Parser, Subcommand};
@@ -442,8 +442,8 @@ fn render_path(args: RenderArgs) -> Result<(), String> {
     let mut images = Vec::new();
     for &model in &args.model.0 {
         // Drawn on standard error, and hidden when that is not a terminal.
-        let tiles =
-            settings.width.div_ceil(aniso_render::render::TILE) * settings.height.div_ceil(aniso_render::render::TILE);
+        let tiles = settings.width.div_ceil(aniso_render::integrator::TILE)
+            * settings.height.div_ceil(aniso_render::integrator::TILE);
         let bar = indicatif::ProgressBar::new((tiles as u64) * u64::from(path.spp));
         bar.set_style(
             indicatif::ProgressStyle::with_template("{bar:32} {pos}/{len} samples of tiles, ETA {eta}")

@@ -6,6 +6,7 @@ use std::path::Path;
 
 use aniso::glam::{Quat, Vec3};
 use aniso::{Microfacet, ModelSet};
+use aniso_render::integrator::path::PathSettings;
 use aniso_render::output::{side_by_side, write_exr, write_png};
 use aniso_render::scene::Finish;
 use aniso_render::{Image, Light, ModelKind, Output, Renderer, SceneDescription, SceneKind, Settings, description};
@@ -253,7 +254,7 @@ pub fn path_traced(out: &Path, options: &Options) -> Result<Vec<Figure>, FigureE
     for (index, (name, kind, metal)) in cases.into_iter().enumerate() {
         let renderer = Renderer::new(SceneDescription::new(kind))?;
         let settings = settings(options);
-        let path = aniso_render::path::PathSettings { spp: options.path_spp, f0: metal.f0(), ..Default::default() };
+        let path = PathSettings { spp: options.path_spp, f0: metal.f0(), ..Default::default() };
         let mut images = Vec::new();
         for model in [ModelKind::Takagi, ModelKind::Ohira] {
             let output = renderer.render_path(model, &settings, &path, &environment, &|| {})?;

@@ -5,7 +5,7 @@
 use aniso::glam::Vec3;
 use aniso::{Microfacet, Ohira, Specular};
 use aniso_render::environment::Environment;
-use aniso_render::path::{PathOutput, PathSettings, Strategy};
+use aniso_render::integrator::path::{PathOutput, PathSettings, Strategy};
 use aniso_render::{ModelKind, Renderer, SceneDescription, SceneKind, Settings, description};
 
 fn settings(size: usize, models: &[Specular]) -> Settings {
