@@ -1,0 +1,307 @@
+//! `aniso render`: the options, the scene and settings they give, and the two integrators'
+//! runs (direct shading with the highlight centres, or path tracing with its tile statistics).
+
+use std::path::PathBuf;
+
+use aniso::glam::Vec3;
+use aniso::{Microfacet, Ohira, Specular};
+use aniso_render::environment::Environment;
+use aniso_render::integrator::TILE;
+use aniso_render::integrator::path::PathSettings;
+use aniso_render::output::{write_exr, write_png, write_side_by_side};
+use aniso_render::{Image, Light, ModelKind, Output, Renderer, SceneDescription, SceneKind, Settings, description};
+
+use crate::options::{Ground, Integrator, MetalChoice, ModelChoice, model_parser, scene_parser, vector};
+
+/// The options of `aniso render`.
+#[derive(clap::Args)]
+#[command(allow_negative_numbers = true)]
+pub struct RenderArgs {
+    /// Which model shades the image (microfacet: eq. 9; ohira: eq. 5), or both side by side.
+    #[arg(long, value_parser = model_parser(), default_value = "both")]
+    model: ModelChoice,
+    /// Which scene: the paper's brushed cylinder (figure 9), a record with spiral grooves, a
+    /// knob with a bevel, or a plate brushed in straight lines.
+    #[arg(long, value_parser = scene_parser(), default_value = "cylinder")]
+    scene: SceneKind,
+    /// Image width in pixels [default: from scenes/default.scene].
+    #[arg(long)]
+    width: Option<usize>,
+    /// Image height in pixels [default: from scenes/default.scene].
+    #[arg(long)]
+    height: Option<usize>,
+    /// Microfacet semi-axis along the scratches (eq. 6).
+    #[arg(long)]
+    a: Option<f32>,
+    /// Microfacet semi-axis across the scratches.
+    #[arg(long)]
+    b: Option<f32>,
+    /// Microfacet semi-axis along the normal.
+    #[arg(long)]
+    c: Option<f32>,
+    /// Ohira's semi-axis along U (eq. 5) [default: a].
+    #[arg(long)]
+    p: Option<f32>,
+    /// Ohira's semi-axis along V [default: b].
+    #[arg(long)]
+    q: Option<f32>,
+    /// Ohira's semi-axis along R [default: c/2].
+    #[arg(long)]
+    r: Option<f32>,
+    /// Direction towards a distant light, x,y,z.
+    #[arg(long, value_parser = vector, allow_hyphen_values = true)]
+    light: Option<Vec3>,
+    /// A point light at x,y,z instead of the distant light.
+    #[arg(long, value_parser = vector, allow_hyphen_values = true, conflicts_with = "light")]
+    point_light: Option<Vec3>,
+    /// Direction from the scene's centre towards the eye, x,y,z.
+    #[arg(long, value_parser = vector, allow_hyphen_values = true)]
+    eye: Option<Vec3>,
+    /// Eye distance in scene radii (large: the paper's distant eye).
+    #[arg(long)]
+    distance: Option<f32>,
+    /// Vertical field of view in degrees [default: fit the scene].
+    #[arg(long)]
+    fov: Option<f32>,
+    /// Scale of the shaded colour [default: the scene file's, or the scene's own].
+    #[arg(long)]
+    exposure: Option<f32>,
+    /// Output folder.
+    #[arg(long, default_value = "out")]
+    out: PathBuf,
+    /// Also write linear float EXR next to each PNG.
+    #[arg(long)]
+    exr: bool,
+    /// Worker threads [default: all cores].
+    #[arg(long)]
+    threads: Option<usize>,
+    /// `direct`: the paper's local shading (eq. 7) under the light; `path`: path tracing with
+    /// the BSDFs (beyond the paper).
+    #[arg(long, value_enum, default_value_t = Integrator::Direct)]
+    integrator: Integrator,
+    /// Path tracing: samples per pixel.
+    #[arg(long, default_value_t = 64)]
+    spp: u32,
+    /// Path tracing: bounces at most (1: direct light only).
+    #[arg(long, default_value_t = 5)]
+    max_depth: u32,
+    /// Path tracing: the conductor's Schlick F0 as R,G,B [default: aluminium].
+    #[arg(long, value_parser = vector, conflicts_with = "metal")]
+    f0: Option<Vec3>,
+    /// Path tracing: a measured metal for F0.
+    #[arg(long, value_enum)]
+    metal: Option<MetalChoice>,
+    /// Path tracing: `studio` (built in) or a lat-long Radiance .hdr or OpenEXR file.
+    #[arg(long, default_value = "studio")]
+    env: String,
+    /// Path tracing: a diffuse ground under the object.
+    #[arg(long, value_enum, default_value_t = Ground::On)]
+    ground: Ground,
+    /// Path tracing: radiance of the scene's distant or point light (0: the environment only).
+    #[arg(long, default_value_t = 0.0)]
+    light_intensity: f32,
+}
+
+/// The path tracer's settings and environment from `aniso render`'s options.
+pub fn path_settings(args: &RenderArgs) -> Result<(PathSettings, Environment), String> {
+    let mut path = PathSettings {
+        spp: args.spp,
+        max_depth: args.max_depth,
+        ground: args.ground == Ground::On,
+        ..Default::default()
+    };
+    if path.spp == 0 || path.max_depth == 0 {
+        return Err(format!("--spp and --max-depth must be at least 1, got {} and {}", args.spp, args.max_depth));
+    }
+    if let Some(f0) = args.f0 {
+        path.f0 = f0;
+    }
+    if let Some(MetalChoice(metal)) = args.metal {
+        path.f0 = metal.f0();
+    }
+    aniso::bsdf::Schlick::new(path.f0).map_err(|e| format!("--f0: {e}"))?;
+    if !(args.light_intensity.is_finite() && args.light_intensity >= 0.0) {
+        return Err(format!("--light-intensity must be finite and >= 0, got {}", args.light_intensity));
+    }
+    path.light_intensity = args.light_intensity;
+    let environment = match args.env.as_str() {
+        "studio" => Environment::studio(),
+        file => Environment::from_file(std::path::Path::new(file)).map_err(|e| e.to_string())?,
+    };
+    Ok((path, environment))
+}
+
+/// The scene and settings `aniso render` would use, after every check on the options.
+pub fn render_settings(args: &RenderArgs) -> Result<(SceneKind, Settings), String> {
+    let defaults = description::default_scene();
+    let mut settings = defaults.settings;
+    let kind = args.scene;
+    settings.width = args.width.unwrap_or(settings.width);
+    settings.height = args.height.unwrap_or(settings.height);
+    let file = settings.models.microfacet();
+    let microfacet =
+        Microfacet::new(args.a.unwrap_or(file.a()), args.b.unwrap_or(file.b()), args.c.unwrap_or(file.c()))
+            .map_err(|e| e.to_string())?;
+    let matched = if args.a.is_some() || args.b.is_some() || args.c.is_some() {
+        Ohira::matched_to(&microfacet).map_err(|e| e.to_string())?
+    } else {
+        settings.models.ohira()
+    };
+    let ohira = Ohira::new(args.p.unwrap_or(matched.p()), args.q.unwrap_or(matched.q()), args.r.unwrap_or(matched.r()))
+        .map_err(|e| e.to_string())?;
+    settings.models.set(Specular::Takagi(microfacet));
+    settings.models.set(Specular::Ohira(ohira));
+    if let Some(light) = args.light {
+        settings.light = Light::Directional(light);
+    }
+    if let Some(position) = args.point_light {
+        settings.light = Light::Point(position);
+    }
+    settings.camera.direction = args.eye.unwrap_or(settings.camera.direction);
+    if let Some(distance) = args.distance {
+        if !(distance.is_finite() && distance > 1.0) {
+            return Err(format!("--distance must be a finite number of scene radii > 1, got {distance}"));
+        }
+        settings.camera.distance = distance;
+    }
+    if let Some(fov) = args.fov {
+        if !(fov.is_finite() && fov > 0.0 && fov < 170.0) {
+            return Err(format!("--fov must be between 0 and 170 degrees, got {fov}"));
+        }
+        settings.camera.fov_degrees = Some(fov);
+    }
+    if kind != defaults.scene.kind {
+        settings.exposure = SceneDescription::new(kind).exposure;
+    }
+    if let Some(exposure) = args.exposure {
+        if !(exposure.is_finite() && exposure > 0.0) {
+            return Err(format!("--exposure must be finite and > 0, got {exposure}"));
+        }
+        settings.exposure = exposure;
+    }
+    if args.threads == Some(0) {
+        return Err("--threads must be at least 1".to_owned());
+    }
+    settings.threads = args.threads;
+    Ok((kind, settings))
+}
+
+/// Creates the output folder and builds the scene `kind` into a renderer.
+fn prepare(args: &RenderArgs, kind: SceneKind) -> Result<Renderer, String> {
+    std::fs::create_dir_all(&args.out)
+        .map_err(|e| format!("cannot create output folder {}: {e}", args.out.display()))?;
+    Renderer::new(SceneDescription::new(kind)).map_err(|e| e.to_string())
+}
+
+/// Writes `display` as `<stem>.png` and, with `--exr`, `linear` as `<stem>.exr`.
+fn write_images(args: &RenderArgs, stem: &str, display: &Image, linear: &Image) -> Result<(), String> {
+    let png = args.out.join(format!("{stem}.png"));
+    write_png(display, &png).map_err(|e| e.to_string())?;
+    say!("wrote {}", png.display());
+    if args.exr {
+        let exr = args.out.join(format!("{stem}.exr"));
+        write_exr(linear, &exr).map_err(|e| e.to_string())?;
+        say!("wrote {}", exr.display());
+    }
+    Ok(())
+}
+
+/// Writes the images of both models side by side as `<stem>.png` (nothing for one model).
+fn write_comparison(args: &RenderArgs, stem: &str, images: &[(ModelKind, &Image)]) -> Result<(), String> {
+    if images.len() != 2 {
+        return Ok(());
+    }
+    let labelled: Vec<_> = images.iter().map(|&(model, image)| (model.name(), image)).collect();
+    let compare = args.out.join(format!("{stem}.png"));
+    write_side_by_side(&labelled, &compare).map_err(|e| e.to_string())?;
+    say!("wrote {}", compare.display());
+    Ok(())
+}
+
+/// Renders with the integrator `--integrator` chose.
+pub(crate) fn render(args: RenderArgs) -> Result<(), String> {
+    match args.integrator {
+        Integrator::Direct => render_direct(args),
+        Integrator::Path => render_path(args),
+    }
+}
+
+/// Renders with the direct integrator and prints the highlight centres of the cylinder.
+fn render_direct(args: RenderArgs) -> Result<(), String> {
+    let (kind, settings) = render_settings(&args)?;
+    let renderer = prepare(&args, kind)?;
+    let mut outputs = Vec::new();
+    for &model in &args.model.0 {
+        let output = renderer.render(model, &settings, true).map_err(|e| e.to_string())?;
+        let seconds = output.elapsed.as_secs_f64();
+        say!(
+            "rendered {}x{} in {:.1} ms ({:.2} Mrays/s)",
+            settings.width,
+            settings.height,
+            seconds * 1e3,
+            output.rays as f64 / seconds / 1e6
+        );
+        let stem = format!("{}_{}", kind.name(), model.name());
+        write_images(&args, &stem, &output.image, &output.image)?;
+        outputs.push((model, output));
+    }
+    if kind == SceneKind::Cylinder
+        && let Some(alpha) = settings.alpha()
+    {
+        print_highlights(&outputs, alpha);
+    }
+    let images: Vec<_> = outputs.iter().map(|(model, output)| (*model, &output.image)).collect();
+    write_comparison(&args, &format!("{}_compare", kind.name()), &images)
+}
+
+/// Prints `highlight <model>: top=<deg> side=<deg> alpha=<deg>` for each render.
+fn print_highlights(outputs: &[(ModelKind, Output)], alpha: f32) {
+    let degrees = |theta: Option<f32>| theta.map_or("none".to_owned(), |t| format!("{t:.1}"));
+    for (model, output) in outputs {
+        let (top, side) = output.highlight.degrees(alpha);
+        say!("highlight {}: top={} side={} alpha={:.1}", model.name(), degrees(top), degrees(side), alpha.to_degrees());
+    }
+}
+
+/// Renders with the path tracer: a tone-mapped PNG, the linear EXR with `--exr`, and the
+/// tiles' statistics.
+fn render_path(args: RenderArgs) -> Result<(), String> {
+    let (kind, mut settings) = render_settings(&args)?;
+    if args.exposure.is_none() {
+        settings.exposure = 1.0;
+    }
+    let (path, environment) = path_settings(&args)?;
+    let renderer = prepare(&args, kind)?;
+    let mut images = Vec::new();
+    for &model in &args.model.0 {
+        // Drawn on standard error, and hidden when that is not a terminal.
+        let tiles = settings.width.div_ceil(TILE) * settings.height.div_ceil(TILE);
+        let bar = indicatif::ProgressBar::new((tiles as u64) * u64::from(path.spp));
+        bar.set_style(
+            indicatif::ProgressStyle::with_template("{bar:32} {pos}/{len} samples of tiles, ETA {eta}")
+                .map_err(|e| e.to_string())?,
+        );
+        let output = renderer
+            .render_path(model, &settings, &path, &environment, &|| bar.inc(u64::from(path.spp)))
+            .map_err(|e| e.to_string())?;
+        bar.finish_and_clear();
+        say!(
+            "rendered {}x{}, {} spp in {:.2} s ({:.2} Mrays/s, {:.0}% of the time in Embree)",
+            settings.width,
+            settings.height,
+            path.spp,
+            output.elapsed.as_secs_f64(),
+            output.mrays_per_second(),
+            output.embree_percent()
+        );
+        let stem = format!("{}_{}_path", kind.name(), model.name());
+        let display = aniso_render::output::tone_mapped(&output.image, settings.exposure);
+        write_images(&args, &stem, &display, &output.image)?;
+        let tiles = args.out.join(format!("{stem}_tiles.txt"));
+        std::fs::write(&tiles, output.tile_statistics())
+            .map_err(|e| format!("cannot write {}: {e}", tiles.display()))?;
+        images.push((model, display));
+    }
+    let images: Vec<_> = images.iter().map(|(model, image)| (*model, image)).collect();
+    write_comparison(&args, &format!("{}_path_compare", kind.name()), &images)
+}
