@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Builds and runs the C tests of libaniso: the smoke test against the shared and the static
-# library and under ASan+UBSan, the header as C11 and C++17, the exported symbols against the
-# header, the soname, and the installed pkg-config and CMake packages.
+# library and under ASan+UBSan, the README's C and C++ quick starts, the header as C11 and
+# C++17, the exported symbols against the header, the soname, and the installed pkg-config
+# and CMake packages.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -24,6 +25,10 @@ for variant in shared static asan; do
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     "$build/smoke_$variant"
 done
+# The README's C quick start, as C11 against the installed package.
+cc -std=c11 -Wall -Wextra -Wpedantic -Werror -I"$prefix/include" ffi_tests/c/quickstart.c -o "$build/quickstart" \
+  -L"$prefix/lib" -laniso -Wl,-rpath,"$prefix/lib"
+printf 'quickstart: '; "$build/quickstart" | tail -n 1
 # A SIMD level this CPU cannot run, and an unknown one: ANISO_STATUS_UNSUPPORTED.
 foreign=neon; [ "$(uname -m)" = x86_64 ] || foreign=avx2
 for value in bogus "$foreign"; do
@@ -74,4 +79,5 @@ cmake -S ffi_tests/cmake_consumer -B "$build/cmake_consumer" -DCMAKE_PREFIX_PATH
 cmake --build "$build/cmake_consumer" >/dev/null
 "$build/cmake_consumer/consumer_shared"
 "$build/cmake_consumer/consumer_static"
+"$build/cmake_consumer/cpp/quickstart_cpp"
 echo "ffi tests: all passed"

@@ -6,3 +6,4 @@ add_executable(consumer_shared main.c)
 target_link_libraries(consumer_shared PRIVATE aniso::aniso)
 add_executable(consumer_static main.c)
 target_link_libraries(consumer_static PRIVATE aniso::aniso_static)
+add_subdirectory(cpp) # the README's C++ quick start, a project of its own
