@@ -30,6 +30,7 @@ lint:
 	$(CARGO) fmt --all -- --check
 	$(CARGO) clippy --workspace --all-targets -- -D warnings
 	cd python && $(CARGO) fmt -- --check && $(CARGO) clippy --release -q -- -D warnings
+	scripts/check-readme.sh
 
 test-rust:
 	$(CARGO) test --workspace
