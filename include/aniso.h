@@ -19,11 +19,17 @@
 #include <stddef.h>
 #include <stdint.h>
 
+// The most parameters a Fresnel kind has: the length of [`AnisoFresnelDesc::parameters`].
+#define ANISO_MAX_FRESNEL_PARAMETERS 16
+
+// The most parameters a model has: the length of [`AnisoModelDesc::parameters`].
+#define ANISO_MAX_PARAMETERS 8
+
 // Major version (checked against Cargo.toml by a test).
 #define ANISO_VERSION_MAJOR 0
 
 // Minor version.
-#define ANISO_VERSION_MINOR 2
+#define ANISO_VERSION_MINOR 3
 
 // Patch version.
 #define ANISO_VERSION_PATCH 0
@@ -44,7 +50,7 @@ typedef struct AnisoMaterial AnisoMaterial;
 // `ANISO_STATUS_PANIC` see there.
 typedef uint32_t AnisoStatus;
 
-// Which specular model a material uses.
+// Which model: `ANISO_MODEL_*`. Values are never reused.
 typedef uint32_t AnisoModel;
 
 // The ellipsoid of facet normals, eq. 6: semi-axes `a` along the scratches, `b` across them,
@@ -71,7 +77,8 @@ typedef struct AnisoOhiraParams {
 // A specular model and its parameters: `microfacet` is read when `model` is
 // `ANISO_MODEL_MICROFACET`, `ohira` when it is `ANISO_MODEL_OHIRA`.
 typedef struct AnisoSpecular {
-  // `ANISO_MODEL_MICROFACET` or `ANISO_MODEL_OHIRA`; anything else is `INVALID_ARGUMENT`.
+  // `ANISO_MODEL_MICROFACET` or `ANISO_MODEL_OHIRA`; anything else (`ANISO_MODEL_GGX`
+  // included: describe it with an `AnisoModelDesc`) is `INVALID_ARGUMENT`.
   AnisoModel model;
   // Parameters of the microfacet model.
   struct AnisoMicrofacetParams microfacet;
@@ -89,9 +96,37 @@ typedef struct AnisoVec3 {
   float z;
 } AnisoVec3;
 
-// A measured metal for `aniso_bsdf_new_metal` (its `F0` from the complex index of refraction
-// at 650, 550 and 450 nm; see the README).
+// A measured metal (`ANISO_METAL_*`; its `F0` from the complex index of refraction at 650,
+// 550 and 450 nm, see `docs/bsdf.md`).
 typedef uint32_t AnisoMetal;
+
+// A model and its parameters, in the order `aniso_model_info` lists them. Entries past
+// `parameter_count` are ignored. An unknown `kind` or a `parameter_count` other than the
+// model's is `ANISO_STATUS_INVALID_ARGUMENT`; a parameter outside its domain
+// `ANISO_STATUS_INVALID_PARAMETERS`.
+typedef struct AnisoModelDesc {
+  // `ANISO_MODEL_*`.
+  AnisoModel kind;
+  // How many of `parameters` are set.
+  uint32_t parameter_count;
+  // The parameters.
+  float parameters[ANISO_MAX_PARAMETERS];
+} AnisoModelDesc;
+
+// Which Fresnel term: `ANISO_FRESNEL_*`. Values are never reused.
+typedef uint32_t AnisoFresnel;
+
+// A Fresnel term and its parameters. Entries past `parameter_count` are ignored. An unknown
+// `kind` or a `parameter_count` other than the kind's is `ANISO_STATUS_INVALID_ARGUMENT`; a
+// parameter outside its domain `ANISO_STATUS_INVALID_PARAMETERS`.
+typedef struct AnisoFresnelDesc {
+  // `ANISO_FRESNEL_*`.
+  AnisoFresnel kind;
+  // How many of `parameters` are set.
+  uint32_t parameter_count;
+  // The parameters.
+  float parameters[ANISO_MAX_FRESNEL_PARAMETERS];
+} AnisoFresnelDesc;
 
 // `n` read-only 3-vectors: `x[i]`, `y[i]`, `z[i]`. Each array holds `n` floats, 4-byte aligned.
 typedef struct AnisoSoa3 {
@@ -192,10 +227,58 @@ typedef struct AnisoLinearField {
   struct AnisoVec3 direction;
 } AnisoLinearField;
 
+// The forms a model has, as bits of [`AnisoModelInfo::forms`].
+typedef uint32_t AnisoForms;
+
+// One parameter of a model: its name, meaning and domain. Strings are static and
+// NUL-terminated.
+typedef struct AnisoParameterInfo {
+  // Its name, such as `"a"` or `"alpha_u"`.
+  const char *name;
+  // What it controls.
+  const char *meaning;
+  // The domain the model accepts for this parameter alone (it may also refuse combinations
+  // whose ratios overflow float).
+  float min;
+  // The domain's upper end.
+  float max;
+  // The range worth exploring (sliders, fits): lower end.
+  float typical_min;
+  // The range worth exploring: upper end.
+  float typical_max;
+  // The default (the paper's value).
+  float default_value;
+} AnisoParameterInfo;
+
+// A model's description. Strings and arrays are static and live as long as the library.
+typedef struct AnisoModelInfo {
+  // Which model.
+  AnisoModel kind;
+  // Its name in options, scene files and the APIs, such as `"takagi"`.
+  const char *name;
+  // Its name in output file names and printed lines, such as `"microfacet"`.
+  const char *label;
+  // A one-line description.
+  const char *title;
+  // The equation it implements.
+  const char *equation;
+  // `ANISO_FORM_*` bits.
+  AnisoForms forms;
+  // How many parameters it takes (at most `ANISO_MAX_PARAMETERS`).
+  uint32_t parameter_count;
+  // `parameter_count` parameter descriptions, in order.
+  const struct AnisoParameterInfo *parameters;
+  // How many other names it accepts.
+  uint32_t alias_count;
+  // `alias_count` other names.
+  const char *const *aliases;
+} AnisoModelInfo;
+
 // The plugin table. A host checks `abi_version` (equal to `ANISO_ABI_VERSION` of the header
 // it was built with) and `struct_size` (at least the size it knows) before using the rest.
-// Later versions only append fields (0.2 appended the `bsdf_*` entries, `bsdf_eval_pdf`
-// last), within ABI 1.
+// Later versions only append fields, within ABI 1: 0.2 appended the `bsdf_*` entries up to
+// `bsdf_eval_pdf`, 0.3 the model registry's entries from `model_count` to `bsdf_new`. A host
+// uses a field only when `struct_size` covers it.
 typedef struct AnisoPlugin {
   // `ANISO_ABI_VERSION` of the library.
   uint32_t abi_version;
@@ -299,7 +382,37 @@ typedef struct AnisoPlugin {
                                uintptr_t,
                                const struct AnisoSoa3Mut*,
                                float*);
+  // `aniso_model_count`.
+  uint32_t (*model_count)(void);
+  // `aniso_model_info`.
+  AnisoStatus (*model_info)(uint32_t, struct AnisoModelInfo*);
+  // `aniso_model_find`.
+  AnisoStatus (*model_find)(const char*, AnisoModel*);
+  // `aniso_model_default`.
+  AnisoStatus (*model_default)(AnisoModel, struct AnisoModelDesc*);
+  // `aniso_model_eval`.
+  AnisoStatus (*model_eval)(const struct AnisoModelDesc*,
+                            const struct AnisoShadingSoa*,
+                            uintptr_t,
+                            float*);
+  // `aniso_model_eval_one`.
+  AnisoStatus (*model_eval_one)(const struct AnisoModelDesc*,
+                                struct AnisoVec3,
+                                struct AnisoVec3,
+                                struct AnisoVec3,
+                                struct AnisoVec3,
+                                float*);
+  // `aniso_fresnel_metal`.
+  AnisoStatus (*fresnel_metal)(AnisoMetal, struct AnisoFresnelDesc*);
+  // `aniso_bsdf_new`.
+  AnisoStatus (*bsdf_new)(const struct AnisoModelDesc*,
+                          const struct AnisoFresnelDesc*,
+                          struct AnisoBsdf**);
 } AnisoPlugin;
+
+// Schlick's `F = F0 + (1 - F0) (1 - cos)^5`; parameters `F0` red, green, blue, each in
+// `[0, 1]` (`parameter_count` 3).
+#define ANISO_FRESNEL_SCHLICK 1
 
 // Aluminium.
 #define ANISO_METAL_ALUMINIUM 1
@@ -316,11 +429,23 @@ typedef struct AnisoPlugin {
 // Copper.
 #define ANISO_METAL_COPPER 5
 
-// The paper's microfacet model, eq. 9.
-#define ANISO_MODEL_MICROFACET 1
+// The paper's microfacet model, eq. 9 (Takagi et al.).
+#define ANISO_MODEL_TAKAGI 1
+
+// The paper's microfacet model: `ANISO_MODEL_TAKAGI` under its ABI 1 name.
+#define ANISO_MODEL_MICROFACET ANISO_MODEL_TAKAGI
 
 // Ohira's model, eq. 5.
 #define ANISO_MODEL_OHIRA 2
+
+// Anisotropic GGX (Trowbridge-Reitz); a BSDF only.
+#define ANISO_MODEL_GGX 3
+
+// The local-shading factor of eq. 7: `aniso_model_eval`, materials.
+#define ANISO_FORM_LOCAL_SHADING 1
+
+// A BSDF: `aniso_bsdf_new`.
+#define ANISO_FORM_BSDF 2
 
 // Success: every output was written.
 #define ANISO_STATUS_OK 0
@@ -333,13 +458,17 @@ typedef struct AnisoPlugin {
 #define ANISO_STATUS_INVALID_PARAMETERS 2
 
 // An argument is unusable: a pointer not aligned for its type, outputs overlapping inputs,
-// a length whose byte size overflows, an unknown model kind, a degenerate axis. Nothing was
-// written.
+// a length whose byte size overflows, an unknown model kind or name, a parameter count other
+// than the model's, an index out of range, a degenerate axis. Nothing was written.
 #define ANISO_STATUS_INVALID_ARGUMENT 3
 
 // The environment variable `ANISO_SIMD` names a SIMD level that is unknown or that this CPU
 // cannot run (accepted: `auto`, `scalar`, and the levels the CPU has). Nothing was written.
 #define ANISO_STATUS_UNSUPPORTED 4
+
+// The model has no such form: the local shading of eq. 7 asked of a BSDF-only model (GGX).
+// Nothing was written.
+#define ANISO_STATUS_NO_SUCH_FORM 5
 
 // A Rust panic was caught at the boundary (a bug in aniso). Out-parameters of single-point
 // functions and constructors were not written. A batch's output arrays may be partly
@@ -371,6 +500,19 @@ AnisoStatus aniso_bsdf_new_conductor(const struct AnisoSpecular *model,
 AnisoStatus aniso_bsdf_new_metal(const struct AnisoSpecular *model,
                                  AnisoMetal metal,
                                  struct AnisoBsdf **out);
+
+// A conductor BSDF of the model `*model` (any model with the BSDF form) with the Fresnel
+// term `*fresnel`; it builds the model's tables. On success `*out` receives the handle; on
+// any error `*out` is untouched. Errors, checked in this order: a NULL `model`, `fresnel` or
+// `out`: `NULL_POINTER`; an unknown model or Fresnel kind, or a parameter count other than
+// the kind's: `INVALID_ARGUMENT`; parameters out of their domain: `INVALID_PARAMETERS`.
+// Thread-safe.
+//
+// # Safety
+// `model`, `fresnel` and `out` must be NULL or valid.
+AnisoStatus aniso_bsdf_new(const struct AnisoModelDesc *model,
+                           const struct AnisoFresnelDesc *fresnel,
+                           struct AnisoBsdf **out);
 
 // Releases a BSDF. NULL is accepted and ignored. Not concurrently with its use.
 //
@@ -425,6 +567,14 @@ AnisoStatus aniso_bsdf_sample(const struct AnisoBsdf *bsdf,
                               const struct AnisoSampleSoa *input,
                               uintptr_t n,
                               const struct AnisoSampleOut *out);
+
+// The Fresnel descriptor of a measured metal (`ANISO_METAL_*`): Schlick's term of its `F0`.
+// Errors (nothing written), in this order: a NULL `out`: `NULL_POINTER`; an unknown metal:
+// `INVALID_ARGUMENT`. Thread-safe.
+//
+// # Safety
+// `out` must be NULL or valid.
+AnisoStatus aniso_fresnel_metal(AnisoMetal value, struct AnisoFresnelDesc *out);
 
 // Creates a material from eq. 7's coefficients. On success `*out` receives the handle;
 // on any error `*out` is untouched. Thread-safe.
@@ -527,6 +677,60 @@ AnisoStatus aniso_ohira_eval_one(const struct AnisoOhiraParams *params,
 
 // The plugin table: static, immutable, never NULL. Thread-safe.
 const struct AnisoPlugin *aniso_plugin(void);
+
+// How many models the library has; `aniso_model_info` takes indices below it. Thread-safe.
+uint32_t aniso_model_count(void);
+
+// The description of model number `index` (from 0, below `aniso_model_count()`) into
+// `*out`. Errors (nothing written), in this order: a NULL `out`: `NULL_POINTER`; an index out
+// of range: `INVALID_ARGUMENT`. Thread-safe.
+//
+// # Safety
+// `out` must be NULL or valid.
+AnisoStatus aniso_model_info(uint32_t index, struct AnisoModelInfo *out);
+
+// The model named `name` (its name or an alias, such as `"takagi"` or `"microfacet"`) into
+// `*out`. Errors (nothing written), in this order: a NULL `name` or `out`: `NULL_POINTER`;
+// a name no model has (or not UTF-8): `INVALID_ARGUMENT`. Thread-safe.
+//
+// # Safety
+// `name` must be NULL or a NUL-terminated string; `out` NULL or valid.
+AnisoStatus aniso_model_find(const char *name, AnisoModel *out);
+
+// The descriptor of model `kind` with its default parameters into `*out`. Errors (nothing
+// written), in this order: a NULL `out`: `NULL_POINTER`; an unknown kind:
+// `INVALID_ARGUMENT`. Thread-safe.
+//
+// # Safety
+// `out` must be NULL or valid.
+AnisoStatus aniso_model_default(AnisoModel kind, struct AnisoModelDesc *out);
+
+// The local-shading factor of eq. 7 (`phi(H)` of eq. 9, Ohira's chord of eq. 5) of the model
+// `*desc` for `n` points into `out`. `n = 0` returns OK and touches nothing. Errors (nothing
+// written), in this order: a NULL `desc`, `in`, `out` or component pointer (with `n > 0`):
+// `NULL_POINTER`; misaligned, overlapping or overflowing arrays: `INVALID_ARGUMENT`; an
+// unknown kind or a wrong `parameter_count`: `INVALID_ARGUMENT`; parameters out of their
+// domain: `INVALID_PARAMETERS`; a model without that form (GGX): `NO_SUCH_FORM`.
+// Thread-safe. Runs at the best SIMD level the CPU has (or `ANISO_SIMD`).
+//
+// # Safety
+// Each non-NULL array must hold `n` floats; `desc` and `in` must be NULL or valid.
+AnisoStatus aniso_model_eval(const struct AnisoModelDesc *desc,
+                             const struct AnisoShadingSoa *input,
+                             uintptr_t n,
+                             float *out);
+
+// [`aniso_model_eval`] at one point into `*out`, written only on success. Errors as there.
+// Thread-safe.
+//
+// # Safety
+// `desc` and `out` must be NULL or valid.
+AnisoStatus aniso_model_eval_one(const struct AnisoModelDesc *desc,
+                                 struct AnisoVec3 normal,
+                                 struct AnisoVec3 tangent,
+                                 struct AnisoVec3 light,
+                                 struct AnisoVec3 view,
+                                 float *out);
 
 // A static, NUL-terminated English description of `status`; also for unknown codes.
 // Thread-safe; never returns NULL.

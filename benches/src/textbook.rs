@@ -58,6 +58,8 @@ pub fn shade(material: &Material, normal: Vec3, tangent: Vec3, light: Vec3, view
         match material.model() {
             aniso::Specular::Takagi(m) => microfacet(m, n, tangent, l, e),
             aniso::Specular::Ohira(m) => ohira(m, n, tangent, l, e),
+            // A material never holds a model without the local-shading form.
+            aniso::Specular::Ggx(_) => 0.0,
         }
     } else {
         0.0

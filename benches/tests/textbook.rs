@@ -20,6 +20,7 @@ fn textbook_loops_agree_with_the_library() {
                 textbook::each(&batch, &mut plain, |n, t, l, v| textbook::microfacet(&m, n, t, l, v))
             }
             Specular::Ohira(m) => textbook::each(&batch, &mut plain, |n, t, l, v| textbook::ohira(&m, n, t, l, v)),
+            Specular::Ggx(_) => unreachable!("the loop lists the local-shading models"),
         }
         let worst = library.iter().zip(&plain).map(|(a, b)| (a - b).abs()).fold(0.0f32, f32::max);
         assert!(worst <= 1e-5 * peak, "{model:?}: largest difference {worst}");

@@ -86,21 +86,21 @@ impl Model {
             aniso::Specular::Takagi(m) => {
                 Ok(Self { inner: aniso::Specular::Ohira(aniso::Ohira::matched_to(&m).map_err(value_error)?) })
             }
-            aniso::Specular::Ohira(_) => Err(PyTypeError::new_err("matched_to takes a Microfacet model")),
+            _ => Err(PyTypeError::new_err("matched_to takes a Microfacet model")),
         }
     }
 
     /// `"microfacet"` or `"ohira"`.
     #[getter]
     fn kind(&self) -> &'static str {
-        self.inner.kind().name()
+        self.inner.kind().label()
     }
 
     /// The three parameters, `(a, b, c)` or `(p, q, r)`.
     #[getter]
     fn parameters(&self) -> (f32, f32, f32) {
-        let [x, y, z] = self.inner.parameters();
-        (x, y, z)
+        let p = self.inner.parameters();
+        (p[0], p[1], p[2])
     }
 
     /// The specular factor (eq. 9 or eq. 5) of `n` points.

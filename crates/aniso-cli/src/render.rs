@@ -4,20 +4,23 @@
 use std::path::PathBuf;
 
 use aniso::glam::Vec3;
-use aniso::{Microfacet, Ohira, Specular};
+use aniso::{ModelSet, Ohira, Specular};
 use aniso_render::environment::Environment;
 use aniso_render::integrator::TILE;
 use aniso_render::integrator::path::PathSettings;
 use aniso_render::output::{write_exr, write_png, write_side_by_side};
 use aniso_render::{Image, Light, ModelKind, Output, Renderer, SceneDescription, SceneKind, Settings, description};
 
-use crate::options::{Ground, Integrator, MetalChoice, ModelChoice, model_parser, scene_parser, vector};
+use crate::options::{
+    Ground, Integrator, MetalChoice, ModelChoice, ModelParameters, model_parser, scene_parser, vector,
+};
 
 /// The options of `aniso render`.
 #[derive(clap::Args)]
 #[command(allow_negative_numbers = true)]
 pub struct RenderArgs {
-    /// Which model shades the image (microfacet: eq. 9; ohira: eq. 5), or both side by side.
+    /// Which model shades the image: takagi (alias microfacet, eq. 9), ohira (eq. 5), ggx (the
+    /// path integrator only), both (the paper's two, side by side) or all.
     #[arg(long, value_parser = model_parser(), default_value = "both")]
     model: ModelChoice,
     /// Which scene: the paper's brushed cylinder (figure 9), a record with spiral grooves, a
@@ -30,24 +33,10 @@ pub struct RenderArgs {
     /// Image height in pixels [default: from scenes/default.scene].
     #[arg(long)]
     height: Option<usize>,
-    /// Microfacet semi-axis along the scratches (eq. 6).
-    #[arg(long)]
-    a: Option<f32>,
-    /// Microfacet semi-axis across the scratches.
-    #[arg(long)]
-    b: Option<f32>,
-    /// Microfacet semi-axis along the normal.
-    #[arg(long)]
-    c: Option<f32>,
-    /// Ohira's semi-axis along U (eq. 5) [default: a].
-    #[arg(long)]
-    p: Option<f32>,
-    /// Ohira's semi-axis along V [default: b].
-    #[arg(long)]
-    q: Option<f32>,
-    /// Ohira's semi-axis along R [default: c/2].
-    #[arg(long)]
-    r: Option<f32>,
+    /// The models' parameters; Ohira's default to the lobe matched to Takagi's `(a, b, c/2)`
+    /// when only Takagi's are given.
+    #[command(flatten)]
+    parameters: ModelParameters,
     /// Direction towards a distant light, x,y,z.
     #[arg(long, value_parser = vector, allow_hyphen_values = true)]
     light: Option<Vec3>,
@@ -138,19 +127,7 @@ pub fn render_settings(args: &RenderArgs) -> Result<(SceneKind, Settings), Strin
     let kind = args.scene;
     settings.width = args.width.unwrap_or(settings.width);
     settings.height = args.height.unwrap_or(settings.height);
-    let file = settings.models.microfacet();
-    let microfacet =
-        Microfacet::new(args.a.unwrap_or(file.a()), args.b.unwrap_or(file.b()), args.c.unwrap_or(file.c()))
-            .map_err(|e| e.to_string())?;
-    let matched = if args.a.is_some() || args.b.is_some() || args.c.is_some() {
-        Ohira::matched_to(&microfacet).map_err(|e| e.to_string())?
-    } else {
-        settings.models.ohira()
-    };
-    let ohira = Ohira::new(args.p.unwrap_or(matched.p()), args.q.unwrap_or(matched.q()), args.r.unwrap_or(matched.r()))
-        .map_err(|e| e.to_string())?;
-    settings.models.set(Specular::Takagi(microfacet));
-    settings.models.set(Specular::Ohira(ohira));
+    apply_parameters(&args.parameters, &mut settings.models)?;
     if let Some(light) = args.light {
         settings.light = Light::Directional(light);
     }
@@ -186,6 +163,33 @@ pub fn render_settings(args: &RenderArgs) -> Result<(SceneKind, Settings), Strin
     Ok((kind, settings))
 }
 
+/// The models with the parameters given on the command line; Ohira's lobe follows Takagi's
+/// (`Ohira::matched_to`) when only Takagi's are given.
+fn apply_parameters(given: &ModelParameters, models: &mut ModelSet) -> Result<(), String> {
+    if given.any(ModelKind::Takagi) && !given.any(ModelKind::Ohira) {
+        let microfacet = with_given(given, models.get(ModelKind::Takagi))?;
+        models.set(microfacet);
+        if let Specular::Takagi(microfacet) = microfacet {
+            models.set(Specular::Ohira(Ohira::matched_to(&microfacet).map_err(|e| e.to_string())?));
+        }
+    }
+    for kind in ModelKind::ALL {
+        if given.any(kind) {
+            models.set(with_given(given, models.get(kind))?);
+        }
+    }
+    Ok(())
+}
+
+/// `model` with the parameters given for its kind.
+fn with_given(given: &ModelParameters, model: Specular) -> Result<Specular, String> {
+    let mut parameters = model.parameters().to_vec();
+    for (index, value) in given.of(model.kind()) {
+        parameters[index] = value;
+    }
+    model.kind().with_parameters(&parameters).map_err(|e| e.to_string())
+}
+
 /// Creates the output folder and builds the scene `kind` into a renderer.
 fn prepare(args: &RenderArgs, kind: SceneKind) -> Result<Renderer, String> {
     std::fs::create_dir_all(&args.out)
@@ -206,12 +210,12 @@ fn write_images(args: &RenderArgs, stem: &str, display: &Image, linear: &Image) 
     Ok(())
 }
 
-/// Writes the images of both models side by side as `<stem>.png` (nothing for one model).
+/// Writes the models' images side by side as `<stem>.png` (nothing for one model).
 fn write_comparison(args: &RenderArgs, stem: &str, images: &[(ModelKind, &Image)]) -> Result<(), String> {
-    if images.len() != 2 {
+    if images.len() < 2 {
         return Ok(());
     }
-    let labelled: Vec<_> = images.iter().map(|&(model, image)| (model.name(), image)).collect();
+    let labelled: Vec<_> = images.iter().map(|&(model, image)| (model.label(), image)).collect();
     let compare = args.out.join(format!("{stem}.png"));
     write_side_by_side(&labelled, &compare).map_err(|e| e.to_string())?;
     say!("wrote {}", compare.display());
@@ -229,9 +233,13 @@ pub(crate) fn render(args: RenderArgs) -> Result<(), String> {
 /// Renders with the direct integrator and prints the highlight centres of the cylinder.
 fn render_direct(args: RenderArgs) -> Result<(), String> {
     let (kind, settings) = render_settings(&args)?;
+    let ModelChoice(models, named) = &args.model;
+    if let Some(model) = models.iter().find(|model| *named && !model.has_local_shading()) {
+        return Err(format!("{model} has no local-shading form (eq. 7): render it with --integrator path"));
+    }
     let renderer = prepare(&args, kind)?;
     let mut outputs = Vec::new();
-    for &model in &args.model.0 {
+    for &model in models.iter().filter(|model| model.has_local_shading()) {
         let output = renderer.render(model, &settings, true).map_err(|e| e.to_string())?;
         let seconds = output.elapsed.as_secs_f64();
         say!(
@@ -241,7 +249,7 @@ fn render_direct(args: RenderArgs) -> Result<(), String> {
             seconds * 1e3,
             output.rays as f64 / seconds / 1e6
         );
-        let stem = format!("{}_{}", kind.name(), model.name());
+        let stem = format!("{}_{}", kind.name(), model.label());
         write_images(&args, &stem, &output.image, &output.image)?;
         outputs.push((model, output));
     }
@@ -259,7 +267,13 @@ fn print_highlights(outputs: &[(ModelKind, Output)], alpha: f32) {
     let degrees = |theta: Option<f32>| theta.map_or("none".to_owned(), |t| format!("{t:.1}"));
     for (model, output) in outputs {
         let (top, side) = output.highlight.degrees(alpha);
-        say!("highlight {}: top={} side={} alpha={:.1}", model.name(), degrees(top), degrees(side), alpha.to_degrees());
+        say!(
+            "highlight {}: top={} side={} alpha={:.1}",
+            model.label(),
+            degrees(top),
+            degrees(side),
+            alpha.to_degrees()
+        );
     }
 }
 
@@ -294,7 +308,7 @@ fn render_path(args: RenderArgs) -> Result<(), String> {
             output.mrays_per_second(),
             output.embree_percent()
         );
-        let stem = format!("{}_{}_path", kind.name(), model.name());
+        let stem = format!("{}_{}_path", kind.name(), model.label());
         let display = aniso_render::output::tone_mapped(&output.image, settings.exposure);
         write_images(&args, &stem, &display, &output.image)?;
         let tiles = args.out.join(format!("{stem}_tiles.txt"));

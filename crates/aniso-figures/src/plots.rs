@@ -41,7 +41,7 @@ pub fn curve(model: ModelKind, face: Face, samples: usize) -> Vec<(f32, f32)> {
             // The textbook forms: eq. 9 of the half vector, eq. 5 in Ohira's lobe frame.
             let value = match specular {
                 Specular::Takagi(microfacet) => microfacet.phi(h, &frame),
-                Specular::Ohira(ohira) => ohira.eval_in_frame(&frame, light, eye),
+                other => other.eval_in_frame(&frame, light, eye),
             };
             (theta.to_degrees(), value)
         })
@@ -84,6 +84,7 @@ where
     let (name, symbol) = match model {
         ModelKind::Takagi => ("microfacet model, a=1, b=4, c=40", "phi(H), eq. 9"),
         ModelKind::Ohira => ("Ohira's model, p=1, q=4, r=20", "chord along E, eq. 5"),
+        other => (other.info().title, other.equation()),
     };
     let error = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     root.fill(&WHITE).map_err(error)?;
@@ -135,7 +136,7 @@ where
 
 /// Writes the plot of one model as SVG and PNG.
 pub fn figure(out: &Path, options: &Options, model: ModelKind) -> Result<Vec<Figure>, FigureError> {
-    let name = format!("fig22_24_25_{}", model.name());
+    let name = format!("fig22_24_25_{}", model.label());
     let name = name.as_str();
     let plot_error = |path: &str, message: String| FigureError::Plot { path: path.to_owned(), message };
     font().map_err(|m| plot_error(name, m))?;
@@ -164,6 +165,7 @@ pub fn figure(out: &Path, options: &Options, model: ModelKind) -> Result<Vec<Fig
             "Ohira's chord against theta",
             "R is fixed on the top (eq. 24) but turns on the side (eq. 25), so the maxima leave alpha and part.",
         ),
+        other => (other.info().title, ""),
     };
     let size = |path: String| FigureFile { path, width: SIZE.0, height: SIZE.1 };
     Ok(vec![Figure {

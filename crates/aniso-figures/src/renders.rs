@@ -256,13 +256,13 @@ pub fn path_traced(out: &Path, options: &Options) -> Result<Vec<Figure>, FigureE
         let settings = settings(options);
         let path = PathSettings { spp: options.path_spp, f0: metal.f0(), ..Default::default() };
         let mut images = Vec::new();
-        for model in [ModelKind::Takagi, ModelKind::Ohira] {
+        for model in ModelKind::ALL {
             let output = renderer.render_path(model, &settings, &path, &environment, &|| {})?;
-            images.push((model.name().to_owned(), aniso_render::output::tone_mapped(&output.image, 1.0)));
+            images.push((model.label().to_owned(), aniso_render::output::tone_mapped(&output.image, 1.0)));
         }
         figures.push(Figure {
             number: format!("P{}", index + 1),
-            title: format!("Beyond the paper: the {name} path-traced, both models as BSDFs"),
+            title: format!("Beyond the paper: the {name} path-traced, every model as a BSDF"),
             caption: format!(
                 "Beyond the paper: the {name} as a {} conductor (Schlick F0 from measured n, k), the \
                  Takagi BSDF (left) and Ohira's lobe (right), {}; lit by the built-in studio \

@@ -5,7 +5,7 @@ use arbitrary::{Result, Unstructured};
 use aniso::glam::Vec3;
 use aniso::{ShadingBuf, Soa3Buf};
 use capi::bsdf::*;
-use capi::material::{ANISO_MODEL_MICROFACET, ANISO_MODEL_OHIRA};
+use capi::registry::{ANISO_MODEL_MICROFACET, ANISO_MODEL_OHIRA};
 use capi::status::*;
 
 use crate::check::{slots_out, unwritten3};

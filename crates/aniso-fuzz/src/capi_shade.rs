@@ -4,10 +4,8 @@ use arbitrary::{Result, Unstructured};
 
 use aniso::Material;
 use aniso::glam::Vec3;
-use capi::material::{
-    ANISO_MODEL_MICROFACET, ANISO_MODEL_OHIRA, AnisoMaterial, AnisoMaterialDesc, aniso_material_free,
-    aniso_material_new, aniso_material_shade,
-};
+use capi::material::{AnisoMaterial, AnisoMaterialDesc, aniso_material_free, aniso_material_new, aniso_material_shade};
+use capi::registry::{ANISO_MODEL_MICROFACET, ANISO_MODEL_OHIRA};
 use capi::status::*;
 
 use crate::check::{check_value, slots_out, unwritten3};

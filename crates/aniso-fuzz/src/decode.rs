@@ -4,8 +4,9 @@ use arbitrary::{Result, Unstructured};
 
 use aniso::glam::Vec3;
 use aniso::{Microfacet, Ohira, ParamError, ShadingBuf, Soa3Buf, Specular};
-use capi::material::{AnisoModel, AnisoSpecular};
+use capi::material::AnisoSpecular;
 use capi::models::{AnisoMicrofacetParams, AnisoOhiraParams};
+use capi::registry::AnisoModel;
 use capi::soa::{AnisoShadingSoa, AnisoSoa3, AnisoSoa3Mut, AnisoVec3};
 
 /// `n` arbitrary floats.

@@ -153,14 +153,28 @@ fn finish(entries: &Entries) -> Result<Finish, SceneFileError> {
     Ok(finish)
 }
 
-/// The models' parameters: one optional key per model, named as [`ModelKind::name`] spells
-/// it, with its three parameters; a missing key keeps the paper's parameters.
+/// The models' parameters: one optional key per model, its name or an alias
+/// ([`ModelKind::info`]: `takagi` or `microfacet`), with the model's parameters in order; a
+/// missing key keeps the model's defaults, two keys for one model are an error.
 fn models(entries: &Entries) -> Result<ModelSet, SceneFileError> {
     let mut models = ModelSet::paper();
     for kind in ModelKind::ALL {
-        if entries.optional(kind.name()).is_some() {
-            let parameters = entries.fixed::<3>(kind.name())?;
-            models.set(kind.with_parameters(parameters).map_err(|e| entries.error(kind.name(), e.to_string()))?);
+        let info = kind.info();
+        let keys: Vec<&str> = std::iter::once(info.name)
+            .chain(info.aliases.iter().copied())
+            .filter(|key| entries.optional(key).is_some())
+            .collect();
+        match keys[..] {
+            [] => {}
+            [key] => {
+                let parameters = entries.numbers(key)?;
+                if parameters.len() != info.parameters.len() {
+                    let message = format!("needs {} number(s), got {}", info.parameters.len(), parameters.len());
+                    return Err(entries.error(key, message));
+                }
+                models.set(kind.with_parameters(&parameters).map_err(|e| entries.error(key, e.to_string()))?);
+            }
+            [first, second, ..] => return Err(entries.error(second, format!("{first} and {second} name one model"))),
         }
     }
     Ok(models)
