@@ -68,8 +68,7 @@ fn ohira(c: &mut Criterion) {
 
 fn shade(c: &mut Criterion) {
     let microfacet = Microfacet::default();
-    let plastic =
-        Material::plastic(Vec3::new(0.8, 0.25, 0.1), Specular::Takagi(microfacet)).expect("valid material");
+    let plastic = Material::plastic(Vec3::new(0.8, 0.25, 0.1), Specular::Takagi(microfacet)).expect("valid material");
     let materials = [
         ("microfacet", plastic),
         (

@@ -133,11 +133,8 @@ fn capi_models_inner(u: &mut Unstructured<'_>) -> Result<()> {
             aniso_microfacet_eval(if faults & 1 != 0 { std::ptr::null() } else { &micro }, input, n, out_ptr)
         }
     };
-    let model = if ohira {
-        Ohira::new(a, b, c).map(Specular::Ohira)
-    } else {
-        Microfacet::new(a, b, c).map(Specular::Takagi)
-    };
+    let model =
+        if ohira { Ohira::new(a, b, c).map(Specular::Ohira) } else { Microfacet::new(a, b, c).map(Specular::Takagi) };
     let expected = if n == 0 {
         ANISO_STATUS_OK
     } else if faults & (1 | 2 | 4 | 8) != 0 {
@@ -400,11 +397,8 @@ fn capi_bsdf_inner(u: &mut Unstructured<'_>) -> Result<()> {
         microfacet: AnisoMicrofacetParams { a, b, c },
         ohira: AnisoOhiraParams { p: a, q: b, r: c },
     };
-    let model = if ohira {
-        Ohira::new(a, b, c).map(Specular::Ohira)
-    } else {
-        Microfacet::new(a, b, c).map(Specular::Takagi)
-    };
+    let model =
+        if ohira { Ohira::new(a, b, c).map(Specular::Ohira) } else { Microfacet::new(a, b, c).map(Specular::Takagi) };
     let valid = model.is_ok() && f0.iter().all(|v| v.is_finite() && (0.0..=1.0).contains(v));
     let sentinel = 0x10 as *mut AnisoBsdf;
     let mut handle = sentinel;
