@@ -5,7 +5,7 @@
 
 use aniso::bsdf::{SampleBatch, SampleOut};
 use aniso::glam::Vec3;
-use aniso::{Bsdf, Level, Microfacet, Ohira, Soa3Buf, Specular};
+use aniso::{Bsdf, Level, ModelKind, Soa3Buf};
 use aniso_benches::Points;
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 
@@ -15,11 +15,9 @@ fn levels() -> [(&'static str, Level); 2] {
 }
 
 fn bsdf(c: &mut Criterion) {
-    let microfacet = Microfacet::default();
-    let models = [
-        ("takagi", Specular::Takagi(microfacet)),
-        ("ohira", Specular::Ohira(Ohira::matched_to(&microfacet).expect("valid"))),
-    ];
+    // Every registered model with its default parameters (the paper's, and Ohira's lobe
+    // matched to Takagi's).
+    let models = ModelKind::ALL.map(|kind| (kind.name(), kind.paper_model()));
     let length = 1024;
     let points = Points::realistic(length, 0x5eed);
     let batch = points.batch();

@@ -10,11 +10,7 @@ use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_m
 type EvalFn = fn(&Specular, Level, &ShadingBatch<'_>, &mut [f32]);
 
 fn eval(model: &Specular, level: Level, batch: &ShadingBatch<'_>, out: &mut [f32]) {
-    let result = match model {
-        Specular::Takagi(m) => m.eval_batch_at(level, batch, out),
-        Specular::Ohira(m) => m.eval_batch_at(level, batch, out),
-    };
-    result.expect("benchmark batches are well formed");
+    model.eval_batch_at(level, batch, out).expect("benchmark batches are well formed");
 }
 
 /// `scalar`, `simd` (the dispatched level) and one function per SIMD level this CPU has.
@@ -36,6 +32,7 @@ fn textbook(model: &Specular, batch: &ShadingBatch<'_>, out: &mut [f32]) {
         Specular::Ohira(m) => {
             aniso_benches::textbook::each(batch, out, |n, t, l, v| aniso_benches::textbook::ohira(m, n, t, l, v))
         }
+        Specular::Ggx(_) => unreachable!("the groups list the local-shading models"),
     }
 }
 

@@ -288,6 +288,6 @@ mod tests {
             .collect();
         assert_eq!(parse(&without).unwrap().settings.models, ModelSet::paper());
         let changed = parse(&DEFAULT.replace("ohira = 1 4 20", "ohira = 2 3 10")).unwrap();
-        assert_eq!(changed.settings.models.get(ModelKind::Ohira).parameters(), [2.0, 3.0, 10.0]);
+        assert_eq!(&*changed.settings.models.get(ModelKind::Ohira).parameters(), &[2.0, 3.0, 10.0]);
     }
 }
