@@ -1,4 +1,4 @@
-//! A conductor's Fresnel term as a kind and a parameter array (ABI 2), so that new kinds add a
+//! A conductor's Fresnel term as a kind and a parameter array (since 0.3), so that new kinds add a
 //! constant, never a field.
 
 use aniso_core::bsdf::Schlick;

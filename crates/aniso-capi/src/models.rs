@@ -38,37 +38,35 @@ pub struct AnisoOhiraParams {
     pub r: f32,
 }
 
-/// Parameters from C that build a specular model of the core's list ([`ModelKind`]).
+/// Parameters from C that build a model of the core's registry: the ABI 1 structs of the
+/// paper's two models, and `crate::registry::AnisoModelDesc` for any model.
 pub(crate) trait ModelParams: Copy + std::panic::RefUnwindSafe {
-    /// The model these parameters are for.
-    const KIND: ModelKind;
-    /// The parameters in the order of [`ModelKind::parameter_names`].
-    fn parameters(&self) -> [f32; 3];
+    /// The model, or the status of its first error (kind, count, parameters).
+    fn model(&self) -> Result<Specular, AnisoStatus>;
+}
 
-    fn model(&self) -> Result<Specular, AnisoStatus> {
-        Self::KIND.with_parameters(&self.parameters()).map_err(status::from_param)
-    }
+/// The model of `kind` with the three parameters of an ABI 1 struct.
+fn three(kind: ModelKind, parameters: [f32; 3]) -> Result<Specular, AnisoStatus> {
+    kind.with_parameters(&parameters).map_err(status::from_param)
 }
 
 impl ModelParams for AnisoMicrofacetParams {
-    const KIND: ModelKind = ModelKind::Takagi;
-    fn parameters(&self) -> [f32; 3] {
-        [self.a, self.b, self.c]
+    fn model(&self) -> Result<Specular, AnisoStatus> {
+        three(ModelKind::Takagi, [self.a, self.b, self.c])
     }
 }
 
 impl ModelParams for AnisoOhiraParams {
-    const KIND: ModelKind = ModelKind::Ohira;
-    fn parameters(&self) -> [f32; 3] {
-        [self.p, self.q, self.r]
+    fn model(&self) -> Result<Specular, AnisoStatus> {
+        three(ModelKind::Ohira, [self.p, self.q, self.r])
     }
 }
 
-/// The body of both batch entry points.
+/// The body of every local-shading batch entry point.
 ///
 /// # Safety
 /// As for [`aniso_microfacet_eval`].
-unsafe fn eval_batch<P: ModelParams>(
+pub(crate) unsafe fn eval_batch<P: ModelParams>(
     params: *const P,
     input: *const AnisoShadingSoa,
     n: usize,
@@ -87,12 +85,12 @@ unsafe fn eval_batch<P: ModelParams>(
 
 /// The local-shading factor of `model` over `batch`; `ANISO_STATUS_NO_SUCH_FORM` for a model
 /// without it.
-pub(crate) fn shade_batch(model: Specular, batch: &ShadingBatch<'_>, out: &mut [f32]) -> Result<(), AnisoStatus> {
+fn shade_batch(model: Specular, batch: &ShadingBatch<'_>, out: &mut [f32]) -> Result<(), AnisoStatus> {
     local_shading(model)?.eval_batch(batch, out).map_err(status::from_batch)
 }
 
 /// The local-shading factor of `model` at one point.
-pub(crate) fn shade_one(model: Specular, vectors: [AnisoVec3; 4]) -> Result<f32, AnisoStatus> {
+fn shade_one(model: Specular, vectors: [AnisoVec3; 4]) -> Result<f32, AnisoStatus> {
     let [normal, tangent, light, view] = vectors;
     Ok(local_shading(model)?.eval(normal.into(), tangent.into(), light.into(), view.into()))
 }
@@ -102,11 +100,11 @@ fn local_shading(model: Specular) -> Result<Specular, AnisoStatus> {
     if model.kind().has_local_shading() { Ok(model) } else { Err(ANISO_STATUS_NO_SUCH_FORM) }
 }
 
-/// The body of both single-point entry points.
+/// The body of every local-shading single-point entry point.
 ///
 /// # Safety
 /// As for [`aniso_microfacet_eval_one`].
-unsafe fn eval_one<P: ModelParams>(params: *const P, vectors: [AnisoVec3; 4], out: *mut f32) -> AnisoStatus {
+pub(crate) unsafe fn eval_one<P: ModelParams>(params: *const P, vectors: [AnisoVec3; 4], out: *mut f32) -> AnisoStatus {
     guard::status(|| {
         // Null pointers first, then the parameters.
         // SAFETY: the caller's contract.

@@ -1,4 +1,4 @@
-//! The models as the core's registry lists them (ABI 2): a model is a kind and a parameter
+//! The models as the core's registry lists them (since 0.3): a model is a kind and a parameter
 //! array ([`AnisoModelDesc`]), so that a new model adds a constant, never a field. Hosts read
 //! each model's name, parameters, ranges, defaults and forms through [`aniso_model_info`],
 //! and evaluate any of them through [`aniso_model_eval`] and `aniso_bsdf_new`.
@@ -11,7 +11,7 @@ use aniso_core::{ModelKind, Specular};
 
 use crate::guard;
 use crate::models::write_one;
-use crate::pointers::{self, read, writable};
+use crate::pointers::writable;
 use crate::soa::{AnisoShadingSoa, AnisoVec3};
 use crate::status::{self, ANISO_STATUS_INVALID_ARGUMENT, AnisoStatus};
 
@@ -247,9 +247,10 @@ pub unsafe extern "C" fn aniso_model_default(kind: AnisoModel, out: *mut AnisoMo
     })
 }
 
-/// The model of `desc` with the local-shading form, for the evaluations.
-fn local_shading(desc: &AnisoModelDesc) -> Result<Specular, AnisoStatus> {
-    desc.model()
+impl crate::models::ModelParams for AnisoModelDesc {
+    fn model(&self) -> Result<Specular, AnisoStatus> {
+        AnisoModelDesc::model(self)
+    }
 }
 
 /// The local-shading factor of eq. 7 (`phi(H)` of eq. 9, Ohira's chord of eq. 5) of the model
@@ -269,13 +270,8 @@ pub unsafe extern "C" fn aniso_model_eval(
     n: usize,
     out: *mut f32,
 ) -> AnisoStatus {
-    guard::batch(n, || {
-        // SAFETY: the caller's contract.
-        let desc = unsafe { read(desc)? };
-        // SAFETY: the caller's contract.
-        let (batch, [out]) = unsafe { pointers::shading_batch(input, [out], n)? };
-        crate::models::shade_batch(local_shading(&desc)?, &batch, out)
-    })
+    // SAFETY: the caller's contract.
+    unsafe { crate::models::eval_batch(desc, input, n, out) }
 }
 
 /// [`aniso_model_eval`] at one point into `*out`, written only on success. Errors as there.
@@ -292,13 +288,8 @@ pub unsafe extern "C" fn aniso_model_eval_one(
     view: AnisoVec3,
     out: *mut f32,
 ) -> AnisoStatus {
-    guard::status(|| {
-        // SAFETY: the caller's contract.
-        let desc = unsafe { read(desc)? };
-        writable(out)?;
-        let value = crate::models::shade_one(local_shading(&desc)?, [normal, tangent, light, view])?;
-        write_one(out, value)
-    })
+    // SAFETY: the caller's contract.
+    unsafe { crate::models::eval_one(desc, [normal, tangent, light, view], out) }
 }
 
 #[cfg(test)]

@@ -484,7 +484,7 @@ mod tests {
 
     /// The library writes nothing past [`RayHit`]. (With the bindings' shorter `RTCRayHit`
     /// in `Guarded`, the Embree provisioned here writes `instPrimID`, 0xffffffff, into the
-    /// first canary word: measured on 2026-12-15.)
+    /// first canary word.)
     #[test]
     fn a_hit_writes_nothing_past_our_hit_layout() {
         #[repr(C)]
@@ -499,6 +499,9 @@ mod tests {
         unsafe { sys::rtcIntersect1(scene.raw, (&raw mut ours.query).cast(), std::ptr::null_mut()) };
         assert_eq!(ours.query.hit.geometry, 0, "the ray hits the triangle");
         assert_eq!(ours.canary, canary, "nothing past RayHit is written");
-        assert_eq!(scene.intersect([0.0, 0.0, -1.0], [0.0, 0.0, 1.0], f32::INFINITY), Some((1.0, 0)));
+        // The triangle lies at distance 1; Embree's kernels round it differently per ISA (1.0
+        // with AVX-512, 1 - 2^-24 with AVX2).
+        let (distance, geometry) = scene.intersect([0.0, 0.0, -1.0], [0.0, 0.0, 1.0], f32::INFINITY).expect("a hit");
+        assert!((distance - 1.0).abs() <= 2.0 * f32::EPSILON && geometry == 0, "{distance}, {geometry}");
     }
 }

@@ -154,7 +154,7 @@ fn golden_path_traced_images() {
     for model in [ModelKind::Takagi, ModelKind::Ohira] {
         let output = render(&renderer, model, &settings(64, &[]), &path, &environment);
         let got = aniso_render::output::to_srgb(&aniso_render::output::tone_mapped(&output.image, 1.0));
-        let name = format!("cylinder_{}_path_64", model.name());
+        let name = format!("cylinder_{}_path_64", model.label());
         let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("tests/golden/{name}.png"));
         if std::env::var_os("ANISO_BLESS").is_some() {
             got.save(&file).unwrap();

@@ -1,11 +1,12 @@
 //! # aniso: anisotropic reflection of brushed surfaces
 //!
-//! The two models of Takagi et al., "A study on anisotropic reflection models":
+//! The two models of Takagi et al., "A study on anisotropic reflection models", and GGX beside them:
 //!
 //! - [`Microfacet`], the proposed model (section 3, eq. 6-9): the share of facets facing the
 //!   half vector `H` is `phi(H)`, the chord of an ellipsoid tangent to the surface;
 //! - [`Ohira`], the earlier model it corrects (section 2, eq. 1-5): an ellipsoid lobe around
 //!   the mirror direction `R`;
+//! - [`Ggx`], anisotropic Trowbridge-Reitz, for comparison (a BSDF only);
 //!
 //! with the colour equation (eq. 7, [`Material`]), brush tangent fields ([`tangent`]) and
 //! batch evaluation over structure-of-arrays slices with SIMD dispatch ([`simd`]).
@@ -38,9 +39,11 @@
 //!
 //! Layers, each using only those above it (see `ARCHITECTURE.md`): `error`; `lanes` (the
 //! vector abstraction); `limits` (every threshold, the prescale); `soa` (the columns);
-//! `point` (the shared shading point) and `frame`; the models `microfacet` and `ohira`, each
-//! with its textbook and lane form; `model` (the one list of models); `material` (eq. 7);
-//! `tangent`, `cylinder`; `simd` (dispatch and backends); `batch` (the batch functions).
+//! `point` (the shared shading point) and `frame`; `simd` (dispatch and backends); `lobe` and
+//! `smith` (the shared integrals and tables); `reflection` (what every BSDF shares); the models
+//! `microfacet`, `ohira` and `ggx`, each with its textbook and lane forms; `model` (the
+//! registry of models); `material` (eq. 7); `tangent`, `cylinder`; `batch` (the batch
+//! functions); `bsdf` (the BSDF of any model).
 
 #![deny(unsafe_code)]
 
