@@ -1,10 +1,11 @@
 """aniso: anisotropic reflection of brushed surfaces.
 
 The two models of Takagi, Yokoi, Tsuruoka, Kimura and Miyake, "A study on anisotropic
-reflection models": the paper's microfacet model (eq. 6-9, :class:`Microfacet`) and Ohira's
-model (eq. 1-5, :class:`Ohira`), the colour equation (eq. 7, :class:`Material`), brush
-tangent fields (:class:`Spun`, :class:`Spiral`, :class:`Linear`) and both models as
-physically based BSDFs (:class:`Bsdf`).
+reflection models": the paper's microfacet model (eq. 6-9, :class:`Takagi`, also named
+:class:`Microfacet`) and Ohira's model (eq. 1-5, :class:`Ohira`), the colour equation (eq. 7,
+:class:`Material`), brush tangent fields (:class:`Spun`, :class:`Spiral`, :class:`Linear`)
+and every model as a physically based BSDF (:class:`Bsdf`), anisotropic GGX (:class:`Ggx`,
+a BSDF only) among them.
 
 Every function takes arrays of shape ``(..., 3)`` of float32 or float64 (broadcast against
 each other, so a single vector may stand for all points) and returns ``(...)`` or
@@ -20,7 +21,7 @@ import numpy as np
 
 from . import _aniso
 
-__all__ = ["Microfacet", "Ohira", "Material", "Spun", "Spiral", "Linear", "Bsdf", "METALS", "__version__"]
+__all__ = ["Takagi", "Microfacet", "Ohira", "Ggx", "Material", "Spun", "Spiral", "Linear", "Bsdf", "METALS", "__version__"]
 __version__: str = _aniso.__version__
 
 
@@ -69,16 +70,17 @@ class _Model:
         return self._model._eval((n, t, l, v)).reshape(shape)
 
     @property
-    def parameters(self) -> Tuple[float, float, float]:
-        """The three semi-axes."""
-        return self._model.parameters
+    def parameters(self) -> Tuple[float, ...]:
+        """The parameters in the registry's order (three semi-axes, or GGX's two roughnesses)."""
+        return tuple(self._model.parameters)
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}{self.parameters}"
 
 
-class Microfacet(_Model):
-    """The paper's microfacet model (section 3, eq. 6-9).
+class Takagi(_Model):
+    """The paper's microfacet model (section 3, eq. 6-9), registered as ``takagi`` (alias
+    ``microfacet``; :class:`Microfacet` is the same class).
 
     The share of facets facing the half vector ``H = normalize(L + E)`` is ``phi(H)``, the
     chord along ``H`` of the ellipsoid ``u^2/a^2 + v^2/b^2 + (w - c)^2/c^2 = 1`` tangent to the
@@ -97,6 +99,10 @@ class Microfacet(_Model):
         return super().eval(normal, tangent, light, view)
 
 
+Microfacet = Takagi
+"""The earlier name of :class:`Takagi`: the same class."""
+
+
 class Ohira(_Model):
     """Ohira's model (section 2, eq. 1-5): an ellipsoid lobe about the mirror direction.
 
@@ -109,11 +115,32 @@ class Ohira(_Model):
         self._model = _aniso.Model.ohira(float(p), float(q), float(r))
 
     @classmethod
-    def matched_to(cls, microfacet: Microfacet) -> "Ohira":
+    def matched_to(cls, microfacet: Takagi) -> "Ohira":
         """The lobe with the microfacet model's angular widths: ``(p, q, r) = (a, b, c/2)``."""
         self = cls.__new__(cls)
         self._model = _aniso.Model.ohira_matched_to(microfacet._model)
         return self
+
+
+class Ggx(_Model):
+    """Anisotropic GGX (Trowbridge-Reitz), for comparison with the paper's models (beyond the
+    paper), as Mitsuba 3's ``roughconductor`` and pbrt-v4 define it: ``alpha_u`` is the
+    roughness along the scratches (the tangent), ``alpha_v`` across them;
+    ``D(h) = 1 / (pi alpha_u alpha_v (h_u^2/alpha_u^2 + h_v^2/alpha_v^2 + h_w^2)^2)`` with
+    Smith's height-correlated ``G2 = 1 / (1 + Lambda(L) + Lambda(E))`` and visible-normal
+    sampling in :class:`Bsdf`.
+
+    A BSDF only: it has no local-shading form of eq. 7, so :meth:`eval` and :class:`Material`
+    raise ``ValueError``. Raises ``ValueError`` naming the parameter when one is not finite
+    and within ``[0.001, 2]``.
+    """
+
+    def __init__(self, alpha_u: float, alpha_v: float) -> None:
+        self._model = _aniso.Model.ggx(float(alpha_u), float(alpha_v))
+
+    def eval(self, normal, tangent, light, view) -> np.ndarray:
+        """Always raises ``ValueError``: GGX has no local-shading form; use :class:`Bsdf`."""
+        return super().eval(normal, tangent, light, view)
 
 
 class Material:
@@ -178,10 +205,11 @@ METALS = dict(_aniso.Bsdf.metals())
 
 
 class Bsdf:
-    """Either model as a physically based conductor BSDF (beyond the paper).
+    """Any model as a physically based conductor BSDF (beyond the paper).
 
     Takagi: ``f = F(E.h) D(h) G2(L, E) / (4 |n.L| |n.E|)`` with ``D = phi / Z`` (eq. 9
-    normalized) and Smith's height-correlated ``G2``. Ohira: ``f = F psi(L) / Z_psi`` about the
+    normalized) and Smith's height-correlated ``G2``. GGX: the same with GGX's ``D`` and
+    closed-form ``Lambda``, ``pdf = G1(E) D(h) / (4 |n.E|)`` (visible normals). Ohira: ``f = F psi(L) / Z_psi`` about the
     eye's mirror direction. ``F`` is Schlick's with RGB ``F0``. ``f = 0`` and ``pdf = 0`` where
     ``L`` or ``E`` is below the surface; ``pdf`` is exactly the density ``sample`` draws from.
     """

@@ -58,7 +58,7 @@ fn rows<'py>(py: Python<'py>, columns: &Soa3Buf) -> PyResult<Bound<'py, PyArray2
     Ok(numpy::ndarray::Array2::from_shape_vec((columns.len(), 3), flat).map_err(value_error)?.into_pyarray(py))
 }
 
-/// A specular model of either kind, as the Python classes hold it.
+/// A specular model of any registered kind, as the Python classes hold it.
 #[pyclass(module = "aniso._aniso", frozen, subclass)]
 #[derive(Clone)]
 pub struct Model {
@@ -71,6 +71,13 @@ impl Model {
     #[staticmethod]
     fn microfacet(a: f32, b: f32, c: f32) -> PyResult<Self> {
         Ok(Self { inner: aniso::Specular::Takagi(aniso::Microfacet::new(a, b, c).map_err(value_error)?) })
+    }
+
+    /// Anisotropic GGX with roughness `alpha_u` (along the scratches) and `alpha_v` (across);
+    /// a BSDF only (no local-shading form).
+    #[staticmethod]
+    fn ggx(alpha_u: f32, alpha_v: f32) -> PyResult<Self> {
+        Ok(Self { inner: aniso::Specular::Ggx(aniso::Ggx::new(alpha_u, alpha_v).map_err(value_error)?) })
     }
 
     /// Ohira's model of eq. 1-5 with semi-axes `p`, `q`, `r`.
@@ -86,30 +93,39 @@ impl Model {
             aniso::Specular::Takagi(m) => {
                 Ok(Self { inner: aniso::Specular::Ohira(aniso::Ohira::matched_to(&m).map_err(value_error)?) })
             }
-            _ => Err(PyTypeError::new_err("matched_to takes a Microfacet model")),
+            _ => Err(PyTypeError::new_err("matched_to takes a Takagi (Microfacet) model")),
         }
     }
 
-    /// `"microfacet"` or `"ohira"`.
+    /// The model's label: `"microfacet"`, `"ohira"` or `"ggx"`.
     #[getter]
     fn kind(&self) -> &'static str {
         self.inner.kind().label()
     }
 
-    /// The three parameters, `(a, b, c)` or `(p, q, r)`.
+    /// The model's registry name: `"takagi"`, `"ohira"` or `"ggx"`.
     #[getter]
-    fn parameters(&self) -> (f32, f32, f32) {
-        let p = self.inner.parameters();
-        (p[0], p[1], p[2])
+    fn name(&self) -> &'static str {
+        self.inner.kind().name()
     }
 
-    /// The specular factor (eq. 9 or eq. 5) of `n` points.
+    /// The parameters in the registry's order: `(a, b, c)`, `(p, q, r)` or `(alpha_u, alpha_v)`.
+    #[getter]
+    fn parameters(&self) -> Vec<f32> {
+        self.inner.parameters().to_vec()
+    }
+
+    /// The specular factor (eq. 9 or eq. 5) of `n` points; an error for a model without the
+    /// local-shading form (GGX), which has a BSDF only.
     fn _eval<'py>(
         &self,
         py: Python<'py>,
         points: [PyReadonlyArray2<'py, f32>; 4],
     ) -> PyResult<Bound<'py, PyArray1<f32>>> {
         let model = self.inner;
+        if !model.kind().has_local_shading() {
+            return Err(value_error(aniso::ParamError::NoLocalShading { model: model.kind().name() }));
+        }
         let out = with_batch(py, points, |batch| {
             let mut out = vec![0.0f32; batch.normal.x.len()];
             model.eval_batch(batch, &mut out).map(|()| out)
@@ -210,7 +226,7 @@ impl Field {
     }
 }
 
-/// A conductor BSDF of either model (beyond the paper).
+/// A conductor BSDF of any registered model (beyond the paper).
 #[pyclass(module = "aniso._aniso", frozen, subclass)]
 pub struct Bsdf {
     inner: aniso::Bsdf,

@@ -51,6 +51,33 @@ def textbook_rho(p, q, r, n, t, l, e):
     return chord([np.sum(e * big_u, -1), np.sum(e * big_v, -1), np.sum(e * big_w, -1)], p, q, r)
 
 
+def ggx_lambda(au, av, x):
+    """Smith's Lambda of GGX in closed form for unit ``x = (x_u, x_v, x_w)``, ``x_w > 0``."""
+    xu, xv, xw = x
+    return (np.sqrt(1 + (au**2 * xu**2 + av**2 * xv**2) / xw**2) - 1) / 2
+
+
+def textbook_ggx(au, av, n, t, l, e):
+    """GGX's ``f`` (with ``F = 1``) and visible-normal ``pdf`` in float64: ``D`` of the
+    anisotropic Trowbridge-Reitz distribution, ``G2 = 1 / (1 + Lambda(L) + Lambda(E))``,
+    ``f = D G2 / (4 L.w E.w)``, ``pdf = G1(E) D / (4 E.w)``; 0 where ``L`` or ``E`` is below."""
+    u, v, w = frame(n, t)
+    l = l / np.linalg.norm(l, axis=-1, keepdims=True)
+    e = e / np.linalg.norm(e, axis=-1, keepdims=True)
+    h = l + e
+    h /= np.linalg.norm(h, axis=-1, keepdims=True)
+    local = lambda x: [np.sum(x * u, -1), np.sum(x * v, -1), np.sum(x * w, -1)]  # noqa: E731
+    (hu, hv, hw), lw, ew = local(h), local(l)[2], local(e)[2]
+    d = 1 / (np.pi * au * av * (hu**2 / au**2 + hv**2 / av**2 + hw**2) ** 2)
+    above = (lw > 0) & (ew > 0)
+    lw, ew = np.where(above, lw, 1.0), np.where(above, ew, 1.0)
+    lam_l = ggx_lambda(au, av, [np.sum(l * u, -1), np.sum(l * v, -1), lw])
+    lam_e = ggx_lambda(au, av, [np.sum(e * u, -1), np.sum(e * v, -1), ew])
+    f = d / (1 + lam_l + lam_e) / (4 * lw * ew)
+    pdf = d / (1 + lam_e) / (4 * ew)
+    return np.where(above, f, 0.0), np.where(above, pdf, 0.0)
+
+
 @pytest.fixture(scope="module")
 def points():
     n = unit(4000)
@@ -67,6 +94,44 @@ def test_models_match_the_textbook_formulas_in_float64(points):
         rho = aniso.Ohira(a, b, c / 2).eval(n, t, l, e)
         assert np.max(np.abs(rho - textbook_rho(a, b, c / 2, n, t, l, e))) <= 1e-5 * c * (c / a) / 10
     assert aniso.Ohira.matched_to(aniso.Microfacet(1, 4, 40)).parameters == (1.0, 4.0, 20.0)
+
+
+def test_ggx_bsdf_matches_the_textbook_formulas_in_float64(points):
+    n, t, l, e = points
+    worst = 0.0
+    for au, av in [(0.05, 0.3), (0.3, 0.05), (0.2, 0.2), (0.5, 1.0), (0.01, 0.1)]:
+        bsdf = aniso.Bsdf.conductor(aniso.Ggx(au, av), (1.0, 1.0, 1.0))
+        f, pdf = bsdf.eval(n, t, l, e), bsdf.pdf(n, t, l, e)
+        want_f, want_pdf = textbook_ggx(au, av, n, t, l, e)
+        assert f.shape == (4000, 3) and pdf.shape == (4000,)
+        assert np.array_equal(f[:, 0], f[:, 1]) and np.array_equal(f[:, 0], f[:, 2])
+        assert np.all(f[want_f == 0] == 0) and np.all(pdf[want_pdf == 0] == 0)
+        for got, want in [(f[:, 0], want_f), (pdf, want_pdf)]:
+            # Relative where the value is not tiny next to the lobe's peak; f32 elsewhere.
+            big = want > 1e-4 * want.max()
+            assert np.count_nonzero(big) > 100
+            error = np.abs(got[big] - want[big]) / want[big]
+            worst = max(worst, error.max())
+            assert np.all(np.abs(got - want) <= 1e-4 * want + 1e-6 * want.max())
+    assert worst < 1e-4, worst
+
+
+def test_ggx_is_a_bsdf_only_and_takagi_is_the_microfacet_model():
+    ggx = aniso.Ggx(0.1, 0.3)
+    assert ggx.parameters == pytest.approx((0.1, 0.3)) and repr(ggx).startswith("Ggx(")
+    with pytest.raises(ValueError, match="no local-shading form"):
+        ggx.eval([0, 0, 1], [1, 0, 0], [0, 0.2, 1], [0, 0, 1])
+    with pytest.raises(ValueError, match="no local-shading form"):
+        aniso.Material.metal((0.9, 0.9, 0.9), ggx)
+    with pytest.raises(ValueError, match="no local-shading form"):
+        aniso.Material.plastic((0.9, 0.1, 0.1), ggx)
+    for f0 in ["gold", (0.9, 0.6, 0.3)]:
+        assert aniso.Bsdf.conductor(ggx, f0).eval([0, 0, 1], [1, 0, 0], [0, 0.2, 1], [0, 0, 1]).max() > 0
+    assert aniso.Microfacet is aniso.Takagi and {"Takagi", "Microfacet", "Ggx"} <= set(aniso.__all__)
+    assert aniso.Takagi(1, 4, 40)._model.name == "takagi" and aniso.Takagi(1, 4, 40)._model.kind == "microfacet"
+    assert aniso.Ohira.matched_to(aniso.Takagi(1, 4, 40)).parameters == (1.0, 4.0, 20.0)
+    with pytest.raises(TypeError, match="matched_to"):
+        aniso.Ohira.matched_to(ggx)
 
 
 def test_values_equal_the_c_abi_where_the_same_kernel_runs(points):
@@ -119,6 +184,11 @@ def test_bad_parameters_are_value_errors_naming_them():
         (lambda: aniso.Microfacet(0, 4, 40), "`a`"),
         (lambda: aniso.Microfacet(1, float("nan"), 40), "`b`"),
         (lambda: aniso.Ohira(1, 4, -1), "`r`"),
+        (lambda: aniso.Ggx(0, 0.1), "`alpha_u`"),
+        (lambda: aniso.Ggx(0.1, float("inf")), "`alpha_v`"),
+        (lambda: aniso.Ggx(0.1, 2.5), "`alpha_v`"),
+        (lambda: aniso.Ggx(float("nan"), 0.1), "`alpha_u`"),
+        (lambda: aniso.Bsdf.conductor(aniso.Ggx(0.1, 0.2), (0, -0.1, 0)), "F0"),
         (lambda: aniso.Spun([0, 0, 0], [0, 0, 0]), "axis"),
         (lambda: aniso.Bsdf.conductor(aniso.Microfacet(1, 4, 40), (1.5, 0, 0)), "F0"),
         (lambda: aniso.Bsdf.conductor(aniso.Microfacet(1, 4, 40), "tin"), "tin"),
@@ -146,7 +216,7 @@ def test_tangent_fields_follow_the_papers_frames():
 
 
 def test_bsdf_sampling_is_consistent_and_conserves_energy():
-    for model in [aniso.Microfacet(1, 4, 40), aniso.Ohira(1, 4, 20)]:
+    for model in [aniso.Microfacet(1, 4, 40), aniso.Ohira(1, 4, 20), aniso.Ggx(0.1, 0.4), aniso.Ggx(0.6, 0.2)]:
         bsdf = aniso.Bsdf.conductor(model, (1.0, 1.0, 1.0))
         view = np.array([np.sin(0.6), 0.0, np.cos(0.6)])
         u = RNG.random((20000, 2))
