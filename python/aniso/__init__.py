@@ -21,7 +21,9 @@ import numpy as np
 
 from . import _aniso
 
-__all__ = ["Takagi", "Microfacet", "Ohira", "Ggx", "Material", "Spun", "Spiral", "Linear", "Bsdf", "METALS", "__version__"]
+__all__ = [
+    "Takagi", "Microfacet", "Ohira", "Ggx", "Material", "Spun", "Spiral", "Linear", "Bsdf", "METALS", "__version__"
+]
 __version__: str = _aniso.__version__
 
 
@@ -209,9 +211,10 @@ class Bsdf:
 
     Takagi: ``f = F(E.h) D(h) G2(L, E) / (4 |n.L| |n.E|)`` with ``D = phi / Z`` (eq. 9
     normalized) and Smith's height-correlated ``G2``. GGX: the same with GGX's ``D`` and
-    closed-form ``Lambda``, ``pdf = G1(E) D(h) / (4 |n.E|)`` (visible normals). Ohira: ``f = F psi(L) / Z_psi`` about the
-    eye's mirror direction. ``F`` is Schlick's with RGB ``F0``. ``f = 0`` and ``pdf = 0`` where
-    ``L`` or ``E`` is below the surface; ``pdf`` is exactly the density ``sample`` draws from.
+    closed-form ``Lambda``, ``pdf = G1(E) D(h) / (4 |n.E|)`` (visible normals). Ohira:
+    ``f = F psi(L) / Z_psi`` about the eye's mirror direction. ``F`` is Schlick's with RGB
+    ``F0``. ``f = 0`` and ``pdf = 0`` where ``L`` or ``E`` is below the surface; ``pdf`` is
+    exactly the density ``sample`` draws from.
     """
 
     def __init__(self, inner: "_aniso.Bsdf") -> None:

@@ -1,4 +1,4 @@
-"""aniso's BSDFs as Mitsuba 3 plugins: ``aniso_takagi`` and ``aniso_ohira``.
+"""aniso's BSDFs as Mitsuba 3 plugins: ``aniso_takagi``, ``aniso_ohira`` and ``aniso_ggx``.
 
 Call :func:`register` after ``mitsuba.set_variant("llvm_ad_rgb")`` (the variant this is
 tested with; any LLVM or CUDA RGB variant should work, the scalar variants would call Python
@@ -12,9 +12,16 @@ turned off by :func:`register` (wavefront mode): the rendering loop is evaluated
 
 The brush tangent is the shading frame's first axis (``si.sh_frame.s``), so Mitsuba's UV
 parameterization (or an ``anisotropic``-style frame) decides the brush direction, as for
-``roughconductor``. Parameters: ``a``, ``b``, ``c`` (``aniso_takagi``) or ``p``, ``q``, ``r``
-(``aniso_ohira``), and ``metal`` (aluminium, steel, chrome, gold, copper) or ``f0`` (a float
-or ``"r g b"``).
+``roughconductor``. Parameters: ``a``, ``b``, ``c`` (``aniso_takagi``), ``p``, ``q``, ``r``
+(``aniso_ohira``) or ``alpha_u``, ``alpha_v`` (``aniso_ggx``; ``alpha`` sets both, as for
+``roughconductor``), and ``metal`` (aluminium, steel, chrome, gold, copper) or ``f0`` (a float
+or ``"r g b"``); unset parameters take the registry's defaults.
+
+``aniso_ggx`` is ``roughconductor`` with ``distribution: 'ggx'``, ``sample_visible: True``
+and the same ``alpha_u`` (along ``s``) and ``alpha_v``, except for two choices: Smith's
+height-correlated ``G2 = 1 / (1 + Lambda(wi) + Lambda(wo))`` in place of Mitsuba's separable
+``G1(wi) G1(wo)``, and Schlick's Fresnel of ``F0`` in place of a complex index of refraction.
+Its ``pdf`` is the same visible-normal density.
 """
 
 from __future__ import annotations
@@ -23,7 +30,19 @@ import numpy as np
 
 import aniso
 
-_PARAMETERS = {"aniso_takagi": ("a", "b", "c", aniso.Microfacet), "aniso_ohira": ("p", "q", "r", aniso.Ohira)}
+# Each plugin's parameter names, their defaults (the core registry's) and the model class.
+_PARAMETERS = {
+    "aniso_takagi": (("a", "b", "c"), (1.0, 4.0, 40.0), aniso.Takagi),
+    "aniso_ohira": (("p", "q", "r"), (1.0, 4.0, 20.0), aniso.Ohira),
+    "aniso_ggx": (("alpha_u", "alpha_v"), (0.05, 0.3), aniso.Ggx),
+}
+
+
+def _parameters(props, name):
+    keys, defaults, _ = _PARAMETERS[name]
+    if name == "aniso_ggx" and "alpha" in props:
+        defaults = (float(props["alpha"]),) * 2
+    return tuple(float(props.get(key, default)) for key, default in zip(keys, defaults))
 
 
 def _f0(props):
@@ -41,7 +60,7 @@ def _f0(props):
 
 
 def register() -> None:
-    """Registers ``aniso_takagi`` and ``aniso_ohira`` with ``mitsuba.register_bsdf`` and
+    """Registers ``aniso_takagi``, ``aniso_ohira`` and ``aniso_ggx`` with ``mitsuba.register_bsdf`` and
     switches Dr.Jit to wavefront mode (see the module docstring)."""
     import drjit as dr
     import mitsuba as mi
@@ -57,9 +76,9 @@ def register() -> None:
     class AnisoBsdf(mi.BSDF):
         def __init__(self, props, name):
             mi.BSDF.__init__(self, props)
-            x, y, z, model = _PARAMETERS[name]
+            model = _PARAMETERS[name][2]
             self.name = name
-            self.parameters = tuple(props.get(key, default) for key, default in zip((x, y, z), (1.0, 4.0, 40.0)))
+            self.parameters = _parameters(props, name)
             self.bsdf = aniso.Bsdf.conductor(model(*self.parameters), _f0(props))
             flags = mi.BSDFFlags.GlossyReflection | mi.BSDFFlags.FrontSide | mi.BSDFFlags.Anisotropic
             self.m_components = [flags]

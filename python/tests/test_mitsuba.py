@@ -25,6 +25,8 @@ CASES = [
     ("aniso_ohira", dict(p=10, q=20, r=20)),
     ("aniso_ohira", dict(p=20, q=20, r=20)),
     ("aniso_ohira", dict(p=20, q=30, r=20)),
+    ("aniso_ggx", dict(alpha_u=0.4, alpha_v=0.8)),
+    ("aniso_ggx", dict(alpha_u=0.8, alpha_v=0.4)),
 ]
 
 
@@ -40,7 +42,7 @@ def test_mitsuba_chi_square(name, params):
         assert test.run(), test.messages
 
 
-@pytest.mark.parametrize("name,params", CASES[:1] + CASES[3:4])
+@pytest.mark.parametrize("name,params", CASES[:1] + CASES[3:4] + CASES[6:7])
 def test_white_furnace_through_the_bsdf_context(name, params):
     bsdf = mi.load_dict({"type": name, **params, "f0": 1.0})
     n = 200_000
@@ -55,6 +57,66 @@ def test_white_furnace_through_the_bsdf_context(name, params):
         w = np.array(weight)[0]
         assert np.all(np.isfinite(w)) and np.all(w >= 0)
         assert w.mean() <= 1.0 + 3.0 * w.std() / np.sqrt(n), (theta, w.mean())
+
+
+GGX_ALPHAS = [(0.05, 0.3), (0.3, 0.05), (0.2, 0.2), (0.5, 0.9), (0.02, 0.1)]
+
+
+def smith_g1(au, av, w):
+    """GGX's ``G1 = 1 / (1 + Lambda)`` with the closed-form ``Lambda`` (float64), for local
+    ``w`` of shape ``(n, 3)`` above the surface."""
+    lam = (np.sqrt(1 + (au**2 * w[:, 0] ** 2 + av**2 * w[:, 1] ** 2) / w[:, 2] ** 2) - 1) / 2
+    return 1 / (1 + lam)
+
+
+def reference_directions(au, av, n, rng):
+    """Local ``(wi, wo)`` pairs above the surface: half uniform on the hemisphere, half about
+    the mirror direction through a half vector drawn with the lobe's widths."""
+    def upper(v):
+        v = v / np.linalg.norm(v, axis=1, keepdims=True)
+        v[:, 2] = np.abs(v[:, 2])
+        return v
+
+    wi = upper(rng.normal(size=(n, 3)))
+    wo = upper(rng.normal(size=(n, 3)))
+    m = n // 2
+    h = np.stack([au * rng.normal(size=m), av * rng.normal(size=m), np.ones(m)], -1)
+    h /= np.linalg.norm(h, axis=1, keepdims=True)
+    wo[:m] = 2 * np.sum(wi[:m] * h, -1, keepdims=True) * h - wi[:m]
+    keep = (wi[:, 2] > 0.02) & (wo[:, 2] > 0.02)
+    return wi[keep], wo[keep]
+
+
+def mitsuba_eval_pdf(bsdf, wi, wo):
+    si = dr.zeros(mi.SurfaceInteraction3f, len(wi))
+    si.wi = mi.Vector3f(wi.T.astype(np.float32))
+    si.sh_frame = mi.Frame3f(mi.Vector3f(0, 0, 1))
+    ctx, wo = mi.BSDFContext(), mi.Vector3f(wo.T.astype(np.float32))
+    value, pdf = np.array(bsdf.eval(ctx, si, wo))[0], np.array(bsdf.pdf(ctx, si, wo))
+    return value.astype(np.float64), pdf.astype(np.float64)
+
+
+def relative_error(got, want):
+    """The worst relative error where the reference is not tiny (above 1e-4 of its largest),
+    after checking that the small values agree to that level."""
+    big = want > 1e-4 * want.max()
+    assert np.count_nonzero(big) > 100
+    assert np.all(np.abs(got - want)[~big] <= 2e-8 * want.max())
+    return np.max(np.abs(got[big] - want[big]) / want[big])
+
+
+def test_ggx_plugin_parameters():
+    """``alpha`` sets both roughnesses, as for ``roughconductor``; unset ones take the
+    registry's defaults ``(0.05, 0.3)``; bad ones are errors naming them."""
+    wi, wo = reference_directions(0.2, 0.2, 300, np.random.default_rng(2))
+    same = lambda a, b: np.array_equal(mitsuba_eval_pdf(a, wi, wo), mitsuba_eval_pdf(b, wi, wo))  # noqa: E731
+    assert same(mi.load_dict({"type": "aniso_ggx", "alpha": 0.2}),
+                mi.load_dict({"type": "aniso_ggx", "alpha_u": 0.2, "alpha_v": 0.2}))
+    default = mi.load_dict({"type": "aniso_ggx"})
+    assert same(default, mi.load_dict({"type": "aniso_ggx", "alpha_u": 0.05, "alpha_v": 0.3}))
+    assert not same(mi.load_dict({"type": "aniso_ggx", "alpha_u": 0.1}), default)
+    with pytest.raises(Exception, match="alpha_v"):
+        mi.load_dict({"type": "aniso_ggx", "alpha_v": 0.0})
 
 
 def test_the_example_renders_a_brushed_cylinder(tmp_path):
