@@ -1,5 +1,5 @@
 """The Mitsuba 3 plugins: Mitsuba's own chi-square test, a white furnace through its
-BSDFContext, and the example render."""
+BSDFContext, ``aniso_ggx`` against Mitsuba's own ``roughconductor``, and the example render."""
 
 import os
 import pathlib
@@ -103,6 +103,62 @@ def relative_error(got, want):
     assert np.count_nonzero(big) > 100
     assert np.all(np.abs(got - want)[~big] <= 2e-8 * want.max())
     return np.max(np.abs(got[big] - want[big]) / want[big])
+
+
+def test_ggx_matches_mitsubas_roughconductor():
+    """``aniso_ggx`` (``f0 = 1``) and ``aniso.Bsdf`` of ``aniso.Ggx`` against Mitsuba 3.9.1's
+    ``roughconductor`` with ``distribution: 'ggx'``, ``material: 'none'`` (so ``F = 1``),
+    ``sample_visible: True`` and the same ``alpha_u`` (along the shading frame's ``s``) and
+    ``alpha_v``, at a few hundred direction pairs for each alpha pair.
+
+    Both plugins' ``eval`` is ``f |cos theta_o|`` (Mitsuba's convention, checked here against
+    ``D G1(wi) G1(wo) / (4 cos theta_i)``). The models differ only in ``G``: Mitsuba's is the
+    separable ``G1(wi) G1(wo)``, aniso's the height-correlated ``G2 = 1 / (1 + Lambda(wi) +
+    Lambda(wo))``, so the comparison is ``eval_aniso = eval_mitsuba G2 / (G1(wi) G1(wo))`` with
+    ``G1`` and ``G2`` from the closed-form ``Lambda`` in float64. ``pdf`` is the visible-normal
+    density ``G1(wi) D(h) / (4 cos theta_i)`` in both and is compared directly. ``aniso.Bsdf``
+    takes the directions in random world frames whose tangent is Mitsuba's ``s``, and its
+    ``eval`` (no cosine) is compared as ``eval_mitsuba / cos theta_o`` converted as above.
+    Relative error within 1e-4 where the reference is above 1e-4 of its largest.
+    """
+    rng = np.random.default_rng(11)
+    worst = {}
+    for au, av in GGX_ALPHAS:
+        wi, wo = reference_directions(au, av, 600, rng)
+        reference = mi.load_dict(
+            {"type": "roughconductor", "distribution": "ggx", "material": "none", "alpha_u": au, "alpha_v": av,
+             "sample_visible": True}
+        )
+        ours = mi.load_dict({"type": "aniso_ggx", "alpha_u": au, "alpha_v": av, "f0": 1.0})
+        want, want_pdf = mitsuba_eval_pdf(reference, wi, wo)
+        got, got_pdf = mitsuba_eval_pdf(ours, wi, wo)
+
+        # Mitsuba's convention: eval = D G1 G1 / (4 cos theta_i), i.e. f cos theta_o.
+        h = (wi + wo) / np.linalg.norm(wi + wo, axis=1, keepdims=True)
+        d = 1 / (np.pi * au * av * (h[:, 0] ** 2 / au**2 + h[:, 1] ** 2 / av**2 + h[:, 2] ** 2) ** 2)
+        g1_i, g1_o = smith_g1(au, av, wi), smith_g1(au, av, wo)
+        assert relative_error(want, d * g1_i * g1_o / (4 * wi[:, 2])) < 1e-4
+
+        g2 = 1 / (1 / g1_i + 1 / g1_o - 1)  # 1 / (1 + Lambda_i + Lambda_o)
+        converted = want * g2 / (g1_i * g1_o)
+        worst[(au, av, "plugin eval")] = relative_error(got, converted)
+        worst[(au, av, "plugin pdf")] = relative_error(got_pdf, want_pdf)
+
+        # The Python BSDF in world frames: normal n, tangent t (Mitsuba's s), bitangent n x t.
+        n = rng.normal(size=(len(wi), 3))
+        n /= np.linalg.norm(n, axis=1, keepdims=True)
+        t = np.cross(n, rng.normal(size=(len(wi), 3)))
+        t /= np.linalg.norm(t, axis=1, keepdims=True)
+        b = np.cross(n, t)
+        world = lambda w: w[:, :1] * t + w[:, 1:2] * b + w[:, 2:] * n  # noqa: E731
+        bsdf = aniso.Bsdf.conductor(aniso.Ggx(au, av), (1.0, 1.0, 1.0))
+        f = bsdf.eval(n, t, world(wo), world(wi))[:, 0].astype(np.float64)
+        pdf = bsdf.pdf(n, t, world(wo), world(wi)).astype(np.float64)
+        worst[(au, av, "Bsdf eval")] = relative_error(f, converted / wo[:, 2])
+        worst[(au, av, "Bsdf pdf")] = relative_error(pdf, want_pdf)
+    for key, value in worst.items():
+        print(key, f"{value:.2e}")
+    assert max(worst.values()) < 1e-4, worst
 
 
 def test_ggx_plugin_parameters():
