@@ -30,10 +30,10 @@ import numpy as np
 
 import aniso
 
-# Each plugin's parameter names, their defaults (the core registry's) and the model class.
+# Each plugin's parameter names, their defaults (as documented in docs/python.md) and the model class.
 _PARAMETERS = {
     "aniso_takagi": (("a", "b", "c"), (1.0, 4.0, 40.0), aniso.Takagi),
-    "aniso_ohira": (("p", "q", "r"), (1.0, 4.0, 20.0), aniso.Ohira),
+    "aniso_ohira": (("p", "q", "r"), (1.0, 4.0, 40.0), aniso.Ohira),
     "aniso_ggx": (("alpha_u", "alpha_v"), (0.05, 0.3), aniso.Ggx),
 }
 
