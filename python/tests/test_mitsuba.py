@@ -1,5 +1,5 @@
 """The Mitsuba 3 plugins: Mitsuba's own chi-square test, a white furnace through its
-BSDFContext, and the example render."""
+BSDFContext, ``aniso_ggx`` against Mitsuba's own ``roughconductor``, and the example render."""
 
 import os
 import pathlib
@@ -25,6 +25,8 @@ CASES = [
     ("aniso_ohira", dict(p=10, q=20, r=20)),
     ("aniso_ohira", dict(p=20, q=20, r=20)),
     ("aniso_ohira", dict(p=20, q=30, r=20)),
+    ("aniso_ggx", dict(alpha_u=0.4, alpha_v=0.8)),
+    ("aniso_ggx", dict(alpha_u=0.8, alpha_v=0.4)),
 ]
 
 
@@ -40,7 +42,7 @@ def test_mitsuba_chi_square(name, params):
         assert test.run(), test.messages
 
 
-@pytest.mark.parametrize("name,params", CASES[:1] + CASES[3:4])
+@pytest.mark.parametrize("name,params", CASES[:1] + CASES[3:4] + CASES[6:7])
 def test_white_furnace_through_the_bsdf_context(name, params):
     bsdf = mi.load_dict({"type": name, **params, "f0": 1.0})
     n = 200_000
@@ -55,6 +57,122 @@ def test_white_furnace_through_the_bsdf_context(name, params):
         w = np.array(weight)[0]
         assert np.all(np.isfinite(w)) and np.all(w >= 0)
         assert w.mean() <= 1.0 + 3.0 * w.std() / np.sqrt(n), (theta, w.mean())
+
+
+GGX_ALPHAS = [(0.05, 0.3), (0.3, 0.05), (0.2, 0.2), (0.5, 0.9), (0.02, 0.1)]
+
+
+def smith_g1(au, av, w):
+    """GGX's ``G1 = 1 / (1 + Lambda)`` with the closed-form ``Lambda`` (float64), for local
+    ``w`` of shape ``(n, 3)`` above the surface."""
+    lam = (np.sqrt(1 + (au**2 * w[:, 0] ** 2 + av**2 * w[:, 1] ** 2) / w[:, 2] ** 2) - 1) / 2
+    return 1 / (1 + lam)
+
+
+def reference_directions(au, av, n, rng):
+    """Local ``(wi, wo)`` pairs above the surface: half uniform on the hemisphere, half about
+    the mirror direction through a half vector drawn with the lobe's widths."""
+    def upper(v):
+        v = v / np.linalg.norm(v, axis=1, keepdims=True)
+        v[:, 2] = np.abs(v[:, 2])
+        return v
+
+    wi = upper(rng.normal(size=(n, 3)))
+    wo = upper(rng.normal(size=(n, 3)))
+    m = n // 2
+    h = np.stack([au * rng.normal(size=m), av * rng.normal(size=m), np.ones(m)], -1)
+    h /= np.linalg.norm(h, axis=1, keepdims=True)
+    wo[:m] = 2 * np.sum(wi[:m] * h, -1, keepdims=True) * h - wi[:m]
+    keep = (wi[:, 2] > 0.02) & (wo[:, 2] > 0.02)
+    return wi[keep], wo[keep]
+
+
+def mitsuba_eval_pdf(bsdf, wi, wo):
+    si = dr.zeros(mi.SurfaceInteraction3f, len(wi))
+    si.wi = mi.Vector3f(wi.T.astype(np.float32))
+    si.sh_frame = mi.Frame3f(mi.Vector3f(0, 0, 1))
+    ctx, wo = mi.BSDFContext(), mi.Vector3f(wo.T.astype(np.float32))
+    value, pdf = np.array(bsdf.eval(ctx, si, wo))[0], np.array(bsdf.pdf(ctx, si, wo))
+    return value.astype(np.float64), pdf.astype(np.float64)
+
+
+def relative_error(got, want):
+    """The worst relative error where the reference is not tiny (above 1e-4 of its largest),
+    after checking that the small values agree to that level."""
+    big = want > 1e-4 * want.max()
+    assert np.count_nonzero(big) > 100
+    assert np.all(np.abs(got - want)[~big] <= 2e-8 * want.max())
+    return np.max(np.abs(got[big] - want[big]) / want[big])
+
+
+def test_ggx_matches_mitsubas_roughconductor():
+    """``aniso_ggx`` (``f0 = 1``) and ``aniso.Bsdf`` of ``aniso.Ggx`` against Mitsuba 3.9.1's
+    ``roughconductor`` with ``distribution: 'ggx'``, ``material: 'none'`` (so ``F = 1``),
+    ``sample_visible: True`` and the same ``alpha_u`` (along the shading frame's ``s``) and
+    ``alpha_v``, at a few hundred direction pairs for each alpha pair.
+
+    Both plugins' ``eval`` is ``f |cos theta_o|`` (Mitsuba's convention, checked here against
+    ``D G1(wi) G1(wo) / (4 cos theta_i)``). The models differ only in ``G``: Mitsuba's is the
+    separable ``G1(wi) G1(wo)``, aniso's the height-correlated ``G2 = 1 / (1 + Lambda(wi) +
+    Lambda(wo))``, so the comparison is ``eval_aniso = eval_mitsuba G2 / (G1(wi) G1(wo))`` with
+    ``G1`` and ``G2`` from the closed-form ``Lambda`` in float64. ``pdf`` is the visible-normal
+    density ``G1(wi) D(h) / (4 cos theta_i)`` in both and is compared directly. ``aniso.Bsdf``
+    takes the directions in random world frames whose tangent is Mitsuba's ``s``, and its
+    ``eval`` (no cosine) is compared as ``eval_mitsuba / cos theta_o`` converted as above.
+    Relative error within 1e-4 where the reference is above 1e-4 of its largest.
+    """
+    rng = np.random.default_rng(11)
+    worst = {}
+    for au, av in GGX_ALPHAS:
+        wi, wo = reference_directions(au, av, 600, rng)
+        reference = mi.load_dict(
+            {"type": "roughconductor", "distribution": "ggx", "material": "none", "alpha_u": au, "alpha_v": av,
+             "sample_visible": True}
+        )
+        ours = mi.load_dict({"type": "aniso_ggx", "alpha_u": au, "alpha_v": av, "f0": 1.0})
+        want, want_pdf = mitsuba_eval_pdf(reference, wi, wo)
+        got, got_pdf = mitsuba_eval_pdf(ours, wi, wo)
+
+        # Mitsuba's convention: eval = D G1 G1 / (4 cos theta_i), i.e. f cos theta_o.
+        h = (wi + wo) / np.linalg.norm(wi + wo, axis=1, keepdims=True)
+        d = 1 / (np.pi * au * av * (h[:, 0] ** 2 / au**2 + h[:, 1] ** 2 / av**2 + h[:, 2] ** 2) ** 2)
+        g1_i, g1_o = smith_g1(au, av, wi), smith_g1(au, av, wo)
+        assert relative_error(want, d * g1_i * g1_o / (4 * wi[:, 2])) < 1e-4
+
+        g2 = 1 / (1 / g1_i + 1 / g1_o - 1)  # 1 / (1 + Lambda_i + Lambda_o)
+        converted = want * g2 / (g1_i * g1_o)
+        worst[(au, av, "plugin eval")] = relative_error(got, converted)
+        worst[(au, av, "plugin pdf")] = relative_error(got_pdf, want_pdf)
+
+        # The Python BSDF in world frames: normal n, tangent t (Mitsuba's s), bitangent n x t.
+        n = rng.normal(size=(len(wi), 3))
+        n /= np.linalg.norm(n, axis=1, keepdims=True)
+        t = np.cross(n, rng.normal(size=(len(wi), 3)))
+        t /= np.linalg.norm(t, axis=1, keepdims=True)
+        b = np.cross(n, t)
+        world = lambda w: w[:, :1] * t + w[:, 1:2] * b + w[:, 2:] * n  # noqa: E731
+        bsdf = aniso.Bsdf.conductor(aniso.Ggx(au, av), (1.0, 1.0, 1.0))
+        f = bsdf.eval(n, t, world(wo), world(wi))[:, 0].astype(np.float64)
+        pdf = bsdf.pdf(n, t, world(wo), world(wi)).astype(np.float64)
+        worst[(au, av, "Bsdf eval")] = relative_error(f, converted / wo[:, 2])
+        worst[(au, av, "Bsdf pdf")] = relative_error(pdf, want_pdf)
+    for key, value in worst.items():
+        print(key, f"{value:.2e}")
+    assert max(worst.values()) < 1e-4, worst
+
+
+def test_ggx_plugin_parameters():
+    """``alpha`` sets both roughnesses, as for ``roughconductor``; unset ones take the
+    registry's defaults ``(0.05, 0.3)``; bad ones are errors naming them."""
+    wi, wo = reference_directions(0.2, 0.2, 300, np.random.default_rng(2))
+    same = lambda a, b: np.array_equal(mitsuba_eval_pdf(a, wi, wo), mitsuba_eval_pdf(b, wi, wo))  # noqa: E731
+    assert same(mi.load_dict({"type": "aniso_ggx", "alpha": 0.2}),
+                mi.load_dict({"type": "aniso_ggx", "alpha_u": 0.2, "alpha_v": 0.2}))
+    default = mi.load_dict({"type": "aniso_ggx"})
+    assert same(default, mi.load_dict({"type": "aniso_ggx", "alpha_u": 0.05, "alpha_v": 0.3}))
+    assert not same(mi.load_dict({"type": "aniso_ggx", "alpha_u": 0.1}), default)
+    with pytest.raises(Exception, match="alpha_v"):
+        mi.load_dict({"type": "aniso_ggx", "alpha_v": 0.0})
 
 
 def test_the_example_renders_a_brushed_cylinder(tmp_path):
