@@ -108,7 +108,7 @@ fn shade(c: &mut Criterion) {
 }
 
 /// Unit brush tangents (what `aniso_tangents_*` return): the plain per-point loop over
-/// `Frame::new` (`frame_loop`, the C ABI's body until session 6) against the batch.
+/// `Frame::new` (`frame_loop`, what a C host would write) against the batch.
 fn tangents(c: &mut Criterion) {
     let field = Brush::Spun(Spun::new(Vec3::ZERO, Vec3::Y).expect("valid field"));
     let mut group = c.benchmark_group("tangents");

@@ -55,7 +55,7 @@ const START_COLUMNS: usize = 128;
 /// `crate::smith`'s pseudo-logarithm, the float's bits, from the lobe's least `k^2` to its
 /// greatest), stored as `r = ln(1 + m y) / (2 m I(k))` (close to `1 - u`, smooth in both
 /// coordinates) and interpolated bilinearly. The start is then within 1e-2 of its scale nearly everywhere, so
-/// that one step converges (instead of two or three from the closed-form starts).
+/// that one step converges (the closed-form starts take two or three).
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct StartTable {
     /// Row-major, `(START_ROWS + 1) x (START_COLUMNS + 1)` grid points.
@@ -369,8 +369,8 @@ mod tests {
 
     #[test]
     fn the_conditional_inverse_is_exact_to_3e_6_of_the_cdf() {
-        // The sample's CDF (in f64) against its target: the old inversion in x, at the f32
-        // spacing near x = 1, missed by up to 1e-3 for k^2 = 1.6e5 ((0.1, 4, 40) along u).
+        // The sample's CDF (in f64) against its target: an inversion in x, at the f32 spacing
+        // near x = 1, misses by up to 1e-3 for k^2 = 1.6e5 ((0.1, 4, 40) along u).
         let mut uniform = uniforms(0x9e37_79b9_7f4a_7c15u64);
         // For k^2 in [1e-12, 1e7] (c/a and c/b up to 3000; the paper's regime a <= b <= c is
         // k^2 >= 1) to 3e-6; beyond, where the f64 reference itself cannot resolve the lobe,
