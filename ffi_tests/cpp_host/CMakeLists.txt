@@ -13,7 +13,7 @@ endif()
 
 option(ANISO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
-find_package(aniso 0.2 REQUIRED)
+find_package(aniso 0.3 REQUIRED)
 find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
 # --env files: OpenEXR through the OpenEXR library (tiled and scan-line files alike; tinyexr
