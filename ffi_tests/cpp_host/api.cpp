@@ -4,6 +4,8 @@
 
 #include <dlfcn.h>
 
+#include <cstddef>
+
 namespace cpp_host {
 
 namespace {
@@ -11,7 +13,8 @@ namespace {
 #ifdef ANISO_HOST_LINKED
 Api linked_api() {
     Api api{};
-    api.model = {aniso_microfacet_eval, aniso_ohira_eval, aniso_material_new_metal, aniso_bsdf_new_metal};
+    api.model = {aniso_model_count, aniso_model_info,  aniso_model_find,        aniso_model_default,
+                 aniso_model_eval,  aniso_fresnel_metal, aniso_bsdf_new, aniso_material_new_metal};
     api.material_free = aniso_material_free;
     api.material_shade = aniso_material_shade;
     api.tangents_spun = aniso_tangents_spun;
@@ -31,10 +34,18 @@ Api plugin_api(const std::string &path) {
     auto entry = reinterpret_cast<Entry>(dlsym(library, "aniso_plugin"));
     if (!entry) fail("the library has no aniso_plugin symbol");
     const AnisoPlugin *plugin = entry();
-    if (!plugin || plugin->abi_version != ANISO_ABI_VERSION || plugin->struct_size < sizeof(AnisoPlugin))
-        fail("the plugin's ABI version or table size does not match this host's header");
+    if (!plugin || plugin->abi_version != ANISO_ABI_VERSION)
+        fail("the plugin's ABI version does not match this host's header");
+    // Later versions append fields: the host needs the table up to 0.3's, the model registry's
+    // (model_count to bsdf_new, the last it uses).
+    const size_t needed = offsetof(AnisoPlugin, bsdf_new) + sizeof(plugin->bsdf_new);
+    if (plugin->struct_size < needed)
+        fail("the plugin's table (" + std::to_string(plugin->struct_size) + " bytes, aniso " +
+             std::string(plugin->version ? plugin->version : "?") + ") has no model registry: it ends before " +
+             "model_count..bsdf_new (" + std::to_string(needed) + " bytes, aniso 0.3)");
     Api api{};
-    api.model = {plugin->microfacet_eval, plugin->ohira_eval, plugin->material_new_metal, plugin->bsdf_new_metal};
+    api.model = {plugin->model_count, plugin->model_info, plugin->model_find,  plugin->model_default,
+                 plugin->model_eval,  plugin->fresnel_metal, plugin->bsdf_new, plugin->material_new_metal};
     api.material_free = plugin->material_free;
     api.material_shade = plugin->material_shade;
     api.tangents_spun = plugin->tangents_spun;
@@ -64,31 +75,67 @@ void check(const Api &api, AnisoStatus status, const char *what) {
     if (status != ANISO_STATUS_OK) fail(std::string(what) + ": " + api.status_message(status));
 }
 
-SpecularModel::SpecularModel(const Api &api, const std::string &name, const std::vector<float> &microfacet,
-                             const std::vector<float> &ohira)
-    : api_(api), name_(name) {
-    specular_.model = name == "microfacet" ? ANISO_MODEL_MICROFACET : ANISO_MODEL_OHIRA;
-    specular_.microfacet = {microfacet.at(0), microfacet.at(1), microfacet.at(2)};
-    specular_.ohira = {ohira.at(0), ohira.at(1), ohira.at(2)};
+Models::Models(const Api &api) : api_(api) {
+    const uint32_t count = api.model.model_count();
+    for (uint32_t i = 0; i < count; i++) {
+        AnisoModelInfo info{};
+        check(api, api.model.model_info(i, &info), "model info");
+        infos_.push_back(info);
+    }
 }
 
+std::vector<std::string> Models::names(const AnisoModelInfo &info) {
+    std::vector<std::string> names{info.name};
+    for (uint32_t i = 0; i < info.alias_count; i++) names.emplace_back(info.aliases[i]);
+    return names;
+}
+
+const AnisoModelInfo &Models::find(const std::string &name) const {
+    AnisoModel kind = 0;
+    if (api_.model.model_find(name.c_str(), &kind) == ANISO_STATUS_OK) {
+        for (const AnisoModelInfo &info : infos_)
+            if (info.kind == kind) return info;
+    }
+    std::string accepted;
+    for (const AnisoModelInfo &info : infos_)
+        for (const std::string &each : names(info)) accepted += each + ", ";
+    fail("unknown model " + name + " (the library's: " + accepted + "or both, all)");
+}
+
+AnisoModelDesc Models::default_desc(AnisoModel kind) const {
+    AnisoModelDesc desc{};
+    check(api_, api_.model.model_default(kind, &desc), "model default");
+    return desc;
+}
+
+SpecularModel::SpecularModel(const Api &api, const AnisoModelInfo &info, const AnisoModelDesc &desc)
+    : api_(api), info_(info), desc_(desc), name_(info.name), label_(info.label) {}
+
 AnisoMaterial *SpecularModel::new_metal_material(V3 f0) const {
+    // The material has no descriptor-based constructor yet: aniso_material_new_metal takes the
+    // ABI 1 AnisoSpecular, which holds the paper's two models only. This is the one place that
+    // names models; it goes when the material gains a constructor from an AnisoModelDesc.
+    AnisoSpecular specular{};
+    specular.model = desc_.kind;
+    const float *p = desc_.parameters;
+    if (desc_.kind == ANISO_MODEL_TAKAGI) specular.microfacet = {p[0], p[1], p[2]};
+    else if (desc_.kind == ANISO_MODEL_OHIRA) specular.ohira = {p[0], p[1], p[2]};
+    else fail("model " + name_ + ": the C ABI's material takes the paper's two models only");
     AnisoMaterial *material = nullptr;
-    check(api_, api_.model.material_new_metal(&specular_, AnisoVec3{f0.x, f0.y, f0.z}, &material), "material");
+    check(api_, api_.model.material_new_metal(&specular, AnisoVec3{f0.x, f0.y, f0.z}, &material), "material");
     return material;
 }
 
 AnisoBsdf *SpecularModel::new_aluminium_bsdf() const {
+    AnisoFresnelDesc fresnel{};
+    check(api_, api_.model.fresnel_metal(ANISO_METAL_ALUMINIUM, &fresnel), "fresnel");
     AnisoBsdf *bsdf = nullptr;
-    check(api_, api_.model.bsdf_new_metal(&specular_, ANISO_METAL_ALUMINIUM, &bsdf), "bsdf");
+    check(api_, api_.model.bsdf_new(&desc_, &fresnel, &bsdf), "bsdf");
     return bsdf;
 }
 
 void SpecularModel::eval(const AnisoShadingSoa &shading, size_t n, float *factor) const {
-    if (specular_.model == ANISO_MODEL_MICROFACET)
-        check(api_, api_.model.microfacet_eval(&specular_.microfacet, &shading, n, factor), "eval");
-    else
-        check(api_, api_.model.ohira_eval(&specular_.ohira, &shading, n, factor), "eval");
+    check(api_, api_.model.model_eval(&desc_, &shading, n, factor), "eval");
 }
 
 }  // namespace cpp_host

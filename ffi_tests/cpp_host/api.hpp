@@ -12,12 +12,18 @@
 
 namespace cpp_host {
 
-// The entry points that depend on the specular model; only `SpecularModel` calls them.
+// The entry points that depend on the specular model; only `Models` and `SpecularModel`
+// call them. Every model goes through the registry's generic calls (0.3); the material alone
+// still takes the ABI 1 `AnisoSpecular` (it has no descriptor-based constructor yet).
 struct ModelEntryPoints {
-    AnisoStatus (*microfacet_eval)(const AnisoMicrofacetParams *, const AnisoShadingSoa *, size_t, float *);
-    AnisoStatus (*ohira_eval)(const AnisoOhiraParams *, const AnisoShadingSoa *, size_t, float *);
+    uint32_t (*model_count)(void);
+    AnisoStatus (*model_info)(uint32_t, AnisoModelInfo *);
+    AnisoStatus (*model_find)(const char *, AnisoModel *);
+    AnisoStatus (*model_default)(AnisoModel, AnisoModelDesc *);
+    AnisoStatus (*model_eval)(const AnisoModelDesc *, const AnisoShadingSoa *, size_t, float *);
+    AnisoStatus (*fresnel_metal)(AnisoMetal, AnisoFresnelDesc *);
+    AnisoStatus (*bsdf_new)(const AnisoModelDesc *, const AnisoFresnelDesc *, AnisoBsdf **);
     AnisoStatus (*material_new_metal)(const AnisoSpecular *, AnisoVec3, AnisoMaterial **);
-    AnisoStatus (*bsdf_new_metal)(const AnisoSpecular *, AnisoMetal, AnisoBsdf **);
 };
 
 // The entry points the host uses: from the linked library or from the plugin table.
@@ -42,25 +48,46 @@ Api load_api(const std::string &plugin);
 // Exits with the library's message unless `status` is ANISO_STATUS_OK.
 void check(const Api &api, AnisoStatus status, const char *what);
 
-// The scene's specular model: every C ABI call that depends on which model it is (parameters,
-// AnisoSpecular, the model's eval, creating materials and BSDFs) goes through here.
+// The library's models, from its registry (aniso_model_count / aniso_model_info): names,
+// aliases, labels, parameters, defaults and forms.
+class Models {
+  public:
+    explicit Models(const Api &api);
+    const std::vector<AnisoModelInfo> &all() const { return infos_; }
+    // The model `name` names (a name or an alias, through aniso_model_find); exits naming the
+    // accepted names when none does.
+    const AnisoModelInfo &find(const std::string &name) const;
+    // `kind`'s descriptor with its default parameters (aniso_model_default).
+    AnisoModelDesc default_desc(AnisoModel kind) const;
+    // Every name `--model` and the scene file accept for the model: its name, then its aliases.
+    static std::vector<std::string> names(const AnisoModelInfo &info);
+
+  private:
+    const Api &api_;
+    std::vector<AnisoModelInfo> infos_;
+};
+
+// One model of the scene with its parameters: every C ABI call that depends on which model it
+// is (its eval, creating materials and BSDFs) goes through here.
 class SpecularModel {
   public:
-    // `name` microfacet or ohira; the parameters three numbers each (a b c, p q r).
-    SpecularModel(const Api &api, const std::string &name, const std::vector<float> &microfacet,
-                  const std::vector<float> &ohira);
+    SpecularModel(const Api &api, const AnisoModelInfo &info, const AnisoModelDesc &desc);
+    // The registry's label: the name in output file names and printed lines.
+    const std::string &label() const { return label_; }
     const std::string &name() const { return name_; }
+    bool has_form(AnisoForms form) const { return (info_.forms & form) != 0; }
     // A metal material (the direct integrator's) of specular colour `f0`; free with material_free.
     AnisoMaterial *new_metal_material(V3 f0) const;
     // The path tracer's conductor, aluminium; free with bsdf_free.
     AnisoBsdf *new_aluminium_bsdf() const;
-    // The specular factor alone of every point of `shading`.
+    // The local-shading factor alone of every point of `shading` (aniso_model_eval).
     void eval(const AnisoShadingSoa &shading, size_t n, float *factor) const;
 
   private:
     const Api &api_;
-    std::string name_;
-    AnisoSpecular specular_{};
+    AnisoModelInfo info_;
+    AnisoModelDesc desc_;
+    std::string name_, label_;
 };
 
 // SoA columns of 3-vectors for the C ABI's batches.

@@ -97,7 +97,7 @@ class DirectRenderer {
             float d = std::remainder(top.theta - side.theta, 6.2831855f);
             if (std::fabs(d) > 1.5707964f) top.theta += 3.1415927f;
         }
-        std::printf("highlight %s: top=%s side=%s\n", model_.name().c_str(), degrees(top).c_str(),
+        std::printf("highlight %s: top=%s side=%s\n", model_.label().c_str(), degrees(top).c_str(),
                     degrees(side).c_str());
     }
 

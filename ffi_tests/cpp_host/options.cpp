@@ -28,12 +28,12 @@ Options parse_options(int argc, char **argv) {
         else if (arg == "--max-depth") options.path.max_depth = number();
         else if (arg == "--tile-stats") options.path.tile_stats = value();
         else if (arg == "--env") options.path.env = value();
+        else if (arg.rfind("--", 0) == 0 && arg.size() > 2) options.parameters.emplace_back(arg.substr(2), value());
         else fail("unknown option " + arg);
     }
     if (options.integrator != "direct" && options.integrator != "path") fail("--integrator must be direct or path");
     if (options.path.spp < 1 || options.path.max_depth < 1) fail("--spp and --max-depth must be at least 1");
     if (options.out.empty()) fail("--out FILE.png is required");
-    if (options.model != "microfacet" && options.model != "ohira") fail("--model must be microfacet or ohira");
     return options;
 }
 

@@ -4,6 +4,8 @@
 #include "path.hpp"
 
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace cpp_host {
 
@@ -12,6 +14,9 @@ struct Options {
     int width = 0, height = 0;  // 0: the scene file's
     unsigned threads = 1;
     PathOptions path;  // --spp, --max-depth, --env, --tile-stats
+    // The other `--NAME VALUE` pairs: the models' parameters (--a, --alpha-u, ...), checked
+    // against the library's registry once it is loaded (model_parameters in main.cpp).
+    std::vector<std::pair<std::string, std::string>> parameters;
 };
 
 // The options of `argv`, checked; exits with a message on an unknown or invalid one.

@@ -33,6 +33,7 @@ class SceneFile {
         if (it == entries_.end()) fail("scene file: missing key " + key);
         return it->second;
     }
+    const std::map<std::string, std::string> &entries() const { return entries_; }
     std::vector<float> numbers(const std::string &key, size_t skip_words = 0) const {
         std::istringstream in(text(key));
         std::string word;
@@ -41,10 +42,6 @@ class SceneFile {
         float v;
         while (in >> v) out.push_back(v);
         return out;
-    }
-    // A key that may be missing: `fallback` then (the models' parameters, as in Rust).
-    std::vector<float> numbers_or(const std::string &key, std::vector<float> fallback) const {
-        return entries_.count(key) ? numbers(key) : fallback;
     }
     float number(const std::string &key) const {
         auto v = numbers(key);
@@ -131,12 +128,7 @@ Scene load_scene(const std::string &path, int width, int height) {
     scene.background = file.number("background");
     scene.exposure = file.number("exposure");
     scene.light_towards = normalize(file.vector("light"));
-    // The models' keys are optional; missing, they keep the paper's parameters (figure 26 and
-    // Ohira's lobe matched to it), as the Rust parser does.
-    scene.microfacet = file.numbers_or("microfacet", {1, 4, 40});
-    scene.ohira = file.numbers_or("ohira", {1, 4, 20});
-    if (scene.microfacet.size() != 3 || scene.ohira.size() != 3)
-        fail("scene file: microfacet and ohira need three numbers each");
+    scene.entries = file.entries();
     scene.segments_around = static_cast<int>(file.number("segments"));
     scene.rings_per_unit = file.number("rings");
     scene.camera = make_camera(file, width, height, scene.centre, scene.radius, distance, fit);

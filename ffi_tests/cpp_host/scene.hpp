@@ -6,6 +6,7 @@
 
 #include <aniso.h>
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -40,7 +41,9 @@ struct Scene {
     V3 metal{0, 0, 0};  // the finish's specular colour
     float radius = 0.0f, shadow_offset = 0.0f, background = 0.0f, exposure = 0.0f;
     V3 light_towards{0, 0, 0};  // unit direction to the directional light
-    std::vector<float> microfacet, ohira;  // each model's three parameters
+    // Every `key = value` of the file: the models' keys (a model's name or alias, with its
+    // parameters) are looked up against the library's registry (model_descs in main.cpp).
+    std::map<std::string, std::string> entries;
     Camera camera;
 };
 
