@@ -59,6 +59,27 @@ for model in microfacet ohira; do
   agree "build/path_check/cylinder_${model}_path_tiles.txt" "build/cpp_host_${model}_tiles.txt" "$model"
 done
 
+# GGX, a BSDF only: the host's path tracer against `aniso render --model ggx`, linked and as a
+# plugin; the direct integrator must refuse it. `takagi`, the registry's name of the model whose
+# alias and label are `microfacet`, must give the microfacet image.
+host_path ggx studio out/cpp_host_ggx_path.png build/cpp_host_ggx_tiles.txt
+cargo run --release -q -p aniso-cli -- render --integrator path --model ggx --width $size --height $size --spp $spp \
+  --out build/path_check_ggx >/dev/null
+cargo run --release -q -p aniso-cli -- compare --max-diff 8 build/path_check_ggx/cylinder_ggx_path.png \
+  out/cpp_host_ggx_path.png
+agree build/path_check_ggx/cylinder_ggx_path_tiles.txt build/cpp_host_ggx_tiles.txt ggx
+build/cpp_host/release/cpp_host_plugin --plugin build/cpp_host/prefix/lib/libaniso.so --model ggx --integrator path \
+  --spp $spp --width $size --height $size --out build/cpp_host_plugin_ggx.png >/dev/null
+cmp build/cpp_host_plugin_ggx.png out/cpp_host_ggx_path.png
+echo "cpp_host: the plugin build gives the same GGX image as the linked build"
+if build/cpp_host/release/cpp_host --model ggx --out build/none.png 2>build/ggx_error.txt; then
+  echo "cpp_host check: --model ggx with the direct integrator did not fail" >&2; exit 1
+fi
+grep -q "ggx has no local shading" build/ggx_error.txt
+build/cpp_host/release/cpp_host --scene scenes/default.scene --model takagi --out build/cpp_host_takagi.png >/dev/null
+cmp build/cpp_host_takagi.png out/cpp_host_microfacet.png
+echo "cpp_host: --model takagi gives the image of --model microfacet; --model ggx needs --integrator path"
+
 # Environment files: the studio written by `aniso environment` as OpenEXR (float) must give the
 # host exactly its built-in studio's image; as Radiance .hdr (8-bit mantissas), both renderers
 # read the same file and must agree.
