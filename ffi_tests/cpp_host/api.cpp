@@ -41,8 +41,8 @@ Api plugin_api(const std::string &path) {
     const size_t needed = offsetof(AnisoPlugin, bsdf_new) + sizeof(plugin->bsdf_new);
     if (plugin->struct_size < needed)
         fail("the plugin's table (" + std::to_string(plugin->struct_size) + " bytes, aniso " +
-             std::string(plugin->version ? plugin->version : "?") + ") has no model registry: it ends before " +
-             "model_count..bsdf_new (" + std::to_string(needed) + " bytes, aniso 0.3)");
+             std::string(plugin->version ? plugin->version : "?") + ") lacks the model registry's entries " +
+             "model_count..bsdf_new, which this host needs (" + std::to_string(needed) + " bytes, aniso 0.3 on)");
     Api api{};
     api.model = {plugin->model_count, plugin->model_info, plugin->model_find,  plugin->model_default,
                  plugin->model_eval,  plugin->fresnel_metal, plugin->bsdf_new, plugin->material_new_metal};

@@ -76,6 +76,15 @@ if build/cpp_host/release/cpp_host --model ggx --out build/none.png 2>build/ggx_
   echo "cpp_host check: --model ggx with the direct integrator did not fail" >&2; exit 1
 fi
 grep -q "ggx has no local shading" build/ggx_error.txt
+# A plugin table older than the registry (0.2's struct_size) must be refused with a message.
+prefix=build/cpp_host/prefix
+cc -shared -fPIC -Wall -Wextra -Werror -I$prefix/include -DLIBANISO="\"$root/$prefix/lib/libaniso.so\"" \
+  ffi_tests/cpp_host/old_table_plugin.c -o build/old_table_plugin.so -ldl
+if build/cpp_host/release/cpp_host_plugin --plugin build/old_table_plugin.so --out build/none.png 2>build/old_table.txt; then
+  echo "cpp_host check: a plugin table without the model registry was accepted" >&2; exit 1
+fi
+grep -q "lacks the model registry's entries" build/old_table.txt
+echo "cpp_host: the plugin host refuses a table without the model registry ($(cat build/old_table.txt))"
 build/cpp_host/release/cpp_host --scene scenes/default.scene --model takagi --out build/cpp_host_takagi.png >/dev/null
 cmp build/cpp_host_takagi.png out/cpp_host_microfacet.png
 echo "cpp_host: --model takagi gives the image of --model microfacet; --model ggx needs --integrator path"
