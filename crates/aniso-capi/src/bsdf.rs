@@ -136,6 +136,9 @@ pub unsafe extern "C" fn aniso_bsdf_new(
         // SAFETY: the caller's contract.
         let (model, fresnel) = unsafe { (read(model)?, read(fresnel)?) };
         writable(out)?;
+        // Both kinds and counts before either's parameters.
+        model.kind()?;
+        fresnel.check_kind()?;
         let (model, fresnel) = (model.model()?, fresnel.fresnel()?);
         publish(out, Bsdf::with_fresnel(model, fresnel))
     })

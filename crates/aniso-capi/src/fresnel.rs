@@ -66,15 +66,19 @@ impl AnisoFresnelDesc {
         Self { kind: ANISO_FRESNEL_SCHLICK, parameter_count: 3, parameters }
     }
 
-    /// The Fresnel term it describes: the kind, then the count, then the parameters.
-    pub(crate) fn fresnel(&self) -> Result<Schlick, AnisoStatus> {
+    /// Checks its kind and parameter count (`INVALID_ARGUMENT`), not the parameters.
+    pub(crate) fn check_kind(&self) -> Result<(), AnisoStatus> {
         match (self.kind, self.parameter_count) {
-            (ANISO_FRESNEL_SCHLICK, 3) => {
-                let [r, g, b, ..] = self.parameters;
-                Schlick::new(Vec3::new(r, g, b)).map_err(status::from_param)
-            }
+            (ANISO_FRESNEL_SCHLICK, 3) => Ok(()),
             _ => Err(ANISO_STATUS_INVALID_ARGUMENT),
         }
+    }
+
+    /// The Fresnel term it describes: the kind, then the count, then the parameters.
+    pub(crate) fn fresnel(&self) -> Result<Schlick, AnisoStatus> {
+        self.check_kind()?;
+        let [r, g, b, ..] = self.parameters;
+        Schlick::new(Vec3::new(r, g, b)).map_err(status::from_param)
     }
 }
 

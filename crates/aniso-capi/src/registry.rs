@@ -115,14 +115,19 @@ pub(crate) fn model_kind(model: AnisoModel) -> Result<ModelKind, AnisoStatus> {
 }
 
 impl AnisoModelDesc {
-    /// The model it describes: the kind, then the count, then the parameters.
-    pub(crate) fn model(&self) -> Result<Specular, AnisoStatus> {
+    /// The kind it names, with its parameter count checked (`INVALID_ARGUMENT` either way).
+    pub(crate) fn kind(&self) -> Result<ModelKind, AnisoStatus> {
         let kind = model_kind(self.kind)?;
-        let count = self.parameter_count as usize;
-        if count != kind.info().parameters.len() {
+        if self.parameter_count as usize != kind.info().parameters.len() {
             return Err(ANISO_STATUS_INVALID_ARGUMENT);
         }
-        kind.with_parameters(&self.parameters[..count]).map_err(status::from_param)
+        Ok(kind)
+    }
+
+    /// The model it describes: the kind, then the count, then the parameters.
+    pub(crate) fn model(&self) -> Result<Specular, AnisoStatus> {
+        let kind = self.kind()?;
+        kind.with_parameters(&self.parameters[..self.parameter_count as usize]).map_err(status::from_param)
     }
 
     /// The descriptor of a core model.
