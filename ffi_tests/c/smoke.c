@@ -5,6 +5,7 @@
 #include "aniso.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -319,6 +320,243 @@ static void check_model_errors(const Points *p) {
     CHECK(aniso_microfacet_eval(&bad[1], in, 8, p->columns[7]) == ANISO_STATUS_INVALID_ARGUMENT);
     CHECK(aniso_ohira_eval(&bad_ohira, in, SIZE_MAX / 2, sentinel) == ANISO_STATUS_INVALID_ARGUMENT);
     for (k = 0; k < 8; k++) CHECK(sentinel[k] == 7.0f);
+}
+
+/* ---- The model registry (0.3): the listing, descriptors, evaluation of any model. ---- */
+
+/* A descriptor of `count` parameters; the entries past them NaN (ignored by the library). */
+static AnisoModelDesc model_desc(AnisoModel kind, uint32_t count, float p0, float p1, float p2) {
+    AnisoModelDesc d;
+    int k;
+    d.kind = kind;
+    d.parameter_count = count;
+    for (k = 0; k < ANISO_MAX_PARAMETERS; k++) d.parameters[k] = NAN;
+    d.parameters[0] = p0;
+    d.parameters[1] = p1;
+    d.parameters[2] = p2;
+    return d;
+}
+
+static int is_string(const char *s, const char *want) { return s != NULL && strcmp(s, want) == 0; }
+
+/* One listed parameter: strings set, its domain ordered around the typical range and the
+ * default, and the default the value of aniso_model_default's descriptor. */
+static void check_parameter_info(const AnisoParameterInfo *info, float default_value) {
+    CHECK(info->name != NULL && info->name[0] != '\0' && info->meaning != NULL && info->meaning[0] != '\0');
+    CHECK(info->min <= info->typical_min && info->typical_min <= info->typical_max && info->typical_max <= info->max);
+    CHECK(info->min <= info->default_value && info->default_value <= info->max);
+    CHECK(info->default_value == default_value);
+}
+
+/* aniso_model_count, aniso_model_info, aniso_model_find and aniso_model_default: every listed
+ * model consistent with itself, the three models as documented, and the errors (nothing
+ * written; NULL before an unknown name, index or kind). */
+static void check_registry_listing(void) {
+    static const char *const expected_names[4] = {NULL, "takagi", "ohira", "ggx"};
+    static const float expected_defaults[4][3] = {{0, 0, 0}, {1.0f, 4.0f, 40.0f}, {1.0f, 4.0f, 20.0f}, {0.05f, 0.3f, 0}};
+    AnisoModelInfo info, infos[4], sentinel_info;
+    AnisoModelDesc desc, sentinel_desc;
+    AnisoModel found;
+    uint32_t count = aniso_model_count(), i, k;
+    int seen[4] = {0, 0, 0, 0};
+    char misaligned_storage[2 * sizeof(AnisoModel)];
+    AnisoModel *misaligned = (AnisoModel *)(misaligned_storage + 1);
+    CHECK(count == 3 && ANISO_MAX_PARAMETERS == 8);
+    CHECK(ANISO_MODEL_TAKAGI == 1 && ANISO_MODEL_MICROFACET == ANISO_MODEL_TAKAGI && ANISO_MODEL_OHIRA == 2 &&
+          ANISO_MODEL_GGX == 3);
+    memset(infos, 0, sizeof infos);
+    for (i = 0; i < count; i++) {
+        memset(&info, 0, sizeof info);
+        CHECK(aniso_model_info(i, &info) == ANISO_STATUS_OK);
+        if (info.kind < 1 || info.kind > 3 || seen[info.kind]) {
+            CHECK(!"each index lists a distinct known kind");
+            continue;
+        }
+        seen[info.kind] = 1;
+        infos[info.kind] = info;
+        CHECK(info.name != NULL && info.label != NULL && info.title != NULL && info.equation != NULL);
+        CHECK(is_string(info.name, expected_names[info.kind]));
+        CHECK(info.parameters != NULL && info.parameter_count >= 1 && info.parameter_count <= ANISO_MAX_PARAMETERS);
+        CHECK(info.alias_count == 0 || info.aliases != NULL);
+        CHECK((info.forms & ANISO_FORM_BSDF) != 0 && (info.forms & ~(uint32_t)(ANISO_FORM_LOCAL_SHADING | ANISO_FORM_BSDF)) == 0);
+        /* The name and every alias find this model. */
+        found = 0;
+        CHECK(aniso_model_find(info.name, &found) == ANISO_STATUS_OK && found == info.kind);
+        for (k = 0; k < info.alias_count; k++) {
+            found = 0;
+            CHECK(info.aliases[k] != NULL && aniso_model_find(info.aliases[k], &found) == ANISO_STATUS_OK &&
+                  found == info.kind);
+        }
+        /* The default descriptor: the listed count and defaults. */
+        memset(&desc, 0, sizeof desc);
+        CHECK(aniso_model_default(info.kind, &desc) == ANISO_STATUS_OK);
+        CHECK(desc.kind == info.kind && desc.parameter_count == info.parameter_count);
+        for (k = 0; k < info.parameter_count && k < ANISO_MAX_PARAMETERS; k++) {
+            check_parameter_info(&info.parameters[k], desc.parameters[k]);
+            CHECK(k >= 3 || desc.parameters[k] == expected_defaults[info.kind][k]);
+        }
+    }
+    CHECK(seen[1] && seen[2] && seen[3]);
+    /* The three models as documented. */
+    CHECK(is_string(infos[1].label, "microfacet") && infos[1].parameter_count == 3 && infos[1].alias_count == 1 &&
+          is_string(infos[1].aliases[0], "microfacet") && infos[1].forms == (ANISO_FORM_LOCAL_SHADING | ANISO_FORM_BSDF));
+    CHECK(is_string(infos[1].parameters[0].name, "a") && is_string(infos[1].parameters[1].name, "b") &&
+          is_string(infos[1].parameters[2].name, "c"));
+    CHECK(is_string(infos[2].label, "ohira") && infos[2].parameter_count == 3 &&
+          infos[2].forms == (ANISO_FORM_LOCAL_SHADING | ANISO_FORM_BSDF));
+    CHECK(is_string(infos[2].parameters[0].name, "p") && is_string(infos[2].parameters[2].name, "r"));
+    CHECK(is_string(infos[3].label, "ggx") && infos[3].parameter_count == 2 && infos[3].alias_count == 1 &&
+          is_string(infos[3].aliases[0], "trowbridge-reitz") && infos[3].forms == ANISO_FORM_BSDF);
+    CHECK(is_string(infos[3].parameters[0].name, "alpha_u") && is_string(infos[3].parameters[1].name, "alpha_v"));
+    CHECK(infos[3].parameters[0].min == 1e-3f && infos[3].parameters[0].max == 2.0f);
+    CHECK(infos[1].parameters[0].min > 0.0f && infos[1].parameters[0].min < 1e-30f);
+    /* Names and aliases. */
+    found = 0;
+    CHECK(aniso_model_find("microfacet", &found) == ANISO_STATUS_OK && found == ANISO_MODEL_TAKAGI);
+    found = 0;
+    CHECK(aniso_model_find("trowbridge-reitz", &found) == ANISO_STATUS_OK && found == ANISO_MODEL_GGX);
+    found = 0;
+    CHECK(aniso_model_find("ohira", &found) == ANISO_STATUS_OK && found == ANISO_MODEL_OHIRA);
+    /* Errors: nothing written. */
+    found = 77u;
+    CHECK(aniso_model_find("phong", &found) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_model_find("", &found) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_model_find("takagi ", &found) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_model_find("Takagi", &found) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_model_find("\xff\xfe", &found) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_model_find(NULL, &found) == ANISO_STATUS_NULL_POINTER);
+    CHECK(aniso_model_find("ggx", NULL) == ANISO_STATUS_NULL_POINTER);
+    CHECK(aniso_model_find("ggx", misaligned) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(found == 77u);
+    memset(&sentinel_info, 0x5a, sizeof sentinel_info);
+    info = sentinel_info;
+    CHECK(aniso_model_info(count, &info) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_model_info(UINT32_MAX, &info) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_model_info(0, NULL) == ANISO_STATUS_NULL_POINTER);
+    CHECK(memcmp(&info, &sentinel_info, sizeof info) == 0);
+    memset(&sentinel_desc, 0x5a, sizeof sentinel_desc);
+    desc = sentinel_desc;
+    CHECK(aniso_model_default(0u, &desc) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_model_default(4u, &desc) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_model_default(UINT32_MAX, &desc) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_model_default(ANISO_MODEL_GGX, NULL) == ANISO_STATUS_NULL_POINTER);
+    CHECK(memcmp(&desc, &sentinel_desc, sizeof desc) == 0);
+    /* Several errors at once: the NULL pointer first. */
+    CHECK(aniso_model_find(NULL, NULL) == ANISO_STATUS_NULL_POINTER);
+    CHECK(aniso_model_find("phong", NULL) == ANISO_STATUS_NULL_POINTER);
+    CHECK(aniso_model_info(count, NULL) == ANISO_STATUS_NULL_POINTER);
+    CHECK(aniso_model_default(99u, NULL) == ANISO_STATUS_NULL_POINTER);
+}
+
+/* aniso_model_eval and aniso_model_eval_one against eq. 9 and eq. 5, and bit for bit the ABI 1
+ * calls' values (aniso_microfacet_eval, aniso_ohira_eval and their _one). */
+static void check_registry_eval(const Points *p) {
+    const AnisoModelDesc takagi = model_desc(ANISO_MODEL_TAKAGI, 3, 1.0f, 4.0f, 40.0f);
+    const AnisoModelDesc ohira = model_desc(ANISO_MODEL_OHIRA, 3, 1.0f, 4.0f, 20.0f);
+    AnisoModelDesc defaults;
+    float *abi1 = p->rgb[0];
+    size_t i;
+    CHECK(aniso_model_eval(&takagi, &p->in, p->n, p->out) == ANISO_STATUS_OK);
+    check_column(p, p->out, 12, 80.0f);
+    CHECK(aniso_microfacet_eval(&lobe_microfacet, &p->in, p->n, abi1) == ANISO_STATUS_OK);
+    CHECK(memcmp(p->out, abi1, p->n * sizeof(float)) == 0);
+    /* The default descriptor is the same lobe. */
+    CHECK(aniso_model_default(ANISO_MODEL_MICROFACET, &defaults) == ANISO_STATUS_OK);
+    CHECK(aniso_model_eval(&defaults, &p->in, p->n, p->out) == ANISO_STATUS_OK);
+    CHECK(memcmp(p->out, abi1, p->n * sizeof(float)) == 0);
+    CHECK(aniso_model_eval(&ohira, &p->in, p->n, p->out) == ANISO_STATUS_OK);
+    check_column(p, p->out, 13, 40.0f);
+    CHECK(aniso_ohira_eval(&lobe_ohira, &p->in, p->n, abi1) == ANISO_STATUS_OK);
+    CHECK(memcmp(p->out, abi1, p->n * sizeof(float)) == 0);
+    for (i = 0; i < p->n; i++) {
+        Point q = point_at(p, i);
+        float one = -1.0f, old = -2.0f;
+        CHECK(aniso_model_eval_one(&takagi, q.n, q.t, q.l, q.v, &one) == ANISO_STATUS_OK);
+        CHECK(aniso_microfacet_eval_one(&lobe_microfacet, q.n, q.t, q.l, q.v, &old) == ANISO_STATUS_OK);
+        CHECK(close_to(one, p->columns[12][i], 80.0f) && memcmp(&one, &old, sizeof one) == 0);
+        CHECK(aniso_model_eval_one(&ohira, q.n, q.t, q.l, q.v, &one) == ANISO_STATUS_OK);
+        CHECK(aniso_ohira_eval_one(&lobe_ohira, q.n, q.t, q.l, q.v, &old) == ANISO_STATUS_OK);
+        CHECK(close_to(one, p->columns[13][i], 40.0f) && memcmp(&one, &old, sizeof one) == 0);
+    }
+}
+
+/* The evaluations' errors: NULL, then layout, then kind and count, then parameters, then the
+ * form; nothing is written. */
+static void check_registry_eval_errors(const Points *p) {
+    const AnisoModelDesc takagi = model_desc(ANISO_MODEL_TAKAGI, 3, 1.0f, 4.0f, 40.0f);
+    const AnisoModelDesc ggx = model_desc(ANISO_MODEL_GGX, 2, 0.05f, 0.3f, 0.0f);
+    const AnisoModelDesc wrong_counts[] = {
+        model_desc(ANISO_MODEL_TAKAGI, 2, 1.0f, 4.0f, 40.0f), model_desc(ANISO_MODEL_TAKAGI, 4, 1.0f, 4.0f, 40.0f),
+        model_desc(ANISO_MODEL_OHIRA, 0, 1.0f, 4.0f, 20.0f),  model_desc(ANISO_MODEL_OHIRA, 9, 1.0f, 4.0f, 20.0f),
+        model_desc(ANISO_MODEL_GGX, 3, 0.05f, 0.3f, 0.1f),    model_desc(ANISO_MODEL_GGX, UINT32_MAX, 0.05f, 0.3f, 0.1f)};
+    const AnisoModelDesc unknown_kinds[] = {model_desc(0u, 3, 1.0f, 4.0f, 40.0f), model_desc(4u, 3, 1.0f, 4.0f, 40.0f),
+                                            model_desc(UINT32_MAX, 2, 0.05f, 0.3f, 0.0f)};
+    const AnisoModelDesc bad_parameters[] = {
+        model_desc(ANISO_MODEL_TAKAGI, 3, 0.0f, 4.0f, 40.0f),  model_desc(ANISO_MODEL_TAKAGI, 3, 1.0f, NAN, 40.0f),
+        model_desc(ANISO_MODEL_TAKAGI, 3, 1.0f, 4.0f, INFINITY), model_desc(ANISO_MODEL_OHIRA, 3, 1.0f, 4.0f, -20.0f),
+        model_desc(ANISO_MODEL_GGX, 2, 5e-4f, 0.3f, 0.0f),      model_desc(ANISO_MODEL_GGX, 2, 0.05f, 2.5f, 0.0f),
+        model_desc(ANISO_MODEL_GGX, 2, NAN, 0.3f, 0.0f)};
+    const AnisoModelDesc wrong_count_and_bad = model_desc(ANISO_MODEL_TAKAGI, 2, 0.0f, -4.0f, 40.0f);
+    const AnisoModelDesc unknown_and_bad = model_desc(7u, 3, NAN, NAN, NAN);
+    const AnisoShadingSoa *in = &p->in;
+    AnisoShadingSoa holed = p->in;
+    union {
+        AnisoModelDesc desc;
+        char bytes[sizeof(AnisoModelDesc) + sizeof(float)];
+    } storage;
+    const AnisoModelDesc *misaligned_desc = (const AnisoModelDesc *)(storage.bytes + 1);
+    Point q = point_at(p, 0);
+    float sentinel[8], one = 7.0f;
+    float *misaligned = (float *)((char *)sentinel + 1);
+    size_t k;
+    memcpy(storage.bytes + 1, &takagi, sizeof takagi);
+    holed.view.z = NULL;
+    for (k = 0; k < 8; k++) sentinel[k] = 7.0f;
+    /* GGX has no local-shading form. */
+    CHECK(aniso_model_eval(&ggx, in, 8, sentinel) == ANISO_STATUS_NO_SUCH_FORM);
+    CHECK(aniso_model_eval_one(&ggx, q.n, q.t, q.l, q.v, &one) == ANISO_STATUS_NO_SUCH_FORM);
+    CHECK(ANISO_STATUS_NO_SUCH_FORM == 5 && strstr(aniso_status_message(ANISO_STATUS_NO_SUCH_FORM), "form") != NULL);
+    for (k = 0; k < sizeof wrong_counts / sizeof wrong_counts[0]; k++) {
+        CHECK(aniso_model_eval(&wrong_counts[k], in, 8, sentinel) == ANISO_STATUS_INVALID_ARGUMENT);
+        CHECK(aniso_model_eval_one(&wrong_counts[k], q.n, q.t, q.l, q.v, &one) == ANISO_STATUS_INVALID_ARGUMENT);
+    }
+    for (k = 0; k < sizeof unknown_kinds / sizeof unknown_kinds[0]; k++) {
+        CHECK(aniso_model_eval(&unknown_kinds[k], in, 8, sentinel) == ANISO_STATUS_INVALID_ARGUMENT);
+        CHECK(aniso_model_eval_one(&unknown_kinds[k], q.n, q.t, q.l, q.v, &one) == ANISO_STATUS_INVALID_ARGUMENT);
+    }
+    for (k = 0; k < sizeof bad_parameters / sizeof bad_parameters[0]; k++) {
+        CHECK(aniso_model_eval(&bad_parameters[k], in, 8, sentinel) == ANISO_STATUS_INVALID_PARAMETERS);
+        CHECK(aniso_model_eval_one(&bad_parameters[k], q.n, q.t, q.l, q.v, &one) == ANISO_STATUS_INVALID_PARAMETERS);
+    }
+    CHECK(aniso_model_eval(NULL, in, 8, sentinel) == ANISO_STATUS_NULL_POINTER);
+    CHECK(aniso_model_eval(&takagi, NULL, 8, sentinel) == ANISO_STATUS_NULL_POINTER);
+    CHECK(aniso_model_eval(&takagi, in, 8, NULL) == ANISO_STATUS_NULL_POINTER);
+    CHECK(aniso_model_eval(&takagi, &holed, 8, sentinel) == ANISO_STATUS_NULL_POINTER);
+    CHECK(aniso_model_eval_one(NULL, q.n, q.t, q.l, q.v, &one) == ANISO_STATUS_NULL_POINTER);
+    CHECK(aniso_model_eval_one(&takagi, q.n, q.t, q.l, q.v, NULL) == ANISO_STATUS_NULL_POINTER);
+    CHECK(aniso_model_eval(NULL, NULL, 0, NULL) == ANISO_STATUS_OK);
+    CHECK(aniso_model_eval(&ggx, in, 0, sentinel) == ANISO_STATUS_OK);
+    CHECK(aniso_model_eval(&takagi, in, 4, misaligned) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_model_eval(&takagi, in, 8, p->columns[4]) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_model_eval(&takagi, in, SIZE_MAX / 2, sentinel) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_model_eval(misaligned_desc, in, 8, sentinel) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_model_eval_one(misaligned_desc, q.n, q.t, q.l, q.v, &one) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_model_eval_one(&takagi, q.n, q.t, q.l, q.v, (float *)((char *)&sentinel[2] + 2)) ==
+          ANISO_STATUS_INVALID_ARGUMENT);
+    /* Several errors at once: the first in the documented order. */
+    CHECK(aniso_model_eval(&unknown_and_bad, in, 8, NULL) == ANISO_STATUS_NULL_POINTER);
+    CHECK(aniso_model_eval(&ggx, &holed, 8, misaligned) == ANISO_STATUS_NULL_POINTER);
+    CHECK(aniso_model_eval_one(&ggx, q.n, q.t, q.l, q.v, NULL) == ANISO_STATUS_NULL_POINTER);
+    CHECK(aniso_model_eval_one(&wrong_count_and_bad, q.n, q.t, q.l, q.v, NULL) == ANISO_STATUS_NULL_POINTER);
+    CHECK(aniso_model_eval(&unknown_and_bad, in, 4, misaligned) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_model_eval(&bad_parameters[4], in, 8, p->columns[9]) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_model_eval(&ggx, in, SIZE_MAX / 2, sentinel) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_model_eval(&wrong_count_and_bad, in, 8, sentinel) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_model_eval_one(&wrong_count_and_bad, q.n, q.t, q.l, q.v, &one) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_model_eval(&bad_parameters[5], in, 8, sentinel) == ANISO_STATUS_INVALID_PARAMETERS);
+    CHECK(aniso_model_eval_one(&bad_parameters[6], q.n, q.t, q.l, q.v, &one) == ANISO_STATUS_INVALID_PARAMETERS);
+    for (k = 0; k < 8; k++) CHECK(sentinel[k] == 7.0f);
+    CHECK(one == 7.0f);
 }
 
 /* The materials' models and colours: eq. 7's plastic and metal presets. */
@@ -689,10 +927,177 @@ static void check_bsdf_errors(BsdfPoints *b) {
     CHECK(plugin->bsdf_pdf(b->ohira, &b->in, M, b->pdf) == ANISO_STATUS_OK && plugin->bsdf_free == aniso_bsdf_free);
 }
 
+/* ---- BSDFs of any registered model (0.3): aniso_bsdf_new and aniso_fresnel_metal. ---- */
+
+static AnisoFresnelDesc schlick_desc(float r, float g, float bl) {
+    AnisoFresnelDesc d;
+    int k;
+    d.kind = ANISO_FRESNEL_SCHLICK;
+    d.parameter_count = 3;
+    for (k = 0; k < ANISO_MAX_FRESNEL_PARAMETERS; k++) d.parameters[k] = NAN;
+    d.parameters[0] = r;
+    d.parameters[1] = g;
+    d.parameters[2] = bl;
+    return d;
+}
+
+/* Smith's Lambda of GGX for a unit local direction. */
+static double ggx_lambda(double au, double av, D3 w) {
+    return (sqrt(1.0 + (au * au * w.x * w.x + av * av * w.y * w.y) / (w.z * w.z)) - 1.0) / 2.0;
+}
+
+/* The GGX conductor in double precision: f (RGB, Schlick at E.H) and pdf in the local frame
+ * (u the tangent projected into the tangent plane, w the normal); 0 below the surface. */
+static void textbook_ggx(double au, double av, const double f0[3], D3 n, D3 t, D3 l, D3 e, double f[3],
+                         double *pdf) {
+    D3 u, v, w, ll, le, h;
+    double d, hx, hy, hz, q, lambda_l, lambda_e, cos_eh;
+    int c;
+    f[0] = f[1] = f[2] = 0.0;
+    *pdf = 0.0;
+    if (!frame(n, t, &u, &v, &w) || !unit(l, &l) || !unit(e, &e)) return;
+    ll = d3(dot(l, u), dot(l, v), dot(l, w));
+    le = d3(dot(e, u), dot(e, v), dot(e, w));
+    if (ll.z <= 0.0 || le.z <= 0.0 || !unit(add(ll, le), &h)) return;
+    hx = h.x / au; hy = h.y / av; hz = h.z;
+    q = hx * hx + hy * hy + hz * hz;
+    d = 1.0 / (pi * au * av * q * q);
+    lambda_l = ggx_lambda(au, av, ll);
+    lambda_e = ggx_lambda(au, av, le);
+    cos_eh = dot(le, h);
+    for (c = 0; c < 3; c++)
+        f[c] = (f0[c] + (1.0 - f0[c]) * pow(1.0 - cos_eh, 5.0)) * d / ((1.0 + lambda_l + lambda_e) * 4.0 * ll.z * le.z);
+    *pdf = d / ((1.0 + lambda_e) * 4.0 * le.z);
+}
+
+/* The GGX BSDF of (au, av) and F0 against textbook_ggx at b's points, 1e-4 relative. */
+static void check_bsdf_ggx_values(BsdfPoints *b, float au, float av, const float f0[3]) {
+    const AnisoModelDesc ggx = model_desc(ANISO_MODEL_GGX, 2, au, av, 0.0f);
+    const AnisoFresnelDesc fresnel = schlick_desc(f0[0], f0[1], f0[2]);
+    const double f0d[3] = {f0[0], f0[1], f0[2]};
+    AnisoBsdf *bsdf = NULL;
+    size_t k, lit = 0;
+    CHECK(aniso_bsdf_new(&ggx, &fresnel, &bsdf) == ANISO_STATUS_OK && bsdf != NULL);
+    if (bsdf == NULL) return;
+    CHECK(aniso_bsdf_eval(bsdf, &b->in, M, &b->value) == ANISO_STATUS_OK);
+    CHECK(aniso_bsdf_pdf(bsdf, &b->in, M, b->pdf) == ANISO_STATUS_OK);
+    for (k = 0; k < M; k++) {
+        D3 n = d3(b->nx[k], b->ny[k], b->nz[k]), t = d3(b->tx[k], b->ty[k], b->tz[k]);
+        D3 l = d3(b->lx[k], b->ly[k], b->lz[k]), e = d3(b->vx[k], b->vy[k], b->vz[k]);
+        double f[3], pdf;
+        textbook_ggx(au, av, f0d, n, t, l, e, f, &pdf);
+        lit += pdf > 0.0;
+        CHECK(fabs(b->fr[k] - f[0]) <= 1e-4 * f[0] && fabs(b->fg[k] - f[1]) <= 1e-4 * f[1] &&
+              fabs(b->fb[k] - f[2]) <= 1e-4 * f[2]);
+        CHECK(fabs(b->pdf[k] - pdf) <= 1e-4 * pdf);
+    }
+    CHECK(lit > M / 3);
+    aniso_bsdf_free(bsdf);
+}
+
+/* aniso_fresnel_metal, and aniso_bsdf_new for every listed model: Takagi and Ohira bit for
+ * bit the ABI 1 constructors' BSDFs, GGX against textbook_ggx; the errors (NULL, then layout,
+ * then kinds and counts, then parameters; *out untouched). */
+static void check_bsdf_registry(BsdfPoints *b) {
+    static float gr[M], gg[M], gb[M];
+    const AnisoModelDesc takagi = model_desc(ANISO_MODEL_TAKAGI, 3, 1.0f, 4.0f, 40.0f);
+    const AnisoModelDesc ohira_iso = model_desc(ANISO_MODEL_OHIRA, 3, 1.0f, 1.0f, 20.0f);
+    const AnisoModelDesc bad_model = model_desc(ANISO_MODEL_GGX, 2, 0.05f, 0.0f, 0.0f);
+    const AnisoModelDesc unknown_model = model_desc(9u, 2, 0.05f, 0.3f, 0.0f);
+    const AnisoModelDesc wrong_count = model_desc(ANISO_MODEL_GGX, 3, 0.05f, 0.3f, 0.3f);
+    const AnisoFresnelDesc white = schlick_desc(1.0f, 1.0f, 1.0f), too_bright = schlick_desc(1.5f, 0.5f, 0.5f);
+    const AnisoFresnelDesc negative = schlick_desc(0.5f, -0.1f, 0.5f), not_finite = schlick_desc(0.5f, 0.5f, NAN);
+    const float copper_like[3] = {0.95f, 0.64f, 0.54f}, grey[3] = {0.04f, 0.04f, 0.04f};
+    AnisoFresnelDesc gold, fresnel, unknown_fresnel = white, short_fresnel = white, long_fresnel = white;
+    AnisoFresnelDesc sentinel_fresnel;
+    AnisoSoa3Mut back;
+    AnisoBsdf *made = NULL, *untouched = (AnisoBsdf *)&passed;
+    union {
+        AnisoModelDesc desc;
+        char bytes[sizeof(AnisoModelDesc) + sizeof(float)];
+    } storage;
+    const AnisoModelDesc *misaligned = (const AnisoModelDesc *)(storage.bytes + 1);
+    uint32_t i, metal;
+    size_t k;
+    memcpy(storage.bytes + 1, &takagi, sizeof takagi);
+    unknown_fresnel.kind = 0u;
+    short_fresnel.parameter_count = 2;
+    long_fresnel.parameter_count = 4;
+    back.x = gr; back.y = gg; back.z = gb;
+    /* Fresnel descriptors of the measured metals: Schlick, F0 in [0, 1]. */
+    for (metal = ANISO_METAL_ALUMINIUM; metal <= ANISO_METAL_COPPER; metal++) {
+        memset(&fresnel, 0, sizeof fresnel);
+        CHECK(aniso_fresnel_metal(metal, &fresnel) == ANISO_STATUS_OK);
+        CHECK(fresnel.kind == ANISO_FRESNEL_SCHLICK && fresnel.parameter_count == 3);
+        for (k = 0; k < 3; k++) CHECK(fresnel.parameters[k] >= 0.0f && fresnel.parameters[k] <= 1.0f);
+    }
+    memset(&sentinel_fresnel, 0x5a, sizeof sentinel_fresnel);
+    fresnel = sentinel_fresnel;
+    CHECK(aniso_fresnel_metal(0u, &fresnel) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_fresnel_metal(ANISO_METAL_COPPER + 1, &fresnel) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_fresnel_metal(ANISO_METAL_GOLD, NULL) == ANISO_STATUS_NULL_POINTER);
+    CHECK(aniso_fresnel_metal(99u, NULL) == ANISO_STATUS_NULL_POINTER);
+    CHECK(memcmp(&fresnel, &sentinel_fresnel, sizeof fresnel) == 0);
+    /* Every listed model's default descriptor makes a BSDF. */
+    for (i = 0; i < aniso_model_count(); i++) {
+        AnisoModelInfo info;
+        AnisoModelDesc desc;
+        made = NULL;
+        CHECK(aniso_model_info(i, &info) == ANISO_STATUS_OK && aniso_model_default(info.kind, &desc) == ANISO_STATUS_OK);
+        CHECK(aniso_bsdf_new(&desc, &white, &made) == ANISO_STATUS_OK && made != NULL);
+        CHECK(made == NULL || aniso_bsdf_pdf(made, &b->in, M, b->pdf) == ANISO_STATUS_OK);
+        aniso_bsdf_free(made);
+    }
+    /* Takagi with gold, and Ohira with p = q: the ABI 1 constructors' BSDFs, bit for bit. */
+    CHECK(aniso_fresnel_metal(ANISO_METAL_GOLD, &gold) == ANISO_STATUS_OK);
+    made = NULL;
+    CHECK(aniso_bsdf_new(&takagi, &gold, &made) == ANISO_STATUS_OK && made != NULL);
+    CHECK(aniso_bsdf_eval(b->gold, &b->in, M, &b->value) == ANISO_STATUS_OK);
+    CHECK(aniso_bsdf_eval(made, &b->in, M, &back) == ANISO_STATUS_OK);
+    CHECK(memcmp(gr, b->fr, sizeof gr) == 0 && memcmp(gg, b->fg, sizeof gg) == 0 && memcmp(gb, b->fb, sizeof gb) == 0);
+    aniso_bsdf_free(made);
+    made = NULL;
+    CHECK(aniso_bsdf_new(&ohira_iso, &white, &made) == ANISO_STATUS_OK && made != NULL);
+    CHECK(aniso_bsdf_pdf(b->ohira, &b->in, M, gr) == ANISO_STATUS_OK);
+    CHECK(aniso_bsdf_pdf(made, &b->in, M, gg) == ANISO_STATUS_OK);
+    CHECK(memcmp(gr, gg, sizeof gr) == 0);
+    aniso_bsdf_free(made);
+    /* GGX against its formulas: the default lobe with white F0, another with coloured F0s. */
+    {
+        const float one[3] = {1.0f, 1.0f, 1.0f};
+        check_bsdf_ggx_values(b, 0.05f, 0.3f, one);
+        check_bsdf_ggx_values(b, 0.4f, 0.15f, copper_like);
+        check_bsdf_ggx_values(b, 0.25f, 0.25f, grey);
+    }
+    /* Errors: *out untouched. */
+    CHECK(aniso_bsdf_new(NULL, &white, &untouched) == ANISO_STATUS_NULL_POINTER);
+    CHECK(aniso_bsdf_new(&takagi, NULL, &untouched) == ANISO_STATUS_NULL_POINTER);
+    CHECK(aniso_bsdf_new(&takagi, &white, NULL) == ANISO_STATUS_NULL_POINTER);
+    CHECK(aniso_bsdf_new(misaligned, &white, &untouched) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_bsdf_new(&unknown_model, &white, &untouched) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_bsdf_new(&wrong_count, &white, &untouched) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_bsdf_new(&takagi, &unknown_fresnel, &untouched) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_bsdf_new(&takagi, &short_fresnel, &untouched) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_bsdf_new(&takagi, &long_fresnel, &untouched) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_bsdf_new(&bad_model, &white, &untouched) == ANISO_STATUS_INVALID_PARAMETERS);
+    CHECK(aniso_bsdf_new(&takagi, &too_bright, &untouched) == ANISO_STATUS_INVALID_PARAMETERS);
+    CHECK(aniso_bsdf_new(&takagi, &negative, &untouched) == ANISO_STATUS_INVALID_PARAMETERS);
+    CHECK(aniso_bsdf_new(&takagi, &not_finite, &untouched) == ANISO_STATUS_INVALID_PARAMETERS);
+    /* Several errors at once: NULL, then layout, then kinds and counts, then parameters. */
+    CHECK(aniso_bsdf_new(&unknown_model, &unknown_fresnel, NULL) == ANISO_STATUS_NULL_POINTER);
+    CHECK(aniso_bsdf_new(&bad_model, NULL, &untouched) == ANISO_STATUS_NULL_POINTER);
+    CHECK(aniso_bsdf_new(&unknown_model, &too_bright, &untouched) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_bsdf_new(&bad_model, &unknown_fresnel, &untouched) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_bsdf_new(&bad_model, &short_fresnel, &untouched) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_bsdf_new(&bad_model, &too_bright, &untouched) == ANISO_STATUS_INVALID_PARAMETERS);
+    CHECK(untouched == (AnisoBsdf *)&passed);
+}
+
 static void check_bsdfs(void) {
     static BsdfPoints b;
     init_bsdf_points(&b);
     check_bsdf_new(&b);
+    check_bsdf_registry(&b);
     check_bsdf_ohira_closed_form(&b);
     check_bsdf_takagi_at_normal(&b);
     check_bsdf_reciprocity(&b);
@@ -713,6 +1118,19 @@ static void check_plugin(const Points *p) {
     CHECK(plugin->microfacet_eval(&lobe_microfacet, &p->in, p->n, p->out) == ANISO_STATUS_OK);
     check_column(p, p->out, 12, 80.0f);
     CHECK(strcmp(plugin->status_message(ANISO_STATUS_OK), "ok") == 0);
+    /* 0.3's fields: covered by struct_size, the linked functions. */
+    CHECK(plugin->struct_size >= offsetof(AnisoPlugin, bsdf_new) + sizeof plugin->bsdf_new);
+    CHECK(offsetof(AnisoPlugin, model_count) > offsetof(AnisoPlugin, bsdf_eval_pdf));
+    CHECK(plugin->model_count == aniso_model_count && plugin->model_info == aniso_model_info);
+    CHECK(plugin->model_find == aniso_model_find && plugin->model_default == aniso_model_default);
+    CHECK(plugin->model_eval == aniso_model_eval && plugin->model_eval_one == aniso_model_eval_one);
+    CHECK(plugin->fresnel_metal == aniso_fresnel_metal && plugin->bsdf_new == aniso_bsdf_new);
+    CHECK(plugin->model_count() == aniso_model_count());
+    {
+        const AnisoModelDesc takagi = model_desc(ANISO_MODEL_TAKAGI, 3, 1.0f, 4.0f, 40.0f);
+        CHECK(plugin->model_eval(&takagi, &p->in, p->n, p->out) == ANISO_STATUS_OK);
+        check_column(p, p->out, 12, 80.0f);
+    }
 }
 
 int main(int argc, char **argv) {
@@ -743,6 +1161,9 @@ int main(int argc, char **argv) {
     check_microfacet(&p);
     check_ohira(&p);
     check_model_errors(&p);
+    check_registry_listing();
+    check_registry_eval(&p);
+    check_registry_eval_errors(&p);
     check_material_new();
     check_material_shade(&p);
     check_tangents();
