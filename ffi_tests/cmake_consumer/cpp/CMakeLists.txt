@@ -1,6 +1,6 @@
 cmake_minimum_required(VERSION 3.16)
 project(quickstart CXX)
-find_package(aniso 0.2 REQUIRED)
+find_package(aniso 0.3 REQUIRED)
 add_executable(quickstart_cpp main.cpp)
 target_compile_features(quickstart_cpp PRIVATE cxx_std_17)
 target_link_libraries(quickstart_cpp PRIVATE aniso::aniso)
