@@ -13,6 +13,7 @@ mod decode;
 
 mod capi_bsdf;
 mod capi_models;
+mod capi_registry;
 mod capi_shade;
 mod capi_tangents;
 mod cli_args;
@@ -21,6 +22,7 @@ mod scene_file;
 
 pub use capi_bsdf::capi_bsdf;
 pub use capi_models::capi_models;
+pub use capi_registry::capi_registry;
 pub use capi_shade::capi_shade;
 pub use capi_tangents::capi_tangents;
 pub use cli_args::cli_args;
@@ -28,8 +30,16 @@ pub use core_levels::core_levels;
 pub use scene_file::scene_file;
 
 /// The names of the harnesses, as the fuzz targets and the corpus folders are named.
-pub const TARGETS: [&str; 7] =
-    ["capi_models", "capi_shade", "capi_tangents", "capi_bsdf", "core_levels", "scene_file", "cli_args"];
+pub const TARGETS: [&str; 8] = [
+    "capi_models",
+    "capi_shade",
+    "capi_tangents",
+    "capi_bsdf",
+    "capi_registry",
+    "core_levels",
+    "scene_file",
+    "cli_args",
+];
 
 /// Runs the harness called `name` on `data`.
 pub fn run(name: &str, data: &[u8]) {
@@ -38,6 +48,7 @@ pub fn run(name: &str, data: &[u8]) {
         "capi_shade" => capi_shade(data),
         "capi_tangents" => capi_tangents(data),
         "capi_bsdf" => capi_bsdf(data),
+        "capi_registry" => capi_registry(data),
         "core_levels" => core_levels(data),
         "scene_file" => scene_file(data),
         "cli_args" => cli_args(data),
