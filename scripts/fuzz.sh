@@ -11,7 +11,7 @@ cd "$root/fuzz"
 seconds=${FUZZ_SECONDS:-60}
 command -v cargo-fuzz >/dev/null || cargo install cargo-fuzz --locked --version 0.13.1
 export RUSTC_BOOTSTRAP=1
-targets=${FUZZ_TARGETS:-"capi_models capi_shade capi_tangents capi_bsdf core_levels scene_file cli_args"}
+targets=${FUZZ_TARGETS:-"capi_models capi_shade capi_tangents capi_bsdf capi_registry core_levels scene_file cli_args"}
 for target in $targets; do
   # A target that does not build is a build failure, never a crash: nothing is saved.
   if ! cargo fuzz build "$target" >"build-$target.log" 2>&1; then
