@@ -8,15 +8,15 @@
 //! sample fails, so that `int pdf dw` is the share of successful samples.
 //!
 //! - **microfacet models** (Takagi's eq. 9 as an NDF, GGX): the conductor of
-//!   [`crate::reflection::conductor`], `f = F(E.h) D(h) G2(L, E) / (4 |n.L| |n.E|)`, Smith's
+//!   `crate::reflection::conductor`, `f = F(E.h) D(h) G2(L, E) / (4 |n.L| |n.E|)`, Smith's
 //!   height-correlated `G2`. Reciprocal. Takagi's `h` is drawn with density `D cos(theta_h)`,
 //!   GGX's from its visible normals; `pdf = p(h) / (4 |E.h|)`.
 //! - **lobe models** (Ohira's eq. 5): a normalized lobe about the mirror direction of the eye
-//!   ([`crate::reflection::mirror`]), `f = F(E.h) psi(L) / Z_psi`. Not reciprocal.
+//!   (`crate::reflection::mirror`), `f = F(E.h) psi(L) / Z_psi`. Not reciprocal.
 //! - `F` is a conductor's Schlick Fresnel ([`Schlick`], [`Metal`]).
 //!
 //! Which model a BSDF holds is the registry's business ([`crate::model`]); this module runs
-//! any of them through [`crate::reflection::Reflection`].
+//! any of them through `crate::reflection::Reflection`.
 //!
 //! The azimuth of Takagi's and Ohira's lobes is sampled from a table (piecewise constant in a stretched
 //! angle), so the sampling density differs slightly from `D cos` or `psi / Z`: `pdf` returns

@@ -1,7 +1,7 @@
 //! Ohira's lobe normalized (beyond the paper): the ellipsoid chord of eq. 5 as a density of
 //! directions about its axis, `psi / Z_psi`, and its importance sampling, in `f64`, in the
 //! lobe frame (`x` along `U`, `y` along `V`, `z` along `W`, the axis); and the same in lanes
-//! ([`OhiraMirrorLobe`]).
+//! (`OhiraMirrorLobe`).
 
 use glam::DVec3;
 
