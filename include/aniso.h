@@ -29,7 +29,7 @@
 #define ANISO_VERSION_MAJOR 0
 
 // Minor version.
-#define ANISO_VERSION_MINOR 3
+#define ANISO_VERSION_MINOR 4
 
 // Patch version.
 #define ANISO_VERSION_PATCH 0
@@ -96,8 +96,8 @@ typedef struct AnisoVec3 {
   float z;
 } AnisoVec3;
 
-// A measured metal (`ANISO_METAL_*`; its `F0` from the complex index of refraction at 650,
-// 550 and 450 nm, see `docs/bsdf.md`).
+// A measured metal (`ANISO_METAL_*`: its complex index of refraction near 650, 550 and
+// 450 nm, see `docs/bsdf.md`).
 typedef uint32_t AnisoMetal;
 
 // A model and its parameters, in the order `aniso_model_info` lists them. Entries past
@@ -277,7 +277,8 @@ typedef struct AnisoModelInfo {
 // The plugin table. A host checks `abi_version` (equal to `ANISO_ABI_VERSION` of the header
 // it was built with) and `struct_size` (at least the size it knows) before using the rest.
 // Later versions only append fields, within ABI 1: 0.2 appended the `bsdf_*` entries up to
-// `bsdf_eval_pdf`, 0.3 the model registry's entries from `model_count` to `bsdf_new`. A host
+// `bsdf_eval_pdf`, 0.3 the model registry's entries from `model_count` to `bsdf_new`, 0.4
+// `fresnel_metal_conductor`. A host
 // uses a field only when `struct_size` covers it.
 typedef struct AnisoPlugin {
   // `ANISO_ABI_VERSION` of the library.
@@ -408,11 +409,22 @@ typedef struct AnisoPlugin {
   AnisoStatus (*bsdf_new)(const struct AnisoModelDesc*,
                           const struct AnisoFresnelDesc*,
                           struct AnisoBsdf**);
+  // `aniso_fresnel_metal_conductor`.
+  AnisoStatus (*fresnel_metal_conductor)(AnisoMetal, struct AnisoFresnelDesc*);
 } AnisoPlugin;
 
 // Schlick's `F = F0 + (1 - F0) (1 - cos)^5`; parameters `F0` red, green, blue, each in
 // `[0, 1]` (`parameter_count` 3).
 #define ANISO_FRESNEL_SCHLICK 1
+
+// The exact unpolarized reflectance of a conductor with the complex index of refraction
+// `eta + i k` per channel; parameters `eta` red, green, blue (each finite and `> 0`), then
+// `k` red, green, blue (each finite and `>= 0`) (`parameter_count` 6).
+#define ANISO_FRESNEL_CONDUCTOR 2
+
+// Hoffman's F82-tint (OpenPBR's metal): `F0` red, green, blue, then the tint at
+// `cos = 1/7` red, green, blue, each in `[0, 1]` (`parameter_count` 6).
+#define ANISO_FRESNEL_F82_TINT 3
 
 // Aluminium.
 #define ANISO_METAL_ALUMINIUM 1
@@ -428,6 +440,18 @@ typedef struct AnisoPlugin {
 
 // Copper.
 #define ANISO_METAL_COPPER 5
+
+// Silver.
+#define ANISO_METAL_SILVER 6
+
+// Titanium.
+#define ANISO_METAL_TITANIUM 7
+
+// Nickel.
+#define ANISO_METAL_NICKEL 8
+
+// Brass (Cu70Zn30).
+#define ANISO_METAL_BRASS 9
 
 // The paper's microfacet model, eq. 9 (Takagi et al.).
 #define ANISO_MODEL_TAKAGI 1
@@ -492,8 +516,9 @@ AnisoStatus aniso_bsdf_new_conductor(const struct AnisoSpecular *model,
                                      struct AnisoVec3 f0,
                                      struct AnisoBsdf **out);
 
-// A conductor BSDF of a measured metal (`ANISO_METAL_*`); as `aniso_bsdf_new_conductor`, an
-// unknown metal being `INVALID_ARGUMENT`.
+// A conductor BSDF of a measured metal (`ANISO_METAL_*`) with Schlick's Fresnel of its `F0`
+// (`aniso_bsdf_new` with `aniso_fresnel_metal_conductor` gives the exact conductor); as
+// `aniso_bsdf_new_conductor`, an unknown metal being `INVALID_ARGUMENT`.
 //
 // # Safety
 // `model` and `out` must be NULL or valid.
@@ -575,6 +600,13 @@ AnisoStatus aniso_bsdf_sample(const struct AnisoBsdf *bsdf,
 // # Safety
 // `out` must be NULL or valid.
 AnisoStatus aniso_fresnel_metal(AnisoMetal value, struct AnisoFresnelDesc *out);
+
+// The Fresnel descriptor of a measured metal (`ANISO_METAL_*`): `ANISO_FRESNEL_CONDUCTOR` of
+// its complex index of refraction. Errors as `aniso_fresnel_metal`. Thread-safe.
+//
+// # Safety
+// `out` must be NULL or valid.
+AnisoStatus aniso_fresnel_metal_conductor(AnisoMetal value, struct AnisoFresnelDesc *out);
 
 // Creates a material from eq. 7's coefficients. On success `*out` receives the handle;
 // on any error `*out` is untouched. Thread-safe.

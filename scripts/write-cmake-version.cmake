@@ -1,4 +1,5 @@
 # cmake -DVERSION=x.y.z -DOUT=file -P write-cmake-version.cmake
 include(CMakePackageConfigHelpers)
-# 0.x releases break compatibility at each minor version.
-write_basic_package_version_file("${OUT}" VERSION "${VERSION}" COMPATIBILITY SameMinorVersion)
+# The C ABI only grows within an ABI version (docs/c-abi.md, "Versions"): a 0.x package serves
+# every request for an earlier 0.y. A new ABI version starts a new major version.
+write_basic_package_version_file("${OUT}" VERSION "${VERSION}" COMPATIBILITY SameMajorVersion)

@@ -3,7 +3,7 @@
 //! single-point functions in a loop, the plain alternative), `scalar` (the lane form at one
 //! lane) and `simd` (the lane form at the best level of this CPU).
 
-use aniso::bsdf::{SampleBatch, SampleOut};
+use aniso::bsdf::{F82Tint, Fresnel, SampleBatch, SampleOut};
 use aniso::glam::Vec3;
 use aniso::{Bsdf, Level, ModelKind, Soa3Buf};
 use aniso_benches::Points;
@@ -70,6 +70,21 @@ fn bsdf(c: &mut Criterion) {
                 b.iter(|| {
                     let out = SampleOut { light: light.as_soa_mut(), pdf: &mut pdf, weight: weight.as_soa_mut() };
                     bsdf.sample_batch_at(level, std::hint::black_box(&input), out).expect("ok")
+                })
+            });
+        }
+    }
+    // The exact conductor and F82-tint in place of Schlick: the Fresnel term's own cost.
+    let gold = aniso::Metal::Gold.conductor();
+    let fresnels: [(&str, Fresnel); 2] = [("conductor", gold.into()), ("f82", F82Tint::matching(&gold).into())];
+    for (name, model) in models {
+        for (fresnel_name, fresnel) in fresnels {
+            let bsdf = Bsdf::with_fresnel(model, fresnel);
+            let mut value = Soa3Buf::zeros(length);
+            group.throughput(Throughput::Elements(length as u64));
+            group.bench_function(BenchmarkId::new(format!("{name}_eval_{fresnel_name}"), "simd"), |b| {
+                b.iter(|| {
+                    bsdf.eval_batch_at(Level::best(), std::hint::black_box(&batch), value.as_soa_mut()).expect("ok")
                 })
             });
         }

@@ -927,7 +927,7 @@ static void check_bsdf_errors(BsdfPoints *b) {
     CHECK(plugin->bsdf_pdf(b->ohira, &b->in, M, b->pdf) == ANISO_STATUS_OK && plugin->bsdf_free == aniso_bsdf_free);
 }
 
-/* ---- BSDFs of any registered model (0.3): aniso_bsdf_new and aniso_fresnel_metal. ---- */
+/* ---- BSDFs of any registered model: aniso_bsdf_new and the Fresnel descriptors. ---- */
 
 static AnisoFresnelDesc schlick_desc(float r, float g, float bl) {
     AnisoFresnelDesc d;
@@ -946,10 +946,57 @@ static double ggx_lambda(double au, double av, D3 w) {
     return (sqrt(1.0 + (au * au * w.x * w.x + av * av * w.y * w.y) / (w.z * w.z)) - 1.0) / 2.0;
 }
 
-/* The GGX conductor in double precision: f (RGB, Schlick at E.H) and pdf in the local frame
- * (u the tangent projected into the tangent plane, w the normal); 0 below the surface. */
-static void textbook_ggx(double au, double av, const double f0[3], D3 n, D3 t, D3 l, D3 e, double f[3],
-                         double *pdf) {
+/* A Fresnel descriptor of 6 parameters. */
+static AnisoFresnelDesc fresnel_desc6(AnisoFresnel kind, const float first[3], const float second[3]) {
+    AnisoFresnelDesc d = schlick_desc(first[0], first[1], first[2]);
+    d.kind = kind;
+    d.parameter_count = 6;
+    d.parameters[3] = second[0];
+    d.parameters[4] = second[1];
+    d.parameters[5] = second[2];
+    return d;
+}
+
+/* The unpolarized reflectance onto eta + i k at cos_i, from the complex Fresnel amplitudes:
+ * sin_t = sin_i / n, r_s = (cos_i - n cos_t) / (cos_i + n cos_t),
+ * r_p = (n cos_i - cos_t) / (n cos_i + cos_t), R = (|r_s|^2 + |r_p|^2) / 2. */
+static double textbook_conductor(double cos_i, double eta, double k) {
+    /* n^2 = (eta^2 - k^2) + i 2 eta k; cos_t^2 = 1 - sin_i^2 / n^2. */
+    const double n2r = eta * eta - k * k, n2i = 2.0 * eta * k, n2m = n2r * n2r + n2i * n2i;
+    const double s2 = 1.0 - cos_i * cos_i;
+    const double c2r = 1.0 - s2 * n2r / n2m, c2i = s2 * n2i / n2m;
+    const double modulus = sqrt(sqrt(c2r * c2r + c2i * c2i));
+    const double half_angle = atan2(c2i, c2r) / 2.0;
+    const double ctr = modulus * cos(half_angle), cti = modulus * sin(half_angle);
+    /* n cos_t and n cos_i. */
+    const double nctr = eta * ctr - k * cti, ncti = eta * cti + k * ctr;
+    const double ncir = eta * cos_i, ncii = k * cos_i;
+    const double rs = ((cos_i - nctr) * (cos_i - nctr) + ncti * ncti) / ((cos_i + nctr) * (cos_i + nctr) + ncti * ncti);
+    const double rp = ((ncir - ctr) * (ncir - ctr) + (ncii - cti) * (ncii - cti)) /
+                      ((ncir + ctr) * (ncir + ctr) + (ncii + cti) * (ncii + cti));
+    return (rs + rp) / 2.0;
+}
+
+/* F of channel c of a Fresnel descriptor at cos = E.h, from the formulas of each kind. */
+static double textbook_fresnel(const AnisoFresnelDesc *d, int c, double cos_eh) {
+    const double m = 1.0 - cos_eh, p = d->parameters[c], q = d->parameters[c + 3];
+    const double bar = 1.0 / 7.0, schlick_bar = p + (1.0 - p) * pow(1.0 - bar, 5.0);
+    double value;
+    switch (d->kind) {
+    case ANISO_FRESNEL_CONDUCTOR:
+        return textbook_conductor(cos_eh, p, q);
+    case ANISO_FRESNEL_F82_TINT:
+        value = p + (1.0 - p) * pow(m, 5.0) - cos_eh * pow(m, 6.0) * schlick_bar * (1.0 - q) / (bar * pow(1.0 - bar, 6.0));
+        return value < 0.0 ? 0.0 : value > 1.0 ? 1.0 : value;
+    default:
+        return p + (1.0 - p) * pow(m, 5.0);
+    }
+}
+
+/* The GGX conductor in double precision: f (RGB, the Fresnel term at E.H) and pdf in the local
+ * frame (u the tangent projected into the tangent plane, w the normal); 0 below the surface. */
+static void textbook_ggx(double au, double av, const AnisoFresnelDesc *fresnel, D3 n, D3 t, D3 l, D3 e,
+                         double f[3], double *pdf) {
     D3 u, v, w, ll, le, h;
     double d, hx, hy, hz, q, lambda_l, lambda_e, cos_eh;
     int c;
@@ -966,15 +1013,14 @@ static void textbook_ggx(double au, double av, const double f0[3], D3 n, D3 t, D
     lambda_e = ggx_lambda(au, av, le);
     cos_eh = dot(le, h);
     for (c = 0; c < 3; c++)
-        f[c] = (f0[c] + (1.0 - f0[c]) * pow(1.0 - cos_eh, 5.0)) * d / ((1.0 + lambda_l + lambda_e) * 4.0 * ll.z * le.z);
+        f[c] = textbook_fresnel(fresnel, c, cos_eh) * d / ((1.0 + lambda_l + lambda_e) * 4.0 * ll.z * le.z);
     *pdf = d / ((1.0 + lambda_e) * 4.0 * le.z);
 }
 
-/* The GGX BSDF of (au, av) and F0 against textbook_ggx at b's points, 1e-4 relative. */
-static void check_bsdf_ggx_values(BsdfPoints *b, float au, float av, const float f0[3]) {
+/* The GGX BSDF of (au, av) and a Fresnel term against textbook_ggx at b's points, 1e-4
+ * relative. */
+static void check_bsdf_ggx_values(BsdfPoints *b, float au, float av, AnisoFresnelDesc fresnel) {
     const AnisoModelDesc ggx = model_desc(ANISO_MODEL_GGX, 2, au, av, 0.0f);
-    const AnisoFresnelDesc fresnel = schlick_desc(f0[0], f0[1], f0[2]);
-    const double f0d[3] = {f0[0], f0[1], f0[2]};
     AnisoBsdf *bsdf = NULL;
     size_t k, lit = 0;
     CHECK(aniso_bsdf_new(&ggx, &fresnel, &bsdf) == ANISO_STATUS_OK && bsdf != NULL);
@@ -985,7 +1031,7 @@ static void check_bsdf_ggx_values(BsdfPoints *b, float au, float av, const float
         D3 n = d3(b->nx[k], b->ny[k], b->nz[k]), t = d3(b->tx[k], b->ty[k], b->tz[k]);
         D3 l = d3(b->lx[k], b->ly[k], b->lz[k]), e = d3(b->vx[k], b->vy[k], b->vz[k]);
         double f[3], pdf;
-        textbook_ggx(au, av, f0d, n, t, l, e, f, &pdf);
+        textbook_ggx(au, av, &fresnel, n, t, l, e, f, &pdf);
         lit += pdf > 0.0;
         CHECK(fabs(b->fr[k] - f[0]) <= 1e-4 * f[0] && fabs(b->fg[k] - f[1]) <= 1e-4 * f[1] &&
               fabs(b->fb[k] - f[2]) <= 1e-4 * f[2]);
@@ -1024,19 +1070,31 @@ static void check_bsdf_registry(BsdfPoints *b) {
     short_fresnel.parameter_count = 2;
     long_fresnel.parameter_count = 4;
     back.x = gr; back.y = gg; back.z = gb;
-    /* Fresnel descriptors of the measured metals: Schlick, F0 in [0, 1]. */
-    for (metal = ANISO_METAL_ALUMINIUM; metal <= ANISO_METAL_COPPER; metal++) {
+    /* Fresnel descriptors of the measured metals: Schlick with F0 in [0, 1], and the conductor
+     * of eta > 0, k >= 0 whose normal-incidence reflectance is that F0. */
+    for (metal = ANISO_METAL_ALUMINIUM; metal <= ANISO_METAL_BRASS; metal++) {
+        AnisoFresnelDesc conductor;
         memset(&fresnel, 0, sizeof fresnel);
         CHECK(aniso_fresnel_metal(metal, &fresnel) == ANISO_STATUS_OK);
         CHECK(fresnel.kind == ANISO_FRESNEL_SCHLICK && fresnel.parameter_count == 3);
         for (k = 0; k < 3; k++) CHECK(fresnel.parameters[k] >= 0.0f && fresnel.parameters[k] <= 1.0f);
+        CHECK(aniso_fresnel_metal_conductor(metal, &conductor) == ANISO_STATUS_OK);
+        CHECK(conductor.kind == ANISO_FRESNEL_CONDUCTOR && conductor.parameter_count == 6);
+        for (k = 0; k < 3; k++) {
+            CHECK(conductor.parameters[k] > 0.0f && conductor.parameters[k + 3] >= 0.0f);
+            CHECK(fabs(textbook_conductor(1.0, conductor.parameters[k], conductor.parameters[k + 3]) -
+                       fresnel.parameters[k]) <= 1e-6);
+        }
     }
     memset(&sentinel_fresnel, 0x5a, sizeof sentinel_fresnel);
     fresnel = sentinel_fresnel;
     CHECK(aniso_fresnel_metal(0u, &fresnel) == ANISO_STATUS_INVALID_ARGUMENT);
-    CHECK(aniso_fresnel_metal(ANISO_METAL_COPPER + 1, &fresnel) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_fresnel_metal(ANISO_METAL_BRASS + 1, &fresnel) == ANISO_STATUS_INVALID_ARGUMENT);
     CHECK(aniso_fresnel_metal(ANISO_METAL_GOLD, NULL) == ANISO_STATUS_NULL_POINTER);
     CHECK(aniso_fresnel_metal(99u, NULL) == ANISO_STATUS_NULL_POINTER);
+    CHECK(aniso_fresnel_metal_conductor(0u, &fresnel) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_fresnel_metal_conductor(ANISO_METAL_BRASS + 1, &fresnel) == ANISO_STATUS_INVALID_ARGUMENT);
+    CHECK(aniso_fresnel_metal_conductor(99u, NULL) == ANISO_STATUS_NULL_POINTER);
     CHECK(memcmp(&fresnel, &sentinel_fresnel, sizeof fresnel) == 0);
     /* Every listed model's default descriptor makes a BSDF. */
     for (i = 0; i < aniso_model_count(); i++) {
@@ -1062,12 +1120,17 @@ static void check_bsdf_registry(BsdfPoints *b) {
     CHECK(aniso_bsdf_pdf(made, &b->in, M, gg) == ANISO_STATUS_OK);
     CHECK(memcmp(gr, gg, sizeof gr) == 0);
     aniso_bsdf_free(made);
-    /* GGX against its formulas: the default lobe with white F0, another with coloured F0s. */
+    /* GGX against its formulas: the default lobe with white F0, others with coloured F0s, a
+     * measured conductor and F82-tint. */
     {
-        const float one[3] = {1.0f, 1.0f, 1.0f};
-        check_bsdf_ggx_values(b, 0.05f, 0.3f, one);
-        check_bsdf_ggx_values(b, 0.4f, 0.15f, copper_like);
-        check_bsdf_ggx_values(b, 0.25f, 0.25f, grey);
+        const float tint[3] = {0.8f, 0.9f, 0.6f};
+        AnisoFresnelDesc conductor;
+        CHECK(aniso_fresnel_metal_conductor(ANISO_METAL_COPPER, &conductor) == ANISO_STATUS_OK);
+        check_bsdf_ggx_values(b, 0.05f, 0.3f, white);
+        check_bsdf_ggx_values(b, 0.4f, 0.15f, schlick_desc(copper_like[0], copper_like[1], copper_like[2]));
+        check_bsdf_ggx_values(b, 0.25f, 0.25f, schlick_desc(grey[0], grey[1], grey[2]));
+        check_bsdf_ggx_values(b, 0.3f, 0.1f, conductor);
+        check_bsdf_ggx_values(b, 0.1f, 0.3f, fresnel_desc6(ANISO_FRESNEL_F82_TINT, copper_like, tint));
     }
     /* Errors: *out untouched. */
     CHECK(aniso_bsdf_new(NULL, &white, &untouched) == ANISO_STATUS_NULL_POINTER);
@@ -1083,6 +1146,23 @@ static void check_bsdf_registry(BsdfPoints *b) {
     CHECK(aniso_bsdf_new(&takagi, &too_bright, &untouched) == ANISO_STATUS_INVALID_PARAMETERS);
     CHECK(aniso_bsdf_new(&takagi, &negative, &untouched) == ANISO_STATUS_INVALID_PARAMETERS);
     CHECK(aniso_bsdf_new(&takagi, &not_finite, &untouched) == ANISO_STATUS_INVALID_PARAMETERS);
+    {
+        const float eta[3] = {1.5f, 1.0f, 0.5f}, k3[3] = {3.0f, 2.0f, 1.0f}, zero_eta[3] = {1.5f, 0.0f, 0.5f};
+        const float negative_k[3] = {3.0f, -0.5f, 1.0f}, infinite_k[3] = {3.0f, 2.0f, INFINITY};
+        const float bright_tint[3] = {1.0f, 1.5f, 1.0f};
+        AnisoFresnelDesc conductor_as_schlick = fresnel_desc6(ANISO_FRESNEL_CONDUCTOR, eta, k3);
+        conductor_as_schlick.parameter_count = 3;
+        CHECK(aniso_bsdf_new(&takagi, &conductor_as_schlick, &untouched) == ANISO_STATUS_INVALID_ARGUMENT);
+        CHECK(aniso_bsdf_new(&takagi, &(AnisoFresnelDesc){0}, &untouched) == ANISO_STATUS_INVALID_ARGUMENT);
+        CHECK(aniso_bsdf_new(&takagi, (const AnisoFresnelDesc[]){fresnel_desc6(ANISO_FRESNEL_CONDUCTOR, zero_eta, k3)},
+                             &untouched) == ANISO_STATUS_INVALID_PARAMETERS);
+        CHECK(aniso_bsdf_new(&takagi, (const AnisoFresnelDesc[]){fresnel_desc6(ANISO_FRESNEL_CONDUCTOR, eta, negative_k)},
+                             &untouched) == ANISO_STATUS_INVALID_PARAMETERS);
+        CHECK(aniso_bsdf_new(&takagi, (const AnisoFresnelDesc[]){fresnel_desc6(ANISO_FRESNEL_CONDUCTOR, eta, infinite_k)},
+                             &untouched) == ANISO_STATUS_INVALID_PARAMETERS);
+        CHECK(aniso_bsdf_new(&takagi, (const AnisoFresnelDesc[]){fresnel_desc6(ANISO_FRESNEL_F82_TINT, copper_like, bright_tint)},
+                             &untouched) == ANISO_STATUS_INVALID_PARAMETERS);
+    }
     /* Several errors at once: NULL, then layout, then kinds and counts, then parameters. */
     CHECK(aniso_bsdf_new(&unknown_model, &unknown_fresnel, NULL) == ANISO_STATUS_NULL_POINTER);
     CHECK(aniso_bsdf_new(&bad_model, NULL, &untouched) == ANISO_STATUS_NULL_POINTER);
@@ -1125,6 +1205,9 @@ static void check_plugin(const Points *p) {
     CHECK(plugin->model_find == aniso_model_find && plugin->model_default == aniso_model_default);
     CHECK(plugin->model_eval == aniso_model_eval && plugin->model_eval_one == aniso_model_eval_one);
     CHECK(plugin->fresnel_metal == aniso_fresnel_metal && plugin->bsdf_new == aniso_bsdf_new);
+    /* 0.4's field. */
+    CHECK(plugin->struct_size >= offsetof(AnisoPlugin, fresnel_metal_conductor) + sizeof plugin->fresnel_metal_conductor);
+    CHECK(plugin->fresnel_metal_conductor == aniso_fresnel_metal_conductor);
     CHECK(plugin->model_count() == aniso_model_count());
     {
         const AnisoModelDesc takagi = model_desc(ANISO_MODEL_TAKAGI, 3, 1.0f, 4.0f, 40.0f);

@@ -5,7 +5,7 @@ reflection models": the paper's microfacet model (eq. 6-9, :class:`Takagi`, also
 :class:`Microfacet`) and Ohira's model (eq. 1-5, :class:`Ohira`), the colour equation (eq. 7,
 :class:`Material`), brush tangent fields (:class:`Spun`, :class:`Spiral`, :class:`Linear`)
 and every model as a physically based BSDF (:class:`Bsdf`), anisotropic GGX (:class:`Ggx`,
-a BSDF only) among them.
+a BSDF only) among them, with a conductor's Fresnel term of any kind (:class:`Fresnel`).
 
 Every function takes arrays of shape ``(..., 3)`` of float32 or float64 (broadcast against
 each other, so a single vector may stand for all points) and returns ``(...)`` or
@@ -15,14 +15,15 @@ the GIL released. Vectors need not be unit length; degenerate input gives 0, nev
 
 from __future__ import annotations
 
-from typing import Tuple
+from typing import Tuple, Union
 
 import numpy as np
 
 from . import _aniso
 
 __all__ = [
-    "Takagi", "Microfacet", "Ohira", "Ggx", "Material", "Spun", "Spiral", "Linear", "Bsdf", "METALS", "__version__"
+    "Takagi", "Microfacet", "Ohira", "Ggx", "Material", "Spun", "Spiral", "Linear", "Fresnel", "Bsdf", "METALS",
+    "METAL_IOR", "__version__",
 ]
 __version__: str = _aniso.__version__
 
@@ -205,6 +206,109 @@ class Linear(_Field):
 METALS = dict(_aniso.Bsdf.metals())
 """``F0`` (linear RGB) of the metal presets, from measured complex indices of refraction."""
 
+def _short(values) -> Tuple[float, ...]:
+    """Float32 values as the shortest floats that round to them (0.14, not 0.14000000059604645)."""
+    return tuple(float(str(np.float32(v))) for v in values)
+
+
+METAL_IOR = {name: (_short(eta), _short(k)) for name, eta, k in _aniso.Fresnel.metals()}
+"""``(eta, k)`` of the metal presets, each per RGB channel (near 650, 550 and 450 nm): the
+measured complex indices of refraction ``eta + i k`` that :meth:`Fresnel.metal` uses."""
+
+
+def _colour(value, name: str) -> Tuple[float, float, float]:
+    """A number (the same for the three channels) or three numbers, as floats."""
+    if isinstance(value, str):
+        raise TypeError(f"`{name}` must be a number or three numbers, got {value!r}")
+    try:
+        return (float(value),) * 3
+    except TypeError:
+        pass
+    try:
+        colour = tuple(float(c) for c in value)
+    except (TypeError, ValueError) as error:
+        raise TypeError(f"`{name}` must be a number or three numbers: {error}") from error
+    if len(colour) != 3:
+        raise TypeError(f"`{name}` must be a number or three numbers, got {len(colour)}")
+    return colour
+
+
+class Fresnel:
+    """A conductor's Fresnel reflectance ``F(cos)`` per RGB channel, ``cos = E.h`` (beyond the
+    paper). Build with one of:
+
+    - :meth:`conductor`: the exact unpolarized reflectance of the complex index of refraction
+      ``eta + i k`` (as Mitsuba's ``fresnel_conductor``);
+    - :meth:`metal`: that of a measured metal preset (:data:`METAL_IOR`);
+    - :meth:`f82_tint`: Hoffman's F82-tint, ``F0 + (1 - F0) (1 - cos)^5 - a cos (1 - cos)^6``
+      with ``a`` such that ``F(1/7) = tint F_Schlick(1/7)`` (as OpenPBR's metal), clamped to
+      ``[0, 1]``;
+    - :meth:`schlick`: Schlick's ``F0 + (1 - F0) (1 - cos)^5``.
+
+    Colours are a number (all three channels) or three numbers. Bad values raise
+    ``ValueError`` naming the parameter (``eta``, ``k``, ``F0``, ``tint``).
+    """
+
+    def __init__(self, inner: "_aniso.Fresnel") -> None:
+        self._fresnel = inner
+
+    @classmethod
+    def conductor(cls, eta, k) -> "Fresnel":
+        """The complex index of refraction ``eta + i k`` relative to the outside medium:
+        ``eta`` finite and > 0, ``k`` finite and >= 0, per channel."""
+        return cls(_aniso.Fresnel.conductor(_colour(eta, "eta"), _colour(k, "k")))
+
+    @classmethod
+    def metal(cls, name: str) -> "Fresnel":
+        """The measured conductor of a preset (a key of :data:`METAL_IOR`)."""
+        return cls(_aniso.Fresnel.metal(str(name)))
+
+    @classmethod
+    def f82_tint(cls, f0, tint) -> "Fresnel":
+        """F82-tint with reflectance ``f0`` at normal incidence and ``tint`` at ``cos = 1/7``
+        (relative to Schlick's curve there), each in ``[0, 1]``."""
+        return cls(_aniso.Fresnel.f82_tint(_colour(f0, "F0"), _colour(tint, "tint")))
+
+    @classmethod
+    def schlick(cls, f0) -> "Fresnel":
+        """Schlick's approximation with ``f0`` in ``[0, 1]``; ``f0 = 1`` gives ``F = 1``."""
+        return cls(_aniso.Fresnel.schlick(_colour(f0, "F0")))
+
+    @property
+    def kind(self) -> str:
+        """``"conductor"``, ``"f82-tint"`` or ``"schlick"``."""
+        return self._fresnel.kind
+
+    @property
+    def parameters(self) -> Tuple[float, ...]:
+        """``eta`` then ``k`` (conductor), ``F0`` then ``tint`` (F82-tint) or ``F0``
+        (Schlick), per RGB channel; see :attr:`parameter_names`."""
+        return _short(self._fresnel.parameters)
+
+    @property
+    def parameter_names(self) -> Tuple[str, ...]:
+        """The names of :attr:`parameters`, such as ``"eta.r"``."""
+        return tuple(self._fresnel.parameter_names)
+
+    def eval(self, cos) -> np.ndarray:
+        """``F`` per RGB channel at each cosine (clamped to ``[0, 1]``), float64 of shape
+        ``cos.shape + (3,)``."""
+        c = np.asarray(cos, dtype=np.float64)
+        flat = np.ascontiguousarray(c.reshape(-1))
+        return self._fresnel._eval(flat).reshape(c.shape + (3,))
+
+    def __eq__(self, other) -> bool:
+        return isinstance(other, Fresnel) and self._fresnel == other._fresnel
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __repr__(self) -> str:
+        kind = self.kind.replace("-", "_")
+        p = self.parameters
+        if len(p) == 3:
+            return f"Fresnel.{kind}({p})"
+        return f"Fresnel.{kind}({p[:3]}, {p[3:]})"
+
 
 class Bsdf:
     """Any model as a physically based conductor BSDF (beyond the paper).
@@ -212,20 +316,34 @@ class Bsdf:
     Takagi: ``f = F(E.h) D(h) G2(L, E) / (4 |n.L| |n.E|)`` with ``D = phi / Z`` (eq. 9
     normalized) and Smith's height-correlated ``G2``. GGX: the same with GGX's ``D`` and
     closed-form ``Lambda``, ``pdf = G1(E) D(h) / (4 |n.E|)`` (visible normals). Ohira:
-    ``f = F psi(L) / Z_psi`` about the eye's mirror direction. ``F`` is Schlick's with RGB
-    ``F0``. ``f = 0`` and ``pdf = 0`` where ``L`` or ``E`` is below the surface; ``pdf`` is
-    exactly the density ``sample`` draws from.
+    ``f = F psi(L) / Z_psi`` about the eye's mirror direction. ``F`` is a :class:`Fresnel`
+    term of any kind (RGB). ``f = 0`` and ``pdf = 0`` where ``L`` or ``E`` is below the
+    surface; ``pdf`` is exactly the density ``sample`` draws from.
     """
 
     def __init__(self, inner: "_aniso.Bsdf") -> None:
         self._bsdf = inner
 
     @classmethod
-    def conductor(cls, model: _Model, f0) -> "Bsdf":
-        """A conductor with Fresnel ``F0`` (three components in [0, 1]) or a metal's name."""
+    def conductor(cls, model: _Model, f0: Union[str, Tuple[float, float, float]]) -> "Bsdf":
+        """A conductor with Schlick's Fresnel of ``f0`` (three components in [0, 1]), or, for
+        a metal's name (a key of :data:`METALS`), the exact Fresnel reflectance of its measured
+        complex index of refraction (:meth:`Fresnel.metal`)."""
         if isinstance(f0, str):
             return cls(_aniso.Bsdf.metal(model._model, f0))
         return cls(_aniso.Bsdf.conductor(model._model, tuple(float(c) for c in f0)))
+
+    @classmethod
+    def with_fresnel(cls, model: _Model, fresnel: Fresnel) -> "Bsdf":
+        """A conductor with the Fresnel term ``fresnel`` of any kind."""
+        if not isinstance(fresnel, Fresnel):
+            raise TypeError(f"`fresnel` must be an aniso.Fresnel, got {type(fresnel).__name__}")
+        return cls(_aniso.Bsdf.with_fresnel(model._model, fresnel._fresnel))
+
+    @property
+    def fresnel(self) -> Fresnel:
+        """Its Fresnel term."""
+        return Fresnel(self._bsdf.fresnel)
 
     def eval(self, normal, tangent, light, view) -> np.ndarray:
         """``f(L, E)``, RGB per steradian without the cosine, shape ``(..., 3)``."""

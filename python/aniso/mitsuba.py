@@ -12,16 +12,38 @@ turned off by :func:`register` (wavefront mode): the rendering loop is evaluated
 
 The brush tangent is the shading frame's first axis (``si.sh_frame.s``), so Mitsuba's UV
 parameterization (or an ``anisotropic``-style frame) decides the brush direction, as for
-``roughconductor``. Parameters: ``a``, ``b``, ``c`` (``aniso_takagi``), ``p``, ``q``, ``r``
-(``aniso_ohira``) or ``alpha_u``, ``alpha_v`` (``aniso_ggx``; ``alpha`` sets both, as for
-``roughconductor``), and ``metal`` (aluminium, steel, chrome, gold, copper) or ``f0`` (a float
-or ``"r g b"``); unset parameters take the registry's defaults.
+``roughconductor``.
+
+Parameters (unset ones take the registry's defaults):
+
+- the model: ``a``, ``b``, ``c`` (``aniso_takagi``), ``p``, ``q``, ``r`` (``aniso_ohira``) or
+  ``alpha_u``, ``alpha_v`` (``aniso_ggx``; ``alpha`` sets both, as for ``roughconductor``);
+- the Fresnel term, at most one of:
+
+  - ``material``, as for ``roughconductor``: a preset (``aluminium``, ``steel``, ``chrome``,
+    ``gold``, ``copper``, ``silver``, ``titanium``, ``nickel``, ``brass``) or Mitsuba's
+    chemical name of one (``Al``, ``Ag``, ``Au``, ``Cu``, ``Cr``; ``Fe`` is steel, ``Ti``
+    titanium, ``Ni`` nickel, ``CuZn`` brass): the exact conductor of its measured index of
+    refraction (aniso's own RGB table, not Mitsuba's spectral files); ``none`` gives ``F = 1``;
+  - ``eta`` and ``k``: the exact conductor of ``eta + i k`` (``k`` defaults to 1 as in
+    ``roughconductor``);
+  - ``metal``: the same as ``material``;
+  - ``f0``: Schlick's approximation of ``F0``;
+
+  ``F = 1`` when none is given (``material: 'none'``, ``roughconductor``'s default);
+- ``specular_reflectance`` (default 1): a factor on ``f`` and the sample weight, as in
+  ``roughconductor``.
+
+Colours (``eta``, ``k``, ``f0``, ``specular_reflectance``) are a float, a ``"r g b"`` string,
+or an ``rgb`` value (``<rgb>`` in XML, ``{"type": "rgb", "value": [...]}`` or a
+``ScalarColor3f`` in a dict), or a uniform ``spectrum``; textures are not supported. Bad values
+raise ``ValueError`` naming the parameter.
 
 ``aniso_ggx`` is ``roughconductor`` with ``distribution: 'ggx'``, ``sample_visible: True``
-and the same ``alpha_u`` (along ``s``) and ``alpha_v``, except for two choices: Smith's
-height-correlated ``G2 = 1 / (1 + Lambda(wi) + Lambda(wo))`` in place of Mitsuba's separable
-``G1(wi) G1(wo)``, and Schlick's Fresnel of ``F0`` in place of a complex index of refraction.
-Its ``pdf`` is the same visible-normal density.
+and the same ``alpha_u`` (along ``s``), ``alpha_v``, ``eta``, ``k`` and
+``specular_reflectance``, except for one choice: Smith's height-correlated
+``G2 = 1 / (1 + Lambda(wi) + Lambda(wo))`` in place of Mitsuba's separable
+``G1(wi) G1(wo)``. Its ``pdf`` is the same visible-normal density.
 """
 
 from __future__ import annotations
@@ -45,18 +67,83 @@ def _parameters(props, name):
     return tuple(float(props.get(key, default)) for key, default in zip(keys, defaults))
 
 
-def _f0(props):
-    if "metal" in props:
-        return str(props["metal"])
-    if "f0" in props:
-        value = props["f0"]
-        if isinstance(value, str):
-            return tuple(float(x) for x in value.replace(",", " ").split())
+# Mitsuba's chemical names (``roughconductor``'s ``material``) of the presets aniso has.
+_CHEMICAL = {
+    "Al": "aluminium", "Ag": "silver", "Au": "gold", "Cu": "copper", "Cr": "chrome", "Fe": "steel",
+    "Ti": "titanium", "Ni": "nickel", "CuZn": "brass",
+}
+
+
+def _colour(props, key):
+    """A colour parameter as a float or three floats: a number, a ``"r g b"`` string, an RGB
+    value or a uniform spectrum."""
+    value = props[key]
+    if isinstance(value, str):
         try:
-            return (float(value),) * 3
-        except TypeError:
-            return tuple(float(x) for x in value)
-    return (1.0, 1.0, 1.0)
+            numbers = tuple(float(x) for x in value.replace(",", " ").split())
+        except ValueError:
+            numbers = ()
+        if len(numbers) not in (1, 3):
+            raise ValueError(f"`{key}` must be a float or \"r g b\", got {value!r}")
+        return numbers[0] if len(numbers) == 1 else numbers
+    if hasattr(value, "is_uniform"):  # mitsuba.Properties.Spectrum
+        if not value.is_uniform():
+            raise ValueError(f"`{key}`: only a uniform spectrum (or a float or rgb value) is supported")
+        return float(value.values[0])
+    try:
+        return float(value)
+    except TypeError:
+        pass
+    try:
+        numbers = tuple(float(x) for x in value)
+    except TypeError:
+        raise ValueError(f"`{key}` must be a float, \"r g b\" or an rgb value, not {type(value).__name__}") from None
+    if len(numbers) != 3:
+        raise ValueError(f"`{key}` must have three components, got {len(numbers)}")
+    return numbers
+
+
+def _metal(props, key):
+    name = str(props[key])
+    metal = _CHEMICAL.get(name, name)
+    if metal not in aniso.METAL_IOR:
+        known = ", ".join(list(aniso.METAL_IOR) + list(_CHEMICAL))
+        raise ValueError(f"`{key}`: unknown material `{name}` (expected none or one of {known})")
+    return aniso.Fresnel.metal(metal)
+
+
+def _fresnel(props):
+    """The Fresnel term of ``material``, ``eta`` and ``k``, ``metal`` or ``f0``."""
+    ior = "eta" in props or "k" in props
+    material = str(props["material"]) if "material" in props else None
+    given = [key for key in ("metal", "f0") if key in props]
+    given += ["material"] if material is not None and not (material == "none" and ior) else []
+    given += ["eta/k"] if ior else []
+    if len(given) > 1:
+        raise ValueError(f"give only one of `material`, `eta` (with `k`), `metal` or `f0`; got {', '.join(given)}")
+    if ior:
+        if "eta" not in props:
+            raise ValueError("`k` needs `eta` (aniso's conductors need eta > 0)")
+        return aniso.Fresnel.conductor(_colour(props, "eta"), _colour(props, "k") if "k" in props else 1.0)
+    if material == "none":
+        return aniso.Fresnel.schlick(1.0)
+    if material is not None:
+        return _metal(props, "material")
+    if "metal" in props:
+        return _metal(props, "metal")
+    if "f0" in props:
+        return aniso.Fresnel.schlick(_colour(props, "f0"))
+    return aniso.Fresnel.schlick(1.0)
+
+
+def _specular_reflectance(props):
+    """``specular_reflectance`` as a float32 RGB factor, or ``None`` for 1."""
+    if "specular_reflectance" not in props:
+        return None
+    value = np.broadcast_to(np.asarray(_colour(props, "specular_reflectance"), dtype=np.float64), (3,))
+    if not np.all(np.isfinite(value) & (value >= 0)):
+        raise ValueError(f"`specular_reflectance` must be finite and >= 0, got {value.tolist()}")
+    return None if np.all(value == 1) else value.astype(np.float32)
 
 
 def register() -> None:
@@ -79,7 +166,9 @@ def register() -> None:
             model = _PARAMETERS[name][2]
             self.name = name
             self.parameters = _parameters(props, name)
-            self.bsdf = aniso.Bsdf.conductor(model(*self.parameters), _f0(props))
+            self.fresnel = _fresnel(props)
+            self.reflectance = _specular_reflectance(props)
+            self.bsdf = aniso.Bsdf.with_fresnel(model(*self.parameters), self.fresnel)
             flags = mi.BSDFFlags.GlossyReflection | mi.BSDFFlags.FrontSide | mi.BSDFFlags.Anisotropic
             self.m_components = [flags]
             self.m_flags = flags
@@ -92,6 +181,8 @@ def register() -> None:
             view, normal, tangent = self._frame(si.wi)
             u = np.ascontiguousarray(np.array(sample2, dtype=np.float32).reshape(2, -1).T)
             light, pdf, weight = self.bsdf.sample(normal, tangent, view, u)
+            if self.reflectance is not None:
+                weight = weight * self.reflectance
             ok = mi.Bool(pdf > 0) & active
             bs = dr.zeros(mi.BSDFSample3f)
             bs.wo = mi.Vector3f(light.T)
@@ -114,6 +205,8 @@ def register() -> None:
             view, normal, tangent = self._frame(si.wi)
             light = vectors(wo)
             f = self.bsdf.eval(normal, tangent, light, view) * np.maximum(light[:, 2:3], 0.0)
+            if self.reflectance is not None:
+                f = f * self.reflectance
             pdf = self.bsdf.pdf(normal, tangent, light, view)
             return dr.select(active, mi.Color3f(f.T), 0.0), dr.select(active, mi.Float(pdf), 0.0)
 
@@ -121,7 +214,8 @@ def register() -> None:
             pass
 
         def to_string(self):
-            return f"{self.name}{self.parameters}"
+            reflectance = "" if self.reflectance is None else f", specular_reflectance={self.reflectance.tolist()}"
+            return f"{self.name}{self.parameters}[{self.fresnel!r}{reflectance}]"
 
     for name in _PARAMETERS:
         mi.register_bsdf(name, lambda props, name=name: AnisoBsdf(props, name))

@@ -226,6 +226,104 @@ impl Field {
     }
 }
 
+/// The metal preset named `name`, or a `ValueError` listing the presets.
+fn metal(name: &str) -> PyResult<aniso::Metal> {
+    aniso::Metal::from_name(name).ok_or_else(|| {
+        let names: Vec<&str> = aniso::Metal::ALL.iter().map(|m| m.name()).collect();
+        PyValueError::new_err(format!("unknown metal `{name}` (expected one of {})", names.join(", ")))
+    })
+}
+
+/// A conductor's Fresnel term of any kind: Schlick's, the exact complex index of refraction,
+/// or F82-tint.
+#[pyclass(module = "aniso._aniso", frozen, eq, subclass)]
+#[derive(Clone, PartialEq)]
+pub struct Fresnel {
+    inner: aniso::Fresnel,
+}
+
+#[pymethods]
+impl Fresnel {
+    /// Schlick's approximation of `f0` (each component in [0, 1]).
+    #[staticmethod]
+    fn schlick(f0: (f32, f32, f32)) -> PyResult<Self> {
+        Ok(Self { inner: aniso::bsdf::Schlick::new(vec3(f0)).map_err(value_error)?.into() })
+    }
+
+    /// The exact reflectance of the complex index of refraction `eta + i k` per channel
+    /// (`eta` finite and > 0, `k` finite and >= 0).
+    #[staticmethod]
+    fn conductor(eta: (f32, f32, f32), k: (f32, f32, f32)) -> PyResult<Self> {
+        Ok(Self { inner: aniso::bsdf::ComplexIor::new(vec3(eta), vec3(k)).map_err(value_error)?.into() })
+    }
+
+    /// Hoffman's F82-tint of `f0` and `tint` (each component in [0, 1]).
+    #[staticmethod]
+    fn f82_tint(f0: (f32, f32, f32), tint: (f32, f32, f32)) -> PyResult<Self> {
+        Ok(Self { inner: aniso::bsdf::F82Tint::new(vec3(f0), vec3(tint)).map_err(value_error)?.into() })
+    }
+
+    /// The measured conductor of a metal preset, by name.
+    #[staticmethod]
+    fn metal(name: &str) -> PyResult<Self> {
+        Ok(Self { inner: metal(name)?.conductor().into() })
+    }
+
+    /// The term of the kind named `kind` from its parameters, in `parameter_names` order.
+    #[staticmethod]
+    fn with_parameters(kind: &str, parameters: Vec<f32>) -> PyResult<Self> {
+        let kind = aniso::bsdf::FresnelKind::from_name(kind).ok_or_else(|| {
+            let names: Vec<&str> = aniso::bsdf::FresnelKind::ALL.iter().map(|k| k.name()).collect();
+            PyValueError::new_err(format!("unknown Fresnel kind `{kind}` (expected one of {})", names.join(", ")))
+        })?;
+        Ok(Self { inner: aniso::Fresnel::with_parameters(kind, &parameters).map_err(value_error)? })
+    }
+
+    /// `(name, eta, k)` of each metal preset, `eta` and `k` per RGB channel.
+    #[staticmethod]
+    #[allow(clippy::type_complexity)]
+    fn metals() -> Vec<(&'static str, (f32, f32, f32), (f32, f32, f32))> {
+        aniso::Metal::ALL
+            .iter()
+            .map(|m| {
+                let ior = m.conductor();
+                (m.name(), ior.eta().into(), ior.k().into())
+            })
+            .collect()
+    }
+
+    /// The kind: `"schlick"`, `"conductor"` or `"f82-tint"`.
+    #[getter]
+    fn kind(&self) -> &'static str {
+        self.inner.kind().name()
+    }
+
+    /// The parameters, in `parameter_names` order.
+    #[getter]
+    fn parameters(&self) -> Vec<f32> {
+        self.inner.parameters()
+    }
+
+    /// The parameters' names, one per RGB channel.
+    #[getter]
+    fn parameter_names(&self) -> Vec<&'static str> {
+        self.inner.kind().parameter_names().to_vec()
+    }
+
+    /// `F(cos)` per RGB channel in float64 for `n` cosines (each clamped to [0, 1]), shape `(n, 3)`.
+    fn _eval<'py>(&self, py: Python<'py>, cos: PyReadonlyArray1<'py, f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let cos = cos.as_array().to_vec();
+        let fresnel = self.inner;
+        let flat: Vec<f64> = py.detach(move || cos.iter().flat_map(|&c| fresnel.eval(c).to_array()).collect());
+        let n = flat.len() / 3;
+        Ok(numpy::ndarray::Array2::from_shape_vec((n, 3), flat).map_err(value_error)?.into_pyarray(py))
+    }
+
+    fn __repr__(&self) -> String {
+        format!("Fresnel.{}({:?})", self.inner.kind().name(), self.inner.parameters())
+    }
+}
+
 /// A conductor BSDF of any registered model (beyond the paper).
 #[pyclass(module = "aniso._aniso", frozen, subclass)]
 pub struct Bsdf {
@@ -240,14 +338,23 @@ impl Bsdf {
         Ok(Self { inner: aniso::Bsdf::conductor(model.inner, vec3(f0)).map_err(value_error)? })
     }
 
-    /// A conductor of a measured metal: aluminium, steel, chrome, gold or copper.
+    /// A conductor of a measured metal (by name), with the exact Fresnel reflectance of its
+    /// complex index of refraction.
     #[staticmethod]
     fn metal(model: &Model, name: &str) -> PyResult<Self> {
-        let metal = aniso::Metal::from_name(name).ok_or_else(|| {
-            let names: Vec<&str> = aniso::Metal::ALL.iter().map(|m| m.name()).collect();
-            PyValueError::new_err(format!("unknown metal `{name}` (expected one of {})", names.join(", ")))
-        })?;
-        Ok(Self { inner: aniso::Bsdf::metal(model.inner, metal).map_err(value_error)? })
+        Ok(Self { inner: aniso::Bsdf::metal(model.inner, metal(name)?) })
+    }
+
+    /// A conductor with any Fresnel term.
+    #[staticmethod]
+    fn with_fresnel(model: &Model, fresnel: &Fresnel) -> Self {
+        Self { inner: aniso::Bsdf::with_fresnel(model.inner, fresnel.inner) }
+    }
+
+    /// Its Fresnel term.
+    #[getter]
+    fn fresnel(&self) -> Fresnel {
+        Fresnel { inner: *self.inner.fresnel() }
     }
 
     /// `F0` of each preset metal, by name.
@@ -320,6 +427,7 @@ fn _aniso(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Model>()?;
     m.add_class::<Material>()?;
     m.add_class::<Field>()?;
+    m.add_class::<Fresnel>()?;
     m.add_class::<Bsdf>()?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

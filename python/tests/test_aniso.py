@@ -192,6 +192,19 @@ def test_bad_parameters_are_value_errors_naming_them():
         (lambda: aniso.Spun([0, 0, 0], [0, 0, 0]), "axis"),
         (lambda: aniso.Bsdf.conductor(aniso.Microfacet(1, 4, 40), (1.5, 0, 0)), "F0"),
         (lambda: aniso.Bsdf.conductor(aniso.Microfacet(1, 4, 40), "tin"), "tin"),
+        (lambda: aniso.Fresnel.conductor((1.5, float("nan"), 1.0), 2.0), "`eta`"),
+        (lambda: aniso.Fresnel.conductor(float("inf"), 2.0), "`eta`"),
+        (lambda: aniso.Fresnel.conductor((1.5, 0.0, 1.0), 2.0), "`eta`"),
+        (lambda: aniso.Fresnel.conductor(-1.0, 2.0), "`eta`"),
+        (lambda: aniso.Fresnel.conductor(1.5, (2.0, 2.0, -0.1)), "`k`"),
+        (lambda: aniso.Fresnel.conductor(1.5, float("nan")), "`k`"),
+        (lambda: aniso.Fresnel.conductor(1.5, float("-inf")), "`k`"),
+        (lambda: aniso.Fresnel.conductor(1.5, 1e39), "`k`"),  # beyond float32
+        (lambda: aniso.Fresnel.f82_tint(1.1, 0.5), "`F0`"),
+        (lambda: aniso.Fresnel.f82_tint(0.5, (0.5, 0.5, -0.01)), "`tint`"),
+        (lambda: aniso.Fresnel.f82_tint(0.5, float("nan")), "`tint`"),
+        (lambda: aniso.Fresnel.schlick((0.5, 1.5, 0.5)), "`F0`"),
+        (lambda: aniso.Fresnel.metal("tin"), "unknown metal `tin`"),
     ]:
         with pytest.raises(ValueError, match=name):
             make()
@@ -231,7 +244,8 @@ def test_bsdf_sampling_is_consistent_and_conserves_energy():
         assert w.mean() <= 1.0 + 3 * w.std() / np.sqrt(len(w))
         below = bsdf.eval([0, 0, 1], [1, 0, 0], [0.3, 0, -1], view)
         assert np.all(below == 0)
-    assert set(aniso.METALS) == {"aluminium", "steel", "chrome", "gold", "copper"}
+    names = {"aluminium", "steel", "chrome", "gold", "copper", "silver", "titanium", "nickel", "brass"}
+    assert set(aniso.METALS) == names and set(aniso.METAL_IOR) == names
 
 
 def test_many_threads_at_once_give_the_single_threaded_results(points):
@@ -248,3 +262,79 @@ def test_many_threads_at_once_give_the_single_threaded_results(points):
 def test_docstrings_cite_the_paper():
     assert "eq. 6-9" in aniso.Microfacet.__doc__ and "eq. 1-5" in aniso.Ohira.__doc__
     assert "eq. 7" in aniso.Material.__doc__
+
+
+def test_fresnel_kinds_and_their_parameters():
+    gold = aniso.Fresnel.metal("gold")
+    assert gold.kind == "conductor" and gold.parameters == aniso.METAL_IOR["gold"][0] + aniso.METAL_IOR["gold"][1]
+    assert gold.parameter_names == ("eta.r", "eta.g", "eta.b", "k.r", "k.g", "k.b")
+    assert gold == aniso.Fresnel.conductor(*aniso.METAL_IOR["gold"]) and gold != aniso.Fresnel.metal("copper")
+    assert aniso.Fresnel.conductor(1.5, 2.0).parameters == (1.5,) * 3 + (2.0,) * 3
+    assert aniso.Fresnel.f82_tint(0.9, (0.5, 0.6, 0.7)).kind == "f82-tint"
+    assert aniso.Fresnel.schlick(0.5).parameters == (0.5, 0.5, 0.5)
+    assert aniso.Bsdf.conductor(aniso.Ggx(0.1, 0.2), "gold").fresnel == gold  # a name: the measured conductor
+    assert aniso.Bsdf.conductor(aniso.Ggx(0.1, 0.2), (0.9, 0.8, 0.7)).fresnel.kind == "schlick"
+    assert aniso.Bsdf.with_fresnel(aniso.Ggx(0.1, 0.2), gold).fresnel == gold
+    with pytest.raises(TypeError, match="fresnel"):
+        aniso.Bsdf.with_fresnel(aniso.Ggx(0.1, 0.2), (0.9, 0.8, 0.7))
+    # F0 of the measured conductor is the METALS preset; F(1) is F0 for every kind.
+    for name, f0 in aniso.METALS.items():
+        assert np.allclose(aniso.Fresnel.metal(name).eval(1.0), f0, atol=1e-6)
+    # Shapes: cos of any shape gives (..., 3) float64; cosines are clamped to [0, 1].
+    f = gold.eval(np.linspace(-0.5, 1.5, 12).reshape(3, 4))
+    assert f.shape == (3, 4, 3) and f.dtype == np.float64
+    assert np.array_equal(f[0, 0], gold.eval(0.0)) and np.array_equal(f[-1, -1], gold.eval(1.0))
+    assert gold.eval(0.0).tolist() == [1.0, 1.0, 1.0]
+
+
+def test_conductor_fresnel_matches_the_complex_textbook_formula():
+    """The unpolarized reflectance of ``eta + i k`` with complex numpy arithmetic (Snell's law
+    for the complex transmitted cosine, then ``r_s`` and ``r_p``), in float64."""
+    rng = np.random.default_rng(8)
+    cos = np.concatenate([[1.0, 0.0, 1e-4], rng.random(500)])
+    for _ in range(50):
+        eta, k = rng.uniform(0.05, 5, 3), np.where(rng.random(3) < 0.2, 0.0, rng.uniform(0, 8, 3))
+        eta, k = eta.astype(np.float32).astype(np.float64), k.astype(np.float32).astype(np.float64)
+        n = eta + 1j * k
+        sin2 = 1 - cos[:, None] ** 2
+        cos_t = np.sqrt(1 - sin2 / n**2 + 0j)
+        rs = (cos[:, None] - n * cos_t) / (cos[:, None] + n * cos_t)
+        rp = (n * cos[:, None] - cos_t) / (n * cos[:, None] + cos_t)
+        want = (np.abs(rs) ** 2 + np.abs(rp) ** 2) / 2
+        got = aniso.Fresnel.conductor(eta, k).eval(cos)
+        assert np.max(np.abs(got - want)) < 1e-9, (eta, k)
+
+
+def test_f82_tint_closed_form():
+    """``F(1) = F0``, ``F(1/7) = tint F_Schlick(1/7)``, ``F(0) = 1``, and between them
+    ``F0 + (1 - F0) (1 - cos)^5 - a cos (1 - cos)^6`` with ``a = F_Schlick(1/7) (1 - tint) /
+    (1/7 (6/7)^6)``, clamped to ``[0, 1]``."""
+    for f0, tint in [((0.9, 0.6, 0.3), (0.5, 0.8, 1.0)), ((1.0, 0.0, 0.05), (0.0, 1.0, 0.0)), ((0.5,) * 3, (1.0,) * 3)]:
+        fresnel = aniso.Fresnel.f82_tint(f0, tint)
+        f0, tint = np.float32(f0).astype(np.float64), np.float32(tint).astype(np.float64)
+        schlick = lambda c: f0 + (1 - f0) * (1 - c) ** 5  # noqa: E731
+        assert np.allclose(fresnel.eval(1.0), f0, rtol=0, atol=1e-12)
+        assert np.allclose(fresnel.eval(1 / 7), np.clip(tint * schlick(1 / 7), 0, 1), rtol=0, atol=1e-12)
+        assert np.allclose(fresnel.eval(0.0), 1.0, rtol=0, atol=1e-12)
+        a = schlick(1 / 7) * (1 - tint) / (1 / 7 * (6 / 7) ** 6)
+        cos = np.linspace(0, 1, 101)[:, None]
+        want = np.clip(schlick(cos) - a * cos * (1 - cos) ** 6, 0, 1)
+        assert np.max(np.abs(fresnel.eval(cos[:, 0]) - want)) < 1e-12
+    assert np.array_equal(aniso.Fresnel.f82_tint(0.7, 1.0).eval([0.2, 0.6]), aniso.Fresnel.schlick(0.7).eval([0.2, 0.6]))
+
+
+def test_bsdf_fresnel_is_the_fresnel_term_of_the_half_vector():
+    """A BSDF's RGB ratio to the same model with ``F = 1`` is ``F(E.h)`` (in float32 lanes)."""
+    model = aniso.Ggx(0.3, 0.5)
+    white = aniso.Bsdf.conductor(model, (1.0, 1.0, 1.0))
+    view, light = unit(2000), unit(2000)
+    light[:, 2], view[:, 2] = np.abs(light[:, 2]) + 0.05, np.abs(view[:, 2]) + 0.05
+    h = light / np.linalg.norm(light, axis=1, keepdims=True) + view / np.linalg.norm(view, axis=1, keepdims=True)
+    cos = np.sum(h / np.linalg.norm(h, axis=1, keepdims=True) * view / np.linalg.norm(view, axis=1, keepdims=True), -1)
+    base = white.eval([0, 0, 1], [1, 0, 0], light, view).astype(np.float64)
+    ok = base[:, 0] > 1e-3
+    for fresnel in [aniso.Fresnel.metal("gold"), aniso.Fresnel.conductor((1.5, 0.3, 2.0), (0.0, 4.0, 1.0)),
+                    aniso.Fresnel.f82_tint((0.95, 0.6, 0.5), (0.8, 0.5, 0.2)), aniso.Fresnel.schlick((0.9, 0.5, 0.1))]:
+        f = aniso.Bsdf.with_fresnel(model, fresnel).eval([0, 0, 1], [1, 0, 0], light, view)
+        ratio = f[ok] / base[ok]
+        assert np.max(np.abs(ratio - fresnel.eval(cos[ok]))) < 2e-5, fresnel

@@ -1,5 +1,6 @@
 """The README's Python and Mitsuba quick starts (python/examples/quickstart*.py, kept equal
-to the README by scripts/check-readme.sh) run and give what the README says."""
+to the README by scripts/check-readme.sh) and docs/python.md's Fresnel example
+(python/examples/fresnel.py) run and give what they say."""
 
 import importlib.util
 import os
@@ -25,6 +26,14 @@ def test_python_quickstart(capsys):
     ok = pdf > 0
     assert ok.any()
     np.testing.assert_allclose(np.linalg.norm(light[ok], axis=-1), 1, atol=1e-5)
+
+
+def test_fresnel_example(capsys):
+    names = runpy.run_path(str(EXAMPLES / "fresnel.py"), run_name="__main__")
+    assert capsys.readouterr().out.startswith("conductor")
+    f = names["gold"].eval(names["cos"])
+    assert f.shape == (4, 3) and f.dtype == np.float64 and np.all((f > 0) & (f <= 1))
+    assert names["f"].shape == (3,) and np.all(names["f"] > 0)
 
 
 @pytest.mark.skipif(importlib.util.find_spec("mitsuba") is None, reason="`make python` installs Mitsuba")

@@ -101,8 +101,9 @@ pub unsafe extern "C" fn aniso_bsdf_new_conductor(
     unsafe { construct(model, out, make) }
 }
 
-/// A conductor BSDF of a measured metal (`ANISO_METAL_*`); as `aniso_bsdf_new_conductor`, an
-/// unknown metal being `INVALID_ARGUMENT`.
+/// A conductor BSDF of a measured metal (`ANISO_METAL_*`) with Schlick's Fresnel of its `F0`
+/// (`aniso_bsdf_new` with `aniso_fresnel_metal_conductor` gives the exact conductor); as
+/// `aniso_bsdf_new_conductor`, an unknown metal being `INVALID_ARGUMENT`.
 ///
 /// # Safety
 /// `model` and `out` must be NULL or valid.
@@ -112,7 +113,7 @@ pub unsafe extern "C" fn aniso_bsdf_new_metal(
     metal: AnisoMetal,
     out: *mut *mut AnisoBsdf,
 ) -> AnisoStatus {
-    let make = |specular| Bsdf::metal(specular, fresnel::metal(metal)?).map_err(status::from_param);
+    let make = |specular| Bsdf::conductor(specular, fresnel::metal(metal)?.f0()).map_err(status::from_param);
     // SAFETY: the caller's contract.
     unsafe { construct(model, out, make) }
 }

@@ -16,7 +16,8 @@ use crate::version::ANISO_ABI_VERSION;
 /// The plugin table. A host checks `abi_version` (equal to `ANISO_ABI_VERSION` of the header
 /// it was built with) and `struct_size` (at least the size it knows) before using the rest.
 /// Later versions only append fields, within ABI 1: 0.2 appended the `bsdf_*` entries up to
-/// `bsdf_eval_pdf`, 0.3 the model registry's entries from `model_count` to `bsdf_new`. A host
+/// `bsdf_eval_pdf`, 0.3 the model registry's entries from `model_count` to `bsdf_new`, 0.4
+/// `fresnel_metal_conductor`. A host
 /// uses a field only when `struct_size` covers it.
 #[repr(C)]
 pub struct AnisoPlugin {
@@ -146,6 +147,8 @@ pub struct AnisoPlugin {
     /// `aniso_bsdf_new`.
     pub bsdf_new:
         unsafe extern "C" fn(*const AnisoModelDesc, *const AnisoFresnelDesc, *mut *mut AnisoBsdf) -> AnisoStatus,
+    /// `aniso_fresnel_metal_conductor`.
+    pub fresnel_metal_conductor: unsafe extern "C" fn(AnisoMetal, *mut AnisoFresnelDesc) -> AnisoStatus,
 }
 
 // SAFETY: the table is immutable and its pointers refer to static text and functions.
@@ -185,6 +188,7 @@ static PLUGIN: AnisoPlugin = AnisoPlugin {
     model_eval_one: crate::registry::aniso_model_eval_one,
     fresnel_metal: crate::fresnel::aniso_fresnel_metal,
     bsdf_new: crate::bsdf::aniso_bsdf_new,
+    fresnel_metal_conductor: crate::fresnel::aniso_fresnel_metal_conductor,
 };
 
 /// The plugin table: static, immutable, never NULL. Thread-safe.

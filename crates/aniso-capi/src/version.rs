@@ -5,7 +5,7 @@ use std::ffi::c_char;
 /// Major version (checked against Cargo.toml by a test).
 pub const ANISO_VERSION_MAJOR: u32 = 0;
 /// Minor version.
-pub const ANISO_VERSION_MINOR: u32 = 3;
+pub const ANISO_VERSION_MINOR: u32 = 4;
 /// Patch version.
 pub const ANISO_VERSION_PATCH: u32 = 0;
 /// ABI version: the soname is `libaniso.so.<ABI>`, and [`crate::plugin::AnisoPlugin`] carries it.

@@ -114,6 +114,15 @@ pub(crate) enum Ground {
     Off,
 }
 
+/// `--fresnel`: the kinds of `aniso::bsdf::FresnelKind`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub(crate) enum FresnelChoice {
+    Conductor,
+    #[value(name = "f82-tint")]
+    F82Tint,
+    Schlick,
+}
+
 /// `--metal`: a measured metal, by its name (`aniso::Metal::name`), from the core's one list.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct MetalChoice(pub(crate) aniso::Metal);
@@ -129,13 +138,20 @@ impl clap::ValueEnum for MetalChoice {
     }
 }
 
-/// A vector `x,y,z`: three finite numbers, not all zero.
-pub(crate) fn vector(text: &str) -> Result<Vec3, String> {
+/// A colour or an index per channel, `r,g,b`: three finite numbers (their domain is the
+/// Fresnel term's to check).
+pub(crate) fn colour(text: &str) -> Result<Vec3, String> {
     let parts: Result<Vec<f32>, _> = text.split(',').map(|p| p.trim().parse::<f32>()).collect();
     match parts {
-        Ok(v) if v.len() == 3 && v.iter().all(|x| x.is_finite()) && v.iter().any(|&x| x != 0.0) => {
-            Ok(Vec3::new(v[0], v[1], v[2]))
-        }
+        Ok(v) if v.len() == 3 && v.iter().all(|x| x.is_finite()) => Ok(Vec3::new(v[0], v[1], v[2])),
+        _ => Err(format!("expected three finite numbers r,g,b, got `{text}`")),
+    }
+}
+
+/// A vector `x,y,z`: three finite numbers, not all zero.
+pub(crate) fn vector(text: &str) -> Result<Vec3, String> {
+    match colour(text) {
+        Ok(v) if v != Vec3::ZERO => Ok(v),
         _ => Err(format!("expected three finite numbers x,y,z not all zero, got `{text}`")),
     }
 }

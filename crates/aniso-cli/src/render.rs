@@ -3,8 +3,9 @@
 
 use std::path::PathBuf;
 
+use aniso::bsdf::{ComplexIor, F82Tint, Schlick};
 use aniso::glam::Vec3;
-use aniso::{ModelSet, Ohira, Specular};
+use aniso::{Fresnel, Ggx, Metal, ModelSet, Ohira, Specular};
 use aniso_render::environment::Environment;
 use aniso_render::integrator::TILE;
 use aniso_render::integrator::path::PathSettings;
@@ -12,7 +13,8 @@ use aniso_render::output::{write_exr, write_png, write_side_by_side};
 use aniso_render::{Image, Light, ModelKind, Output, Renderer, SceneDescription, SceneKind, Settings, description};
 
 use crate::options::{
-    Ground, Integrator, MetalChoice, ModelChoice, ModelParameters, model_parser, scene_parser, vector,
+    FresnelChoice, Ground, Integrator, MetalChoice, ModelChoice, ModelParameters, colour, model_parser, scene_parser,
+    vector,
 };
 
 /// The options of `aniso render`.
@@ -37,6 +39,13 @@ pub struct RenderArgs {
     /// when only Takagi's are given.
     #[command(flatten)]
     parameters: ModelParameters,
+    /// GGX from OpenPBR's `specular_roughness` in [0, 1] (and --anisotropy), by OpenPBR's
+    /// mapping (docs/bsdf.md).
+    #[arg(long, conflicts_with_all = ["alpha-u", "alpha-v"])]
+    roughness: Option<f32>,
+    /// OpenPBR's `specular_roughness_anisotropy` in [0, 1], with --roughness [default: 0].
+    #[arg(long, requires = "roughness")]
+    anisotropy: Option<f32>,
     /// Direction towards a distant light, x,y,z.
     #[arg(long, value_parser = vector, allow_hyphen_values = true)]
     light: Option<Vec3>,
@@ -74,12 +83,27 @@ pub struct RenderArgs {
     /// Path tracing: bounces at most (1: direct light only).
     #[arg(long, default_value_t = 5)]
     max_depth: u32,
-    /// Path tracing: the conductor's Schlick F0 as R,G,B [default: aluminium].
-    #[arg(long, value_parser = vector, conflicts_with = "metal")]
-    f0: Option<Vec3>,
-    /// Path tracing: a measured metal for F0.
+    /// Path tracing: the conductor's Fresnel term: `conductor`, exact, of --eta and --k or of
+    /// --metal; `f82-tint`, of --f0 and --tint or fitted to --metal at 0° and 82°; `schlick`,
+    /// of --f0 or of --metal's F0 [default: conductor with --metal or --eta, else the scene
+    /// file's `fresnel`, else Schlick's of aluminium's F0].
     #[arg(long, value_enum)]
+    fresnel: Option<FresnelChoice>,
+    /// Path tracing: a measured metal (its complex index of refraction).
+    #[arg(long, value_enum, conflicts_with_all = ["eta", "f0", "tint"])]
     metal: Option<MetalChoice>,
+    /// Path tracing: the conductor's index of refraction eta as R,G,B (each > 0).
+    #[arg(long, value_parser = colour, requires = "k", conflicts_with_all = ["f0", "tint"])]
+    eta: Option<Vec3>,
+    /// Path tracing: the conductor's extinction coefficient k as R,G,B (each >= 0).
+    #[arg(long, value_parser = colour, requires = "eta")]
+    k: Option<Vec3>,
+    /// Path tracing: F0 as R,G,B for `schlick` and `f82-tint` (each in [0, 1]).
+    #[arg(long, value_parser = colour)]
+    f0: Option<Vec3>,
+    /// Path tracing: the tint at 82° as R,G,B for `f82-tint` (each in [0, 1]) [default: 1,1,1].
+    #[arg(long, value_parser = colour)]
+    tint: Option<Vec3>,
     /// Path tracing: `studio` (built in) or a lat-long Radiance .hdr or OpenEXR file.
     #[arg(long, default_value = "studio")]
     env: String,
@@ -102,13 +126,9 @@ pub fn path_settings(args: &RenderArgs) -> Result<(PathSettings, Environment), S
     if path.spp == 0 || path.max_depth == 0 {
         return Err(format!("--spp and --max-depth must be at least 1, got {} and {}", args.spp, args.max_depth));
     }
-    if let Some(f0) = args.f0 {
-        path.f0 = f0;
+    if let Some(fresnel) = fresnel(args)?.or(description::default_scene().fresnel) {
+        path.fresnel = fresnel;
     }
-    if let Some(MetalChoice(metal)) = args.metal {
-        path.f0 = metal.f0();
-    }
-    aniso::bsdf::Schlick::new(path.f0).map_err(|e| format!("--f0: {e}"))?;
     if !(args.light_intensity.is_finite() && args.light_intensity >= 0.0) {
         return Err(format!("--light-intensity must be finite and >= 0, got {}", args.light_intensity));
     }
@@ -120,6 +140,39 @@ pub fn path_settings(args: &RenderArgs) -> Result<(PathSettings, Environment), S
     Ok((path, environment))
 }
 
+/// The Fresnel term the options give, or `None` when they name none.
+fn fresnel(args: &RenderArgs) -> Result<Option<Fresnel>, String> {
+    let ior = match (args.metal, args.eta, args.k) {
+        (Some(MetalChoice(metal)), ..) => Some(metal.conductor()),
+        (None, Some(eta), Some(k)) => Some(ComplexIor::new(eta, k).map_err(|e| format!("--eta, --k: {e}"))?),
+        _ => None,
+    };
+    let kind = match args.fresnel {
+        Some(kind) => kind,
+        None if ior.is_some() => FresnelChoice::Conductor,
+        None if args.f0.is_some() || args.tint.is_some() => {
+            if args.tint.is_some() {
+                FresnelChoice::F82Tint
+            } else {
+                FresnelChoice::Schlick
+            }
+        }
+        None => return Ok(None),
+    };
+    let f0 = args.f0.or(ior.map(|ior| ior.f0())).unwrap_or(Metal::Aluminium.f0());
+    let fresnel: Fresnel = match (kind, ior) {
+        (FresnelChoice::Conductor, Some(ior)) => ior.into(),
+        (FresnelChoice::Conductor, None) => return Err("--fresnel conductor needs --metal, or --eta and --k".into()),
+        (FresnelChoice::F82Tint, Some(ior)) => F82Tint::matching(&ior).into(),
+        (FresnelChoice::F82Tint, None) => {
+            F82Tint::new(f0, args.tint.unwrap_or(Vec3::ONE)).map_err(|e| format!("--f0, --tint: {e}"))?.into()
+        }
+        (FresnelChoice::Schlick, _) if args.tint.is_some() => return Err("--tint needs --fresnel f82-tint".into()),
+        (FresnelChoice::Schlick, _) => Schlick::new(f0).map_err(|e| format!("--f0: {e}"))?.into(),
+    };
+    Ok(Some(fresnel))
+}
+
 /// The scene and settings `aniso render` would use, after every check on the options.
 pub fn render_settings(args: &RenderArgs) -> Result<(SceneKind, Settings), String> {
     let defaults = description::default_scene();
@@ -128,6 +181,10 @@ pub fn render_settings(args: &RenderArgs) -> Result<(SceneKind, Settings), Strin
     settings.width = args.width.unwrap_or(settings.width);
     settings.height = args.height.unwrap_or(settings.height);
     apply_parameters(&args.parameters, &mut settings.models)?;
+    if let Some(roughness) = args.roughness {
+        let ggx = Ggx::from_openpbr(roughness, args.anisotropy.unwrap_or(0.0));
+        settings.models.set(Specular::Ggx(ggx.map_err(|e| format!("--roughness, --anisotropy: {e}"))?));
+    }
     if let Some(light) = args.light {
         settings.light = Light::Directional(light);
     }
@@ -318,4 +375,69 @@ fn render_path(args: RenderArgs) -> Result<(), String> {
     }
     let images: Vec<_> = images.iter().map(|(model, image)| (*model, image)).collect();
     write_comparison(&args, &format!("{}_path_compare", kind.name()), &images)
+}
+
+#[cfg(test)]
+mod tests {
+    use aniso::bsdf::FresnelKind;
+    use clap::Parser;
+
+    use super::*;
+    use crate::{Cli, Command};
+
+    fn args(words: &[&str]) -> RenderArgs {
+        let line = ["aniso", "render", "--integrator", "path"].iter().chain(words);
+        match Cli::try_parse_from(line).map(|cli| cli.command) {
+            Ok(Command::Render(args)) => *args,
+            Ok(_) => unreachable!("a render command"),
+            Err(e) => panic!("{words:?}: {e}"),
+        }
+    }
+
+    fn fresnel_of(words: &[&str]) -> Result<Fresnel, String> {
+        path_settings(&args(words)).map(|(path, _)| path.fresnel)
+    }
+
+    #[test]
+    fn the_fresnel_options_pick_the_kind_and_its_data() {
+        let gold = Metal::Gold.conductor();
+        assert_eq!(fresnel_of(&[]), Ok(PathSettings::default().fresnel));
+        assert_eq!(fresnel_of(&["--metal", "gold"]), Ok(gold.into()));
+        assert_eq!(
+            fresnel_of(&["--metal", "gold", "--fresnel", "schlick"]),
+            Ok(Schlick::new(gold.f0()).unwrap().into())
+        );
+        assert_eq!(fresnel_of(&["--metal", "gold", "--fresnel", "f82-tint"]), Ok(F82Tint::matching(&gold).into()));
+        let conductor = fresnel_of(&["--eta", "1.5,1,0.5", "--k", "3,2,0"]).unwrap();
+        assert_eq!(conductor.kind(), FresnelKind::Conductor);
+        assert_eq!(conductor.parameters(), [1.5, 1.0, 0.5, 3.0, 2.0, 0.0]);
+        let f82 = fresnel_of(&["--f0", "0.9,0.8,0.7", "--tint", "1,0.9,0.8"]).unwrap();
+        assert_eq!(f82.parameters(), [0.9, 0.8, 0.7, 1.0, 0.9, 0.8]);
+        assert_eq!(fresnel_of(&["--f0", "0.9,0.8,0.7"]).unwrap().kind(), FresnelKind::Schlick);
+        for (bad, names) in [
+            (&["--fresnel", "conductor"][..], "--metal"),
+            (&["--eta", "0,1,1", "--k", "1,1,1"][..], "eta"),
+            (&["--eta", "1,1,1", "--k", "1,-1,1"][..], "k"),
+            (&["--f0", "1.5,0.5,0.5"][..], "F0"),
+            (&["--fresnel", "schlick", "--tint", "1,1,1"][..], "--tint"),
+            (&["--f0", "0.5,0.5,0.5", "--tint", "2,1,1"][..], "tint"),
+        ] {
+            let error = fresnel_of(bad).unwrap_err();
+            assert!(error.contains(names), "{bad:?}: {error}");
+        }
+        for clash in [&["--metal", "gold", "--eta", "1,1,1", "--k", "1,1,1"][..], &["--eta", "1,1,1"][..]] {
+            let line = ["aniso", "render"].iter().chain(clash);
+            assert!(Cli::try_parse_from(line).is_err(), "{clash:?}");
+        }
+    }
+
+    #[test]
+    fn roughness_and_anisotropy_give_openpbr_s_ggx() {
+        let (_, settings) = render_settings(&args(&["--roughness", "0.5", "--anisotropy", "0.5"])).unwrap();
+        assert_eq!(settings.models.get(ModelKind::Ggx), Specular::Ggx(Ggx::from_openpbr(0.5, 0.5).unwrap()));
+        let error = render_settings(&args(&["--roughness", "1.5"])).unwrap_err();
+        assert!(error.contains("roughness"), "{error}");
+        assert!(Cli::try_parse_from(["aniso", "render", "--roughness", "0.5", "--alpha-u", "0.1"]).is_err());
+        assert!(Cli::try_parse_from(["aniso", "render", "--anisotropy", "0.5"]).is_err());
+    }
 }

@@ -3,10 +3,12 @@
 //!
 //! - [`renders`]: figures 10, 15-16, 17 (a-d) and 18-20, rendered with Embree;
 //! - [`plots`]: figures 22, 24 and 25, `phi` against `theta` on the cylinder (plotters);
+//! - [`lobes`]: beyond the paper, the three BSDF lobes at matched widths;
 //! - [`map`]: figure 26, `phi(H)` over the top and the side as a false-colour map;
 //! - [`html`]: the index page.
 
 pub mod html;
+pub mod lobes;
 pub mod map;
 pub mod plots;
 pub mod renders;
@@ -85,7 +87,7 @@ pub enum FigureError {
 }
 
 /// The number of steps [`generate`] reports through its progress callback.
-pub const STEPS: u64 = 10;
+pub const STEPS: u64 = 11;
 
 /// Writes every figure and `index.html` into `out`; `progress` is called once per step.
 pub fn generate(out: &Path, options: &Options, progress: &mut dyn FnMut(&str)) -> Result<Vec<Figure>, FigureError> {
@@ -102,6 +104,7 @@ pub fn generate(out: &Path, options: &Options, progress: &mut dyn FnMut(&str)) -
     step("figure 26", &mut figures, map::figure_26(out, options))?;
     step("figures 22, 24, 25 (microfacet)", &mut figures, plots::figure(out, options, aniso::ModelKind::Takagi))?;
     step("figures 22, 24, 25 (Ohira)", &mut figures, plots::figure(out, options, aniso::ModelKind::Ohira))?;
+    step("lobes at matched widths", &mut figures, lobes::figure(out, options))?;
     step("path-traced renders", &mut figures, renders::path_traced(out, options))?;
     step("checks", &mut figures, Ok(Vec::new()))?;
     progress("index.html");

@@ -134,23 +134,36 @@ where
     root.present().map_err(error)
 }
 
-/// Writes the plot of one model as SVG and PNG.
-pub fn figure(out: &Path, options: &Options, model: ModelKind) -> Result<Vec<Figure>, FigureError> {
-    let name = format!("fig22_24_25_{}", model.label());
-    let name = name.as_str();
+/// Draws a plot of `size` pixels twice, into `<name>.png` and `<name>.svg` in `out`, and
+/// returns the two files (PNG first).
+pub(crate) fn write_svg_and_png(
+    out: &Path,
+    name: &str,
+    size: (u32, u32),
+    draw_svg: impl FnOnce(&DrawingArea<SVGBackend<'_>, Shift>) -> Result<(), String>,
+    draw_png: impl FnOnce(&DrawingArea<BitMapBackend<'_>, Shift>) -> Result<(), String>,
+) -> Result<Vec<FigureFile>, FigureError> {
     let plot_error = |path: &str, message: String| FigureError::Plot { path: path.to_owned(), message };
     font().map_err(|m| plot_error(name, m))?;
     let svg = format!("{name}.svg");
-    draw(&SVGBackend::new(&file_path(out, &svg), SIZE).into_drawing_area(), model, options.samples)
-        .map_err(|m| plot_error(&svg, m))?;
+    draw_svg(&SVGBackend::new(&file_path(out, &svg), size).into_drawing_area()).map_err(|m| plot_error(&svg, m))?;
     let png = format!("{name}.png");
-    let mut pixels = vec![0u8; (SIZE.0 * SIZE.1 * 3) as usize];
-    draw(&BitMapBackend::with_buffer(&mut pixels, SIZE).into_drawing_area(), model, options.samples)
-        .map_err(|m| plot_error(&png, m))?;
-    image::RgbImage::from_raw(SIZE.0, SIZE.1, pixels)
+    let mut pixels = vec![0u8; (size.0 * size.1 * 3) as usize];
+    draw_png(&BitMapBackend::with_buffer(&mut pixels, size).into_drawing_area()).map_err(|m| plot_error(&png, m))?;
+    image::RgbImage::from_raw(size.0, size.1, pixels)
         .expect("3 bytes per pixel")
         .save(file_path(out, &png))
         .map_err(|e| plot_error(&png, e.to_string()))?;
+    let file = |path: String| FigureFile { path, width: size.0, height: size.1 };
+    Ok(vec![file(png), file(svg)])
+}
+
+/// Writes the plot of one model as SVG and PNG.
+pub fn figure(out: &Path, options: &Options, model: ModelKind) -> Result<Vec<Figure>, FigureError> {
+    let name = format!("fig22_24_25_{}", model.label());
+    let samples = options.samples;
+    let files =
+        write_svg_and_png(out, &name, SIZE, |root| draw(root, model, samples), |root| draw(root, model, samples))?;
     let (light, eye) = light_eye();
     let alpha = cylinder::alpha((light + eye).normalize()).to_degrees().rem_euclid(360.0);
     let (top, side) =
@@ -167,7 +180,6 @@ pub fn figure(out: &Path, options: &Options, model: ModelKind) -> Result<Vec<Fig
         ),
         other => (other.info().title, ""),
     };
-    let size = |path: String| FigureFile { path, width: SIZE.0, height: SIZE.1 };
     Ok(vec![Figure {
         number: "22, 24, 25".into(),
         title: title.into(),
@@ -176,6 +188,6 @@ pub fn figure(out: &Path, options: &Options, model: ModelKind) -> Result<Vec<Fig
              Measured maxima: top {top:.1}°, side {side:.1}°; alpha = {alpha:.1}°. {finding}",
             light.x, light.y, light.z, eye.x, eye.y, eye.z, options.samples
         ),
-        files: vec![size(png), size(svg)],
+        files,
     }])
 }

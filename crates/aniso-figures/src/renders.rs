@@ -254,7 +254,7 @@ pub fn path_traced(out: &Path, options: &Options) -> Result<Vec<Figure>, FigureE
     for (index, (name, kind, metal)) in cases.into_iter().enumerate() {
         let renderer = Renderer::new(SceneDescription::new(kind))?;
         let settings = settings(options);
-        let path = PathSettings { spp: options.path_spp, f0: metal.f0(), ..Default::default() };
+        let path = PathSettings { spp: options.path_spp, fresnel: metal.conductor().into(), ..Default::default() };
         let mut images = Vec::new();
         for model in ModelKind::ALL {
             let output = renderer.render_path(model, &settings, &path, &environment, &|| {})?;
@@ -264,7 +264,7 @@ pub fn path_traced(out: &Path, options: &Options) -> Result<Vec<Figure>, FigureE
             number: format!("P{}", index + 1),
             title: format!("Beyond the paper: the {name} path-traced, every model as a BSDF"),
             caption: format!(
-                "Beyond the paper: the {name} as a {} conductor (Schlick F0 from measured n, k), the \
+                "Beyond the paper: the {name} as a {} conductor (the exact Fresnel of its measured n + ik), the \
                  Takagi BSDF (left) and Ohira's lobe (right), {}; lit by the built-in studio \
                  (a dim dome and three softboxes) on a diffuse ground of albedo {}, {} samples per \
                  pixel, {} bounces, MIS of environment and BSDF sampling, ACES tone mapping.",

@@ -4,11 +4,14 @@ use std::mem::MaybeUninit;
 
 use arbitrary::{Result, Unstructured};
 
-use aniso::bsdf::Schlick;
+use aniso::bsdf::{Fresnel, FresnelKind};
 use aniso::glam::Vec3;
 use aniso::{Bsdf, ModelKind, Soa3Buf, Soa3Mut, Specular};
 use capi::bsdf::{AnisoBsdf, aniso_bsdf_eval, aniso_bsdf_free, aniso_bsdf_new};
-use capi::fresnel::{ANISO_FRESNEL_SCHLICK, ANISO_MAX_FRESNEL_PARAMETERS, AnisoFresnelDesc};
+use capi::fresnel::{
+    ANISO_FRESNEL_CONDUCTOR, ANISO_FRESNEL_F82_TINT, ANISO_FRESNEL_SCHLICK, ANISO_MAX_FRESNEL_PARAMETERS,
+    AnisoFresnelDesc,
+};
 use capi::registry::*;
 use capi::soa::AnisoVec3;
 use capi::status::*;
@@ -146,17 +149,29 @@ fn capi_registry_inner(u: &mut Unstructured<'_>) -> Result<()> {
     }
 
     // A BSDF of the model with an arbitrary Fresnel descriptor.
-    let fresnel_kind = if u.arbitrary()? { ANISO_FRESNEL_SCHLICK } else { u.arbitrary()? };
-    let fresnel_count = if u.arbitrary()? { 3 } else { u.int_in_range(0..=ANISO_MAX_FRESNEL_PARAMETERS + 1)? };
+    let known = [ANISO_FRESNEL_SCHLICK, ANISO_FRESNEL_CONDUCTOR, ANISO_FRESNEL_F82_TINT];
+    let fresnel_kind = if u.arbitrary()? { *u.choose(&known)? } else { u.arbitrary()? };
+    // The kind as the header documents it: its parameter count, and the core's kind.
+    let documented = match fresnel_kind {
+        ANISO_FRESNEL_SCHLICK => Some((3, FresnelKind::Schlick)),
+        ANISO_FRESNEL_CONDUCTOR => Some((6, FresnelKind::Conductor)),
+        ANISO_FRESNEL_F82_TINT => Some((6, FresnelKind::F82Tint)),
+        _ => None,
+    };
+    let fresnel_count = match documented {
+        Some((count, _)) if u.arbitrary()? => count,
+        _ => u.int_in_range(0..=ANISO_MAX_FRESNEL_PARAMETERS + 1)?,
+    };
     let mut fresnel_parameters = [0.0f32; ANISO_MAX_FRESNEL_PARAMETERS as usize];
     for value in &mut fresnel_parameters {
         *value = unit_or_any(u)?;
     }
     let fresnel =
         AnisoFresnelDesc { kind: fresnel_kind, parameter_count: fresnel_count, parameters: fresnel_parameters };
-    let [r, g, b, ..] = fresnel_parameters;
-    let schlick = (fresnel_kind == ANISO_FRESNEL_SCHLICK && fresnel_count == 3)
-        .then(|| Schlick::new(Vec3::new(r, g, b)).map_err(|_| ANISO_STATUS_INVALID_PARAMETERS));
+    let fresnel_term = documented.filter(|&(count, _)| count == fresnel_count).map(|(count, kind)| {
+        Fresnel::with_parameters(kind, &fresnel_parameters[..count as usize])
+            .map_err(|_| ANISO_STATUS_INVALID_PARAMETERS)
+    });
     let fresnel_ptr: *const AnisoFresnelDesc = if faults & 8 != 0 { std::ptr::null() } else { &fresnel };
     let sentinel = 0x10 as *mut AnisoBsdf;
     let mut handle = sentinel;
@@ -166,14 +181,14 @@ fn capi_registry_inner(u: &mut Unstructured<'_>) -> Result<()> {
     // NULL pointers, then both kinds and counts, then both parameters.
     let expected = if faults & (1 | 8 | 16) != 0 {
         Err(ANISO_STATUS_NULL_POINTER)
-    } else if model == Err(ANISO_STATUS_INVALID_ARGUMENT) || schlick.is_none() {
+    } else if model == Err(ANISO_STATUS_INVALID_ARGUMENT) || fresnel_term.is_none() {
         Err(ANISO_STATUS_INVALID_ARGUMENT)
     } else {
-        model.and_then(|m| Ok((m, schlick.expect("checked")?)))
+        model.and_then(|m| Ok((m, fresnel_term.expect("checked")?)))
     };
     assert!(STATUSES.contains(&status), "undocumented status {status}");
     assert_eq!(status, expected.err().unwrap_or(ANISO_STATUS_OK), "aniso_bsdf_new of {desc:?}, {fresnel:?}");
-    let Ok((model, schlick)) = expected else {
+    let Ok((model, fresnel_term)) = expected else {
         assert_eq!(handle, sentinel, "the out-parameter is written only on success");
         return Ok(());
     };
@@ -188,7 +203,7 @@ fn capi_registry_inner(u: &mut Unstructured<'_>) -> Result<()> {
     assert_eq!(status, ANISO_STATUS_OK);
     let mut want = Soa3Buf::zeros(n);
     let Soa3Buf { x, y, z } = &mut want;
-    Bsdf::with_fresnel(model, schlick).eval_batch(&columns.batch(), Soa3Mut::new(x, y, z)).expect("equal lengths");
+    Bsdf::with_fresnel(model, fresnel_term).eval_batch(&columns.batch(), Soa3Mut::new(x, y, z)).expect("equal lengths");
     for (k, channel) in f.iter().enumerate() {
         for (i, &slot) in channel.iter().enumerate() {
             check_value(f32::from_bits(slot), want.get(i).to_array()[k]);

@@ -4,8 +4,9 @@
 
 use std::collections::HashMap;
 
+use aniso::bsdf::FresnelKind;
 use aniso::glam::Vec3;
-use aniso::{Brush, ModelKind, ModelSet, Spun};
+use aniso::{Brush, Fresnel, Metal, ModelKind, ModelSet, Spun};
 
 use crate::scene::{Constants, Face, Finish, SceneDescription, SceneKind, revolved};
 use crate::settings::{Camera, Light, Settings};
@@ -20,6 +21,8 @@ pub struct SceneFile {
     pub scene: SceneDescription,
     /// The render settings.
     pub settings: Settings,
+    /// The path tracer's conductor, from the optional `fresnel` key.
+    pub fresnel: Option<Fresnel>,
 }
 
 /// What is wrong with a scene file: the key (or `None` for a line that is not `key = value`),
@@ -153,6 +156,29 @@ fn finish(entries: &Entries) -> Result<Finish, SceneFileError> {
     Ok(finish)
 }
 
+/// The path tracer's conductor: the optional key `fresnel`, `metal NAME` (its measured
+/// conductor) or a kind of [`FresnelKind`] with its parameters: `schlick r g b`,
+/// `conductor eta_r eta_g eta_b k_r k_g k_b`, `f82-tint r g b tint_r tint_g tint_b`.
+fn fresnel(entries: &Entries) -> Result<Option<Fresnel>, SceneFileError> {
+    let Some(value) = entries.optional("fresnel") else { return Ok(None) };
+    let usage = "metal NAME`, `schlick r g b`, `conductor eta_r eta_g eta_b k_r k_g k_b` or `f82-tint r g b tint_r tint_g tint_b";
+    let error = |message: String| entries.error("fresnel", message);
+    let words: Vec<&str> = value.split_whitespace().collect();
+    match words[..] {
+        ["metal", name] => {
+            let metal = Metal::from_name(name).ok_or_else(|| error(format!("unknown metal `{name}`")))?;
+            Ok(Some(metal.conductor().into()))
+        }
+        [head, ..] if FresnelKind::from_name(head).is_some() => {
+            let kind = FresnelKind::from_name(head).expect("checked");
+            let numbers: Result<Vec<f32>, _> = words[1..].iter().map(|w| w.parse::<f32>()).collect();
+            let numbers = numbers.map_err(|_| error(format!("must be `{usage}`, got `{value}`")))?;
+            Fresnel::with_parameters(kind, &numbers).map(Some).map_err(|e| error(e.to_string()))
+        }
+        _ => Err(error(format!("must be `{usage}`, got `{value}`"))),
+    }
+}
+
 /// The models' parameters: one optional key per model, its name or an alias
 /// ([`ModelKind::info`]: `takagi` or `microfacet`), with the model's parameters in order; a
 /// missing key keeps the model's defaults, two keys for one model are an error.
@@ -228,7 +254,7 @@ pub fn parse(text: &str) -> Result<SceneFile, SceneFileError> {
         threads: None,
         exposure,
     };
-    Ok(SceneFile { scene, settings })
+    Ok(SceneFile { scene, settings, fresnel: fresnel(&entries)? })
 }
 
 /// The built-in default scene, parsed once.
@@ -289,5 +315,20 @@ mod tests {
         assert_eq!(parse(&without).unwrap().settings.models, ModelSet::paper());
         let changed = parse(&DEFAULT.replace("ohira = 1 4 20", "ohira = 2 3 10")).unwrap();
         assert_eq!(&*changed.settings.models.get(ModelKind::Ohira).parameters(), &[2.0, 3.0, 10.0]);
+    }
+
+    #[test]
+    fn the_fresnel_key_is_optional_and_checked() {
+        assert_eq!(default_scene().fresnel, None);
+        let with = |value: &str| parse(&format!("{DEFAULT}\nfresnel = {value}\n"));
+        assert_eq!(with("metal gold").unwrap().fresnel, Some(Metal::Gold.conductor().into()));
+        let f82 = with("f82-tint 0.9 0.8 0.7 1 0.9 0.8").unwrap().fresnel.unwrap();
+        assert_eq!(f82.kind(), FresnelKind::F82Tint);
+        assert_eq!(f82.parameters(), [0.9, 0.8, 0.7, 1.0, 0.9, 0.8]);
+        for bad in ["metal unobtainium", "conductor 1 1 1 1 1", "conductor 1 0 1 1 1 1", "schlick 1.2 1 1", "glass 1.5"]
+        {
+            let error = with(bad).unwrap_err();
+            assert_eq!(error.key.as_deref(), Some("fresnel"), "{bad}: {error}");
+        }
     }
 }

@@ -89,7 +89,7 @@ fn a_white_furnace_gives_the_directional_albedo() {
                 spp: 256,
                 max_depth: 1,
                 ground: false,
-                f0: Vec3::ONE,
+                fresnel: aniso::bsdf::Schlick::new(Vec3::ONE).unwrap().into(),
                 jitter: false,
                 ..Default::default()
             };

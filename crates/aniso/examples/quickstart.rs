@@ -21,7 +21,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     takagi.eval_batch(&batch.batch(), &mut out)?;
 
     // The same model as a BSDF: f (RGB per steradian, no cosine), pdf, importance sampling.
-    let bsdf = Bsdf::metal(Specular::Takagi(takagi), Metal::Aluminium)?;
+    let bsdf = Bsdf::metal(Specular::Takagi(takagi), Metal::Aluminium);
     let sample = bsdf.sample(normal, tangent, eye, 0.3, 0.7).expect("above the surface");
     println!("L = {}, pdf = {}, f = {}", sample.light, sample.pdf, bsdf.eval(normal, tangent, sample.light, eye));
     Ok(())

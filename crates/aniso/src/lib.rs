@@ -71,7 +71,7 @@ pub mod soa;
 pub mod tangent;
 
 pub use batch::{tangents_batch, unit_tangents_batch, unit_tangents_batch_at};
-pub use bsdf::{Bsdf, BsdfSample, Metal};
+pub use bsdf::{Bsdf, BsdfSample, Fresnel, Metal};
 pub use error::{BatchError, ParamError, SimdError};
 pub use frame::Frame;
 pub use ggx::Ggx;

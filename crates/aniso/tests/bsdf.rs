@@ -15,6 +15,7 @@ use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use statrs::distribution::{ChiSquared, ContinuousCDF};
 
+#[allow(dead_code)]
 mod bsdf_cases;
 use bsdf_cases::{PARAMETERS, models};
 const VIEW_DEGREES: [f64; 5] = [0.0, 30.0, 60.0, 80.0, 89.0];

@@ -10,10 +10,12 @@ use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 
 mod bsdf_cases;
-use bsdf_cases::models;
+use bsdf_cases::{fresnel_kinds, models};
 
+/// Every model, with the Fresnel kinds in turn.
 fn bsdfs() -> Vec<Bsdf> {
-    models().into_iter().map(|model| Bsdf::conductor(model, Vec3::new(0.9, 0.6, 0.3)).unwrap()).collect()
+    let kinds = fresnel_kinds();
+    models().into_iter().enumerate().map(|(i, model)| Bsdf::with_fresnel(model, kinds[i % kinds.len()])).collect()
 }
 
 fn hemisphere(rng: &mut Pcg64) -> Vec3 {

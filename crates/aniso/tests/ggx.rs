@@ -129,3 +129,68 @@ fn the_bsdf_is_the_height_correlated_conductor_with_visible_normal_pdf() {
         }
     }
 }
+
+#[test]
+fn the_openpbr_mapping_keeps_the_mean_square_roughness_and_the_aspect() {
+    for r in [0.05f32, 0.3, 0.5, 0.8, 1.0] {
+        for a in [0.0f32, 0.25, 0.5, 0.9] {
+            let ggx = Ggx::from_openpbr(r, a).unwrap();
+            let (u, v) = (f64::from(ggx.alpha_u()), f64::from(ggx.alpha_v()));
+            // Written from the definition: alpha_b / alpha_t = 1 - a, mean of squares r^4.
+            let r4 = f64::from(r).powi(4);
+            if u <= f64::from(Ggx::MIN_ALPHA) {
+                continue; // raised to the smallest roughness, below
+            }
+            assert!(((u * u + v * v) / 2.0 - r4).abs() <= 1e-6 * r4.max(1e-6), "r {r} a {a}: {u} {v}");
+            assert!((u / v - (1.0 - f64::from(a))).abs() < 1e-6, "r {r} a {a}: {u} {v}");
+        }
+    }
+    // Isotropic: alpha = r^2; a mirror and full anisotropy clamp to the smallest roughness.
+    let iso = Ggx::from_openpbr(0.5, 0.0).unwrap();
+    assert!((iso.alpha_u() - 0.25).abs() < 1e-7 && (iso.alpha_v() - 0.25).abs() < 1e-7);
+    assert_eq!(Ggx::from_openpbr(0.0, 0.0).unwrap().alpha_u(), Ggx::MIN_ALPHA);
+    assert_eq!(Ggx::from_openpbr(0.5, 1.0).unwrap().alpha_u(), Ggx::MIN_ALPHA);
+    for (r, a, name) in
+        [(1.5, 0.0, "roughness"), (-0.1, 0.0, "roughness"), (0.5, f32::NAN, "anisotropy"), (0.5, 1.1, "anisotropy")]
+    {
+        match Ggx::from_openpbr(r, a) {
+            Err(aniso::ParamError::OutOfRange { name: got, .. }) => assert_eq!(got, name),
+            other => panic!("({r}, {a}): {other:?}"),
+        }
+    }
+}
+
+/// The facet slope along `u` (or `v`) at which `d` falls to half its value at the normal, by
+/// bisection.
+fn half_maximum_slope(d: impl Fn(f64) -> f64) -> f64 {
+    let (mut low, mut high) = (0.0, 10.0);
+    let half = d(0.0) / 2.0;
+    for _ in 0..200 {
+        let mid = (low + high) / 2.0;
+        if d(mid) > half { low = mid } else { high = mid }
+    }
+    low
+}
+
+#[test]
+fn the_matched_lobe_has_the_microfacet_lobe_s_half_widths() {
+    for (a, b, c) in [(1.0f32, 4.0f32, 40.0f32), (0.1, 4.0, 40.0), (20.0, 30.0, 400.0)] {
+        let ggx = Ggx::matched_to(&aniso::Microfacet::new(a, b, c).unwrap()).unwrap();
+        for (width, alpha) in [(a, ggx.alpha_u()), (b, ggx.alpha_v())] {
+            let (width, alpha) = (f64::from(width) / f64::from(c), f64::from(alpha));
+            // Eq. 9 and GGX's D at the unit facet normal of slope x, written from the formulas.
+            let eq9 = |x: f64| {
+                let h_w = 1.0 / (1.0 + x * x).sqrt();
+                let h_u = x * h_w;
+                2.0 * h_w / ((h_u / width).powi(2) + h_w * h_w)
+            };
+            let ggx_d = |x: f64| {
+                let h_w = 1.0 / (1.0 + x * x).sqrt();
+                let h_u = x * h_w;
+                1.0 / ((h_u / alpha).powi(2) + h_w * h_w).powi(2)
+            };
+            let (want, got) = (half_maximum_slope(eq9), half_maximum_slope(ggx_d));
+            assert!((got / want - 1.0).abs() < 0.01 + 2.0 * width * width, "({a},{b},{c}): {got} vs {want}");
+        }
+    }
+}

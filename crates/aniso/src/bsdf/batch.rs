@@ -4,7 +4,7 @@
 use super::Bsdf;
 use super::kernels::{EvalKernel, EvalPdfKernel, PdfKernel, SampleKernel, Shape};
 use crate::error::BatchError;
-use crate::reflection::{Reflection, SchlickLanes, Visit};
+use crate::reflection::{FresnelLanes, Reflection, Visit};
 use crate::simd::{self, Level};
 use crate::soa::{ShadingBatch, Soa3, Soa3Mut, check_length};
 
@@ -14,7 +14,7 @@ struct Run<'a, 'b, const K: usize> {
     level: Level,
     input: &'a ShadingBatch<'b>,
     out: [&'a mut [f32]; K],
-    fresnel: &'a SchlickLanes,
+    fresnel: &'a FresnelLanes,
 }
 
 /// A [`Visit`] for each kernel: the reflection's type picks the monomorphized kernel.

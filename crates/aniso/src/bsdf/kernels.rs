@@ -9,12 +9,12 @@ use crate::frame::{LaneFrame, unit};
 use crate::lane_math::{finite, finite_non_negative, quotient};
 use crate::lanes::{Lanes, V3};
 use crate::point::{Kernel, zero};
-use crate::reflection::{Evaluated, Reflection, SchlickLanes, evaluate};
+use crate::reflection::{Evaluated, FresnelLanes, Reflection, evaluate};
 
 /// A reflection with its Fresnel term, as every kernel evaluates it.
 pub(crate) struct Shape<'a, R> {
     pub(crate) reflection: &'a R,
-    pub(crate) fresnel: &'a SchlickLanes,
+    pub(crate) fresnel: &'a FresnelLanes,
 }
 
 impl<R: Reflection> Shape<'_, R> {

@@ -13,7 +13,8 @@
 //!   GGX's from its visible normals; `pdf = p(h) / (4 |E.h|)`.
 //! - **lobe models** (Ohira's eq. 5): a normalized lobe about the mirror direction of the eye
 //!   (`crate::reflection::mirror`), `f = F(E.h) psi(L) / Z_psi`. Not reciprocal.
-//! - `F` is a conductor's Schlick Fresnel ([`Schlick`], [`Metal`]).
+//! - `F` is a conductor's Fresnel term ([`Fresnel`]: the exact reflectance of a complex
+//!   index of refraction, F82-tint or Schlick; [`Metal`] presets).
 //!
 //! Which model a BSDF holds is the registry's business ([`crate::model`]); this module runs
 //! any of them through `crate::reflection::Reflection`.
@@ -33,7 +34,7 @@ use glam::{DVec3, Vec3};
 use crate::error::ParamError;
 use crate::frame::{Frame, direction};
 use crate::model::{Reflector, Specular};
-use crate::reflection::{Reflection, SchlickLanes, Visit};
+use crate::reflection::{FresnelLanes, Reflection, Visit};
 
 mod batch;
 mod kernels;
@@ -52,17 +53,17 @@ pub use batch::{SampleBatch, SampleOut};
 /// lobe, `(0.1, 4, 40)`, where `f32` rounding moves the half vector), `pdf` 1.8e-3 (a half
 /// vector next to the normal, or from `L` nearly opposite `E` at grazing).
 pub const TOLERANCE: f32 = 5e-3;
-pub use fresnel::{Metal, Schlick};
+pub use fresnel::{ComplexIor, F82Tint, Fresnel, FresnelKind, Metal, Schlick};
 
 /// A conductor BSDF of any model with the BSDF form. Immutable; share it between threads
 /// freely.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Bsdf {
     model: Specular,
-    fresnel: Schlick,
+    fresnel: Fresnel,
     /// The model's shape with its tables, in `f64` and in `f32`.
     reflector: Reflector,
-    fresnel_lanes: SchlickLanes,
+    fresnel_lanes: FresnelLanes,
 }
 
 /// A drawn direction: `light` unit, `pdf` as [`Bsdf::pdf`] gives it, `weight = f |n.L| / pdf`.
@@ -108,14 +109,17 @@ impl Bsdf {
         Ok(Self::with_fresnel(model, Schlick::new(f0)?))
     }
 
-    /// A conductor with the Fresnel term `fresnel`; builds the model's tables.
-    pub fn with_fresnel(model: Specular, fresnel: Schlick) -> Self {
+    /// A conductor with the Fresnel term `fresnel` (any kind, or a [`Schlick`],
+    /// [`ComplexIor`] or [`F82Tint`]); builds the model's tables.
+    pub fn with_fresnel(model: Specular, fresnel: impl Into<Fresnel>) -> Self {
+        let fresnel = fresnel.into();
         Self { model, fresnel, reflector: model.reflector(), fresnel_lanes: fresnel.lanes() }
     }
 
-    /// A conductor of a measured metal ([`Metal::f0`]).
-    pub fn metal(model: Specular, metal: Metal) -> Result<Self, ParamError> {
-        Self::conductor(model, metal.f0())
+    /// A conductor of a measured metal: the exact Fresnel reflectance of its complex index
+    /// of refraction ([`Metal::conductor`]).
+    pub fn metal(model: Specular, metal: Metal) -> Self {
+        Self::with_fresnel(model, metal.conductor())
     }
 
     /// The model.
@@ -124,7 +128,7 @@ impl Bsdf {
     }
 
     /// The Fresnel term.
-    pub fn fresnel(&self) -> &Schlick {
+    pub fn fresnel(&self) -> &Fresnel {
         &self.fresnel
     }
 

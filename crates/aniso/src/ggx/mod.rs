@@ -47,6 +47,41 @@ impl Ggx {
         Ok(Self { alpha_u: check("alpha_u", alpha_u)?, alpha_v: check("alpha_v", alpha_v)? })
     }
 
+    /// The lobe of OpenPBR's `specular_roughness` `r` and `specular_roughness_anisotropy` `a`
+    /// (each in `[0, 1]`), by OpenPBR's mapping `alpha_t = r^2 sqrt(2 / (1 + (1 - a)^2))`,
+    /// `alpha_b = (1 - a) alpha_t` (so that `(alpha_t^2 + alpha_b^2) / 2 = r^4`), each raised to
+    /// at least [`Self::MIN_ALPHA`]. OpenPBR's tangent is its rougher direction, across the
+    /// scratches; aniso's tangent runs along them: `alpha_u = alpha_b`, `alpha_v = alpha_t`.
+    pub fn from_openpbr(roughness: f32, anisotropy: f32) -> Result<Self, ParamError> {
+        for (name, value) in [("roughness", roughness), ("anisotropy", anisotropy)] {
+            if !(value.is_finite() && (0.0..=1.0).contains(&value)) {
+                return Err(ParamError::OutOfRange { model: "OpenPBR", name, value, low: 0.0, high: 1.0 });
+            }
+        }
+        let (r, a) = (f64::from(roughness), f64::from(anisotropy));
+        let alpha_t = r * r * (2.0 / (1.0 + (1.0 - a).powi(2))).sqrt();
+        let alpha_b = (1.0 - a) * alpha_t;
+        let clamp = |alpha: f64| (alpha as f32).max(Self::MIN_ALPHA);
+        Self::new(clamp(alpha_b), clamp(alpha_t))
+    }
+
+    /// The GGX lobe as wide as the microfacet model's, by the half-width at half maximum of
+    /// `D` in facet slope along each axis. Eq. 9 in slope form (`h = (x, y, 1)` scaled) falls to
+    /// half its peak at `x = a/c` along the scratches and `y = b/c` across them; GGX's `D`,
+    /// `1 / (1 + (x/alpha_u)^2 + (y/alpha_v)^2)^2`, at `x = alpha_u sqrt(sqrt 2 - 1)`. So
+    /// `alpha_u = (a/c) / sqrt(sqrt 2 - 1)`, `alpha_v = (b/c) / sqrt(sqrt 2 - 1)` (neglecting
+    /// the factors of `cos(theta_h)`: exact as the widths go to 0), raised to at least
+    /// [`Self::MIN_ALPHA`]. The lobes then differ in their tails: eq. 9 falls as the slope to
+    /// the power -2, GGX as -4.
+    pub fn matched_to(microfacet: &crate::Microfacet) -> Result<Self, ParamError> {
+        let scale = (std::f64::consts::SQRT_2 - 1.0).sqrt();
+        let alpha = |width: f32| {
+            let alpha = f64::from(width) / f64::from(microfacet.c()) / scale;
+            (alpha as f32).clamp(Self::MIN_ALPHA, Self::MAX_ALPHA)
+        };
+        Self::new(alpha(microfacet.a()), alpha(microfacet.b()))
+    }
+
     /// The roughness along the scratches.
     pub fn alpha_u(&self) -> f32 {
         self.alpha_u

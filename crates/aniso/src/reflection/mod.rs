@@ -7,7 +7,7 @@
 //!   `L` sampled by reflecting `E` about a drawn `h`: `pdf = p(h) / (4 E.h)`;
 //! - a [`MirrorLobe`] (a normalized lobe in the frame about the eye's mirror direction) makes
 //!   the lobe of [`mirror`]: `f = F(E.h) lobe(L)`, `L` drawn from the lobe;
-//! - Schlick's Fresnel ([`fresnel`]).
+//! - a conductor's Fresnel term ([`fresnel`]).
 //!
 //! Each form exists twice, side by side: in `f64` (the reference) and in `f32` lanes (run by the
 //! batches at every SIMD level). Vectors are in the frame of section 3 (`u` along the
@@ -23,7 +23,7 @@ pub mod conductor;
 pub mod fresnel;
 pub mod mirror;
 
-pub(crate) use fresnel::SchlickLanes;
+pub(crate) use fresnel::FresnelLanes;
 
 /// A microfacet normal distribution, in `f64` and in lanes.
 pub(crate) trait Distribution {
@@ -102,7 +102,7 @@ pub(crate) struct Evaluated<S: Lanes> {
 #[inline(always)]
 pub(crate) fn evaluate<R: Reflection, S: Lanes, const PDF: bool>(
     reflection: &R,
-    fresnel: &SchlickLanes,
+    fresnel: &FresnelLanes,
     l: V3<S>,
     e: V3<S>,
     ok: S::Mask,

@@ -1,6 +1,8 @@
 //! The BSDF issue's parameter sets, shared by the BSDF test suites.
 
-use aniso::{Ggx, Microfacet, Ohira, Specular};
+use aniso::bsdf::{F82Tint, Fresnel, Schlick};
+use aniso::glam::Vec3;
+use aniso::{Ggx, Metal, Microfacet, Ohira, Specular};
 
 /// Takagi `(a, b, c)`; Ohira gets `(a, b, c/2)` of each.
 pub const PARAMETERS: [(f32, f32, f32); 5] =
@@ -17,4 +19,13 @@ pub fn models() -> Vec<Specular> {
         [Specular::Takagi(m), Specular::Ohira(Ohira::matched_to(&m).unwrap())]
     });
     paper.chain(GGX_PARAMETERS.iter().map(|&(u, v)| Specular::Ggx(Ggx::new(u, v).unwrap()))).collect()
+}
+
+/// One coloured Fresnel term of each kind: Schlick, a measured conductor (gold), F82-tint.
+pub fn fresnel_kinds() -> [Fresnel; 3] {
+    [
+        Schlick::new(Vec3::new(0.9, 0.6, 0.3)).unwrap().into(),
+        Metal::Gold.conductor().into(),
+        F82Tint::new(Vec3::new(0.9, 0.7, 0.5), Vec3::new(0.8, 0.9, 0.6)).unwrap().into(),
+    ]
 }

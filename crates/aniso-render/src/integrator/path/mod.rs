@@ -15,8 +15,8 @@ mod wavefront;
 
 use std::time::{Duration, Instant};
 
-use aniso::glam::Vec3;
-use aniso::{Bsdf, ModelKind};
+use aniso::bsdf::Schlick;
+use aniso::{Bsdf, Fresnel, Metal, ModelKind};
 use rayon::prelude::*;
 
 pub use self::statistics::TileStatistics;
@@ -53,8 +53,8 @@ pub struct PathSettings {
     pub ground: bool,
     /// The ground's albedo.
     pub ground_albedo: f32,
-    /// The conductor's Schlick `F0`.
-    pub f0: Vec3,
+    /// The conductor's Fresnel term (default: Schlick's of aluminium's `F0`).
+    pub fresnel: Fresnel,
     /// Radiance scale of the scene's distant or point light (0: the environment alone).
     pub light_intensity: f32,
     /// The seed of the random numbers.
@@ -73,7 +73,7 @@ impl Default for PathSettings {
             strategy: Strategy::Mis,
             ground: true,
             ground_albedo: 0.18,
-            f0: aniso::Metal::Aluminium.f0(),
+            fresnel: Schlick::new(Metal::Aluminium.f0()).expect("a measured F0 lies in [0, 1]").into(),
             light_intensity: 0.0,
             seed: 0x0061_6e69_736f,
             jitter: true,
@@ -132,8 +132,7 @@ impl Renderer {
                 path.spp, path.max_depth
             )));
         }
-        let bsdf =
-            Bsdf::conductor(settings.models.get(model), path.f0).map_err(|e| RenderError::Setting(e.to_string()))?;
+        let bsdf = Bsdf::with_fresnel(settings.models.get(model), path.fresnel);
         let camera = self.camera(settings)?;
         let (scene, ground) = self.scene_with_ground(path.ground)?;
         let settings = &Settings { light: settings.light.normalized(), ..*settings };
