@@ -1,6 +1,8 @@
-/* Concurrency stress test of libaniso: many threads call every evaluation entry point at once,
- * on shared and on distinct inputs, for a bounded time, and compare every result bit for bit
- * with a single-threaded run; other threads create and free materials meanwhile.
+/* Concurrency stress test of libaniso: many threads call every evaluation entry point at once
+ * (the ABI 1 calls, the registry's aniso_model_eval and a BSDF of aniso_bsdf_new), on shared
+ * and on distinct inputs, for a bounded time, and compare every result bit for bit with a
+ * single-threaded run; other threads create and free materials and BSDFs of every registered
+ * model meanwhile.
  * Usage: stress [THREADS] [MILLISECONDS] [MIN_ROUNDS]: each evaluating thread runs until the
  * time is up and it has done at least MIN_ROUNDS rounds (default 1). */
 #define _POSIX_C_SOURCE 200809L
@@ -23,11 +25,13 @@ typedef struct {
 
 typedef struct {
     float microfacet[N], ohira[N], rgb[3][N], tangent[3][N];
+    float model_takagi[N], model_ohira[N], bsdf_f[3][N], bsdf_pdf[N];
 } Results;
 
 static Inputs shared;
 static Results reference;
 static AnisoMaterial *shared_material;
+static AnisoBsdf *shared_bsdf;
 static double deadline;
 static int failures;
 static long rounds;
@@ -37,6 +41,18 @@ static pthread_mutex_t failures_lock = PTHREAD_MUTEX_INITIALIZER;
 static const AnisoMicrofacetParams micro = {1.0f, 4.0f, 40.0f};
 static const AnisoOhiraParams ohira = {1.0f, 4.0f, 20.0f};
 static const AnisoSpunField spun = {{0.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}};
+
+/* A registry descriptor of up to three parameters. */
+static AnisoModelDesc model_desc(AnisoModel kind, uint32_t count, float p0, float p1, float p2) {
+    AnisoModelDesc d;
+    memset(&d, 0, sizeof d);
+    d.kind = kind;
+    d.parameter_count = count;
+    d.parameters[0] = p0;
+    d.parameters[1] = p1;
+    d.parameters[2] = p2;
+    return d;
+}
 
 static double now(void) {
     struct timespec t;
@@ -66,8 +82,10 @@ static AnisoShadingSoa batch(const Inputs *in, const float *tangent[3]) {
 
 /* Every entry point once over `in`, into `out`, with `material`. Returns 0 on success. */
 static int evaluate(const Inputs *in, const AnisoMaterial *material, Results *out) {
+    const AnisoModelDesc takagi = model_desc(ANISO_MODEL_TAKAGI, 3, micro.a, micro.b, micro.c);
+    const AnisoModelDesc lobe = model_desc(ANISO_MODEL_OHIRA, 3, ohira.p, ohira.q, ohira.r);
     AnisoSoa3 positions, normals;
-    AnisoSoa3Mut tangents, rgb;
+    AnisoSoa3Mut tangents, rgb, f;
     const float *tangent[3];
     AnisoShadingSoa s;
     positions.x = in->positions[0]; positions.y = in->positions[1]; positions.z = in->positions[2];
@@ -80,6 +98,10 @@ static int evaluate(const Inputs *in, const AnisoMaterial *material, Results *ou
     if (aniso_microfacet_eval(&micro, &s, N, out->microfacet) != ANISO_STATUS_OK) return 1;
     if (aniso_ohira_eval(&ohira, &s, N, out->ohira) != ANISO_STATUS_OK) return 1;
     if (aniso_material_shade(material, &s, N, &rgb) != ANISO_STATUS_OK) return 1;
+    if (aniso_model_eval(&takagi, &s, N, out->model_takagi) != ANISO_STATUS_OK) return 1;
+    if (aniso_model_eval(&lobe, &s, N, out->model_ohira) != ANISO_STATUS_OK) return 1;
+    f.x = out->bsdf_f[0]; f.y = out->bsdf_f[1]; f.z = out->bsdf_f[2];
+    if (aniso_bsdf_eval_pdf(shared_bsdf, &s, N, &f, out->bsdf_pdf) != ANISO_STATUS_OK) return 1;
     return 0;
 }
 
@@ -126,6 +148,17 @@ static void *material_churn(void *arg) {
     specular.microfacet = micro;
     while (now() < deadline) {
         AnisoMaterial *m = NULL;
+        AnisoBsdf *b = NULL;
+        AnisoModelInfo info;
+        AnisoModelDesc desc;
+        AnisoFresnelDesc fresnel;
+        /* A BSDF of each registered model in turn, with a measured conductor. */
+        if (aniso_model_info(count % aniso_model_count(), &info) != ANISO_STATUS_OK ||
+            aniso_model_default(info.kind, &desc) != ANISO_STATUS_OK ||
+            aniso_fresnel_metal_conductor(ANISO_METAL_ALUMINIUM + count % ANISO_METAL_BRASS, &fresnel) != ANISO_STATUS_OK ||
+            aniso_bsdf_new(&desc, &fresnel, &b) != ANISO_STATUS_OK || !b)
+            fail("bsdf_new failed");
+        aniso_bsdf_free(b);
         if (aniso_material_new_metal(&specular, colour, &m) != ANISO_STATUS_OK || !m) fail("material_new failed");
         if ((count++ & 15u) == 0 && evaluate(&shared, m, mine)) fail("evaluation with a fresh material failed");
         aniso_material_free(m);
@@ -146,6 +179,12 @@ int main(int argc, char **argv) {
     specular.model = ANISO_MODEL_MICROFACET;
     specular.microfacet = micro;
     if (aniso_material_new_metal(&specular, colour, &shared_material) != ANISO_STATUS_OK) return 2;
+    {
+        const AnisoModelDesc ggx = model_desc(ANISO_MODEL_GGX, 2, 0.05f, 0.3f, 0.0f);
+        AnisoFresnelDesc gold;
+        if (aniso_fresnel_metal_conductor(ANISO_METAL_GOLD, &gold) != ANISO_STATUS_OK) return 2;
+        if (aniso_bsdf_new(&ggx, &gold, &shared_bsdf) != ANISO_STATUS_OK) return 2;
+    }
     fill(&shared, 1u);
     if (evaluate(&shared, shared_material, &reference)) return 2;
     deadline = now() + milliseconds / 1000.0;
@@ -153,6 +192,7 @@ int main(int argc, char **argv) {
         pthread_create(&pool[i], NULL, i < threads - 2 ? evaluator : material_churn, (void *)(size_t)i);
     for (i = 0; i < threads; i++) pthread_join(pool[i], NULL);
     aniso_material_free(shared_material);
+    aniso_bsdf_free(shared_bsdf);
     printf("stress: %d threads for %.0f ms, %ld rounds compared: %ld passed, %d failed\n", threads, milliseconds, rounds,
            rounds - failures, failures);
     if (rounds == 0) {

@@ -11,7 +11,6 @@ use aniso_core::Bsdf;
 use crate::fresnel::{self, AnisoFresnelDesc, AnisoMetal};
 use crate::guard;
 use crate::material::AnisoSpecular;
-use crate::models::write_one;
 use crate::pointers::{self, components, components_mut, read, writable};
 use crate::registry::AnisoModelDesc;
 use crate::soa::{AnisoShadingSoa, AnisoSoa3, AnisoSoa3Mut, AnisoVec3};
@@ -54,7 +53,7 @@ pub struct AnisoSampleOut {
 
 /// Hands a new BSDF to C through `out`, written only here, on success.
 fn publish(out: *mut *mut AnisoBsdf, bsdf: Bsdf) -> Result<(), AnisoStatus> {
-    write_one(out, Box::into_raw(Box::new(AnisoBsdf { bsdf })))
+    pointers::publish(out, AnisoBsdf { bsdf })
 }
 
 /// The body of both constructors: NULL pointers first, then the model kind and parameters,
@@ -151,10 +150,8 @@ pub unsafe extern "C" fn aniso_bsdf_new(
 /// `bsdf` must be NULL or a handle from `aniso_bsdf_new_*` not yet freed.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn aniso_bsdf_free(bsdf: *mut AnisoBsdf) {
-    if !bsdf.is_null() {
-        // SAFETY: made by `Box::into_raw` in `publish`, freed once by the caller's contract.
-        drop(unsafe { Box::from_raw(bsdf) });
-    }
+    // SAFETY: NULL or made by `publish`, freed once by the caller's contract.
+    unsafe { pointers::release(bsdf) }
 }
 
 /// `value[i] = f(L_i, E_i)`, RGB (`value->x` red), per steradian, without the cosine.

@@ -82,8 +82,7 @@ unsafe fn preset(
 
 /// Hands a new material to C through `out`, written only here, on success.
 fn publish(out: *mut *mut AnisoMaterial, material: Material) -> Result<(), AnisoStatus> {
-    writable(out)?;
-    write_one(out, Box::into_raw(Box::new(AnisoMaterial { material })))
+    pointers::publish(out, AnisoMaterial { material })
 }
 
 /// Creates a material from eq. 7's coefficients. On success `*out` receives the handle;
@@ -150,10 +149,8 @@ pub unsafe extern "C" fn aniso_material_new_metal(
 /// `material` must be NULL or a handle from `aniso_material_new*` not yet freed.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn aniso_material_free(material: *mut AnisoMaterial) {
-    if !material.is_null() {
-        // SAFETY: made by `Box::into_raw` in `publish`, freed once by the caller's contract.
-        drop(unsafe { Box::from_raw(material) });
-    }
+    // SAFETY: NULL or made by `publish`, freed once by the caller's contract.
+    unsafe { pointers::release(material) }
 }
 
 /// Eq. 7 for `n` points into linear RGB (`out->x` red, `->y` green, `->z` blue). The

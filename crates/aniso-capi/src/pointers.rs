@@ -117,6 +117,24 @@ pub(crate) unsafe fn shading_batch<'a, const O: usize>(
     Ok((ShadingBatch { normal: soa3(0), tangent: soa3(3), light: soa3(6), view: soa3(9) }, outputs))
 }
 
+/// Hands a new handle's object to C through `out` (checked non-null and aligned): boxed and
+/// written only here, on success; [`release`] frees it.
+pub(crate) fn publish<T>(out: *mut *mut T, value: T) -> Result<(), AnisoStatus> {
+    writable(out)?;
+    crate::models::write_one(out, Box::into_raw(Box::new(value)))
+}
+
+/// Frees a handle made by [`publish`]; NULL is ignored.
+///
+/// # Safety
+/// `handle` must be NULL or from [`publish`] with the same `T`, not yet freed, and not in use.
+pub(crate) unsafe fn release<T>(handle: *mut T) {
+    if !handle.is_null() {
+        // SAFETY: made by `Box::into_raw` in `publish`, freed once by the caller's contract.
+        drop(unsafe { Box::from_raw(handle) });
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

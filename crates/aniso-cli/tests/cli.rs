@@ -160,7 +160,7 @@ fn figures_writes_an_index_and_stays_quiet_off_a_terminal() {
     // The progress bar draws only on a terminal: with stderr piped, nothing is drawn.
     assert!(result.stderr.is_empty(), "unexpected output: {}", String::from_utf8_lossy(&result.stderr));
     let stdout = String::from_utf8_lossy(&result.stdout);
-    assert!(stdout.starts_with("wrote 16 figures") && stdout.contains("index.html"), "{stdout}");
+    assert!(stdout.starts_with("wrote 17 figures") && stdout.contains("index.html"), "{stdout}");
     assert!(out.join("index.html").exists());
     let _ = std::fs::remove_dir_all(&out);
     assert_eq!(aniso(&["figures", "--size", "4"]).status.code(), Some(2));
