@@ -2,7 +2,7 @@
 //! unpolarized reflectance of a complex index of refraction `eta + i k` ([`ComplexIor`]),
 //! Hoffman's F82-tint model ([`F82Tint`], as OpenPBR specifies it), Schlick's approximation
 //! ([`Schlick`]), and presets from measured metals ([`Metal`]). Each in `f64` (the reference)
-//! and in `f32` lanes ([`FresnelLanes`]).
+//! and in `f32` lanes (`FresnelLanes`).
 
 use glam::{DVec3, Vec3};
 
