@@ -2,7 +2,7 @@
 //! model and Ohira's model. Errors are messages with exit code 2.
 //!
 //! This file holds the clap top level and [`run`]; each subcommand is a module with its options
-//! and its work (`render`, `figures`, `compare`, `environment`), and `options` holds the option
+//! and its work (`render`, `figures`, `fit`, `compare`, `environment`), and `options` holds the option
 //! values and parsers they share.
 
 use std::process::ExitCode;
@@ -20,12 +20,14 @@ macro_rules! say {
 mod compare;
 mod environment;
 mod figures;
+mod fit;
 mod options;
 mod render;
 
 pub use compare::CompareArgs;
 pub use environment::EnvironmentArgs;
 pub use figures::FiguresArgs;
+pub use fit::FitArgs;
 pub use render::{RenderArgs, path_settings, render_settings};
 
 /// The command line.
@@ -52,6 +54,13 @@ pub enum Command {
   aniso figures                       # figures/index.html and its images
   aniso figures --out /tmp/figs --size 160 --exr")]
     Figures(FiguresArgs),
+    /// Fit one model to another: the parameters whose BSDF is closest (docs/fit.md).
+    #[command(after_help = "Examples:
+  aniso fit --from ggx --alpha-u 0.1 --alpha-v 0.3 --to takagi
+  aniso fit --from takagi --a 1 --b 4 --c 40          # to Ohira and GGX
+  aniso fit --roughness 0.3 --anisotropy 0.6          # OpenPBR's GGX to Takagi and Ohira
+  aniso fit --table                                   # the table of docs/fit.md")]
+    Fit(FitArgs),
     /// Compare two images of the same size; exit 1 when they differ beyond the tolerance.
     #[command(after_help = "Example:
   aniso compare out/cylinder_microfacet.png out/cpp_host_microfacet.png")]
@@ -74,6 +83,7 @@ where
     let result = aniso::simd::active_level().map_err(|e| e.to_string()).and_then(|_| match cli.command {
         Command::Render(args) => render::render(*args).map(|()| true),
         Command::Figures(args) => figures::figures(args).map(|()| true),
+        Command::Fit(args) => fit::run(args).map(|()| true),
         Command::Compare(args) => compare::compare(args),
         Command::Environment(args) => environment::environment(args).map(|()| true),
     });

@@ -4,8 +4,9 @@
 use std::path::PathBuf;
 
 use aniso::bsdf::{ComplexIor, F82Tint, Schlick};
+use aniso::fit::openpbr;
 use aniso::glam::Vec3;
-use aniso::{Fresnel, Ggx, Metal, ModelSet, Ohira, Specular};
+use aniso::{Fresnel, Metal, ModelSet, Ohira, Rotation, Specular};
 use aniso_render::environment::Environment;
 use aniso_render::integrator::TILE;
 use aniso_render::integrator::path::PathSettings;
@@ -39,13 +40,16 @@ pub struct RenderArgs {
     /// when only Takagi's are given.
     #[command(flatten)]
     parameters: ModelParameters,
-    /// GGX from OpenPBR's `specular_roughness` in [0, 1] (and --anisotropy), by OpenPBR's
-    /// mapping (docs/bsdf.md).
-    #[arg(long, conflicts_with_all = ["alpha-u", "alpha-v"])]
+    /// Every model from OpenPBR's `specular_roughness` in [0, 1] (and --anisotropy): GGX by
+    /// OpenPBR's mapping, Takagi and Ohira by their fit to it (docs/fit.md).
+    #[arg(long)]
     roughness: Option<f32>,
     /// OpenPBR's `specular_roughness_anisotropy` in [0, 1], with --roughness [default: 0].
     #[arg(long, requires = "roughness")]
     anisotropy: Option<f32>,
+    /// Turn the brush direction about the normal by this many degrees (OpenPBR's `rotation`).
+    #[arg(long)]
+    rotation: Option<f32>,
     /// Direction towards a distant light, x,y,z.
     #[arg(long, value_parser = vector, allow_hyphen_values = true)]
     light: Option<Vec3>,
@@ -182,8 +186,13 @@ pub fn render_settings(args: &RenderArgs) -> Result<(SceneKind, Settings), Strin
     settings.height = args.height.unwrap_or(settings.height);
     apply_parameters(&args.parameters, &mut settings.models)?;
     if let Some(roughness) = args.roughness {
-        let ggx = Ggx::from_openpbr(roughness, args.anisotropy.unwrap_or(0.0));
-        settings.models.set(Specular::Ggx(ggx.map_err(|e| format!("--roughness, --anisotropy: {e}"))?));
+        if ModelKind::ALL.iter().any(|&kind| args.parameters.any(kind)) {
+            return Err("--roughness and --anisotropy set every model; drop the models' own parameters".into());
+        }
+        for kind in ModelKind::ALL {
+            let fitted = openpbr(kind, roughness, args.anisotropy.unwrap_or(0.0));
+            settings.models.set(fitted.map_err(|e| format!("--roughness, --anisotropy: {e}"))?.model);
+        }
     }
     if let Some(light) = args.light {
         settings.light = Light::Directional(light);
@@ -239,7 +248,7 @@ fn apply_parameters(given: &ModelParameters, models: &mut ModelSet) -> Result<()
 }
 
 /// `model` with the parameters given for its kind.
-fn with_given(given: &ModelParameters, model: Specular) -> Result<Specular, String> {
+pub(crate) fn with_given(given: &ModelParameters, model: Specular) -> Result<Specular, String> {
     let mut parameters = model.parameters().to_vec();
     for (index, value) in given.of(model.kind()) {
         parameters[index] = value;
@@ -251,7 +260,11 @@ fn with_given(given: &ModelParameters, model: Specular) -> Result<Specular, Stri
 fn prepare(args: &RenderArgs, kind: SceneKind) -> Result<Renderer, String> {
     std::fs::create_dir_all(&args.out)
         .map_err(|e| format!("cannot create output folder {}: {e}", args.out.display()))?;
-    Renderer::new(SceneDescription::new(kind)).map_err(|e| e.to_string())
+    let mut description = SceneDescription::new(kind);
+    if let Some(degrees) = args.rotation {
+        description.rotation = Rotation::degrees(degrees).map_err(|e| format!("--rotation: {e}"))?;
+    }
+    Renderer::new(description).map_err(|e| e.to_string())
 }
 
 /// Writes `display` as `<stem>.png` and, with `--exr`, `linear` as `<stem>.exr`.
@@ -379,6 +392,7 @@ fn render_path(args: RenderArgs) -> Result<(), String> {
 
 #[cfg(test)]
 mod tests {
+    use aniso::Ggx;
     use aniso::bsdf::FresnelKind;
     use clap::Parser;
 
@@ -432,12 +446,34 @@ mod tests {
     }
 
     #[test]
-    fn roughness_and_anisotropy_give_openpbr_s_ggx() {
+    fn roughness_and_anisotropy_set_every_model_through_openpbr_and_the_fit() {
         let (_, settings) = render_settings(&args(&["--roughness", "0.5", "--anisotropy", "0.5"])).unwrap();
-        assert_eq!(settings.models.get(ModelKind::Ggx), Specular::Ggx(Ggx::from_openpbr(0.5, 0.5).unwrap()));
-        let error = render_settings(&args(&["--roughness", "1.5"])).unwrap_err();
-        assert!(error.contains("roughness"), "{error}");
-        assert!(Cli::try_parse_from(["aniso", "render", "--roughness", "0.5", "--alpha-u", "0.1"]).is_err());
+        let ggx = Specular::Ggx(Ggx::from_openpbr(0.5, 0.5).unwrap());
+        assert_eq!(settings.models.get(ModelKind::Ggx), ggx);
+        for kind in [ModelKind::Takagi, ModelKind::Ohira] {
+            assert_eq!(settings.models.get(kind), aniso::fit::fit(&ggx, kind).model, "{kind:?}");
+        }
+        for (bad, needle) in [
+            (&["--roughness", "1.5"][..], "roughness"),
+            (&["--roughness", "0.5", "--anisotropy", "-0.1"][..], "anisotropy"),
+            (&["--roughness", "0.5", "--alpha-u", "0.1"][..], "drop the models' own parameters"),
+            (&["--roughness", "0.5", "--a", "2"][..], "drop the models' own parameters"),
+        ] {
+            let error = render_settings(&args(bad)).unwrap_err();
+            assert!(error.contains(needle), "{bad:?}: {error}");
+        }
         assert!(Cli::try_parse_from(["aniso", "render", "--anisotropy", "0.5"]).is_err());
+    }
+
+    #[test]
+    fn rotation_turns_the_scene_s_brush() {
+        let mut rotated = args(&["--rotation", "90", "--scene", "plate"]);
+        rotated.out = std::env::temp_dir().join("aniso-cli-rotation-test");
+        let renderer = prepare(&rotated, SceneKind::Plate).unwrap();
+        // The plate is brushed along x; turned by 90 degrees about its normal +y (x towards y x x = -z).
+        let tangent = renderer.description().tangent(Vec3::ZERO, Vec3::Y);
+        assert!((tangent - Vec3::new(0.0, 0.0, -1.0)).length() < 1e-6, "{tangent}");
+        rotated.rotation = Some(f32::INFINITY);
+        assert!(prepare(&rotated, SceneKind::Plate).err().unwrap().contains("--rotation"));
     }
 }

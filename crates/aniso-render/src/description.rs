@@ -235,6 +235,7 @@ pub fn parse(text: &str) -> Result<SceneFile, SceneFileError> {
         kind,
         surfaces: revolved(&points, &faces),
         brush,
+        rotation: aniso::Rotation::NONE,
         finish: finish(&entries)?,
         centre: entries.vector("centre")?,
         radius: entries.positive("radius")?,

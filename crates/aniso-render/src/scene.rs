@@ -5,7 +5,7 @@
 use std::f32::consts::TAU;
 
 use aniso::glam::Vec3;
-use aniso::{Brush, Linear, Spiral, Spun, TangentField};
+use aniso::{Brush, Linear, Rotation, Spiral, Spun, TangentField};
 
 use crate::embree::TriangleMesh;
 
@@ -160,6 +160,8 @@ pub struct SceneDescription {
     pub surfaces: Vec<(Surface, Face)>,
     /// The brush pattern of every surface.
     pub brush: Brush,
+    /// A rotation of the brush direction about the normal (OpenPBR's tangent `rotation`).
+    pub rotation: Rotation,
     /// The material.
     pub finish: Finish,
     /// The point the camera looks at.
@@ -199,6 +201,7 @@ impl SceneDescription {
                     &[Face::Top, Face::Other, Face::Side, Face::Other],
                 ),
                 brush: spun,
+                rotation: Rotation::NONE,
                 finish: Finish::Metal(ALUMINIUM),
                 centre: Vec3::new(0.0, -0.3, 0.0),
                 radius: 1.05,
@@ -212,6 +215,7 @@ impl SceneDescription {
                     &[Face::Top, Face::Side, Face::Other],
                 ),
                 brush: Brush::Spiral(Spiral::new(Vec3::ZERO, Vec3::Y, 0.02).expect("valid spiral")),
+                rotation: Rotation::NONE,
                 finish: Finish::Plastic(Vec3::new(0.035, 0.035, 0.04)),
                 centre: Vec3::ZERO,
                 radius: 1.51,
@@ -222,6 +226,7 @@ impl SceneDescription {
                 kind,
                 surfaces: vec![(Surface::Plane { half: 1.0 }, Face::Top)],
                 brush: Brush::Linear(Linear::new(Vec3::X).expect("valid direction")),
+                rotation: Rotation::NONE,
                 finish: Finish::Metal(ALUMINIUM),
                 centre: Vec3::ZERO,
                 radius: 1.42,
@@ -236,10 +241,10 @@ impl SceneDescription {
         self.surfaces.iter().map(|(surface, _)| surface.mesh(&self.constants)).collect()
     }
 
-    /// The brush tangent at a surface point.
+    /// The brush tangent at a surface point, rotated by [`Self::rotation`].
     #[inline]
     pub fn tangent(&self, p: Vec3, normal: Vec3) -> Vec3 {
-        self.brush.tangent(p, normal)
+        self.rotation.apply(self.brush.tangent(p, normal), normal)
     }
 }
 

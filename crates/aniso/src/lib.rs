@@ -43,7 +43,7 @@
 //! `smith` (the shared integrals and tables); `reflection` (what every BSDF shares); the models
 //! `microfacet`, `ohira` and `ggx`, each with its textbook and lane forms; `model` (the
 //! registry of models); `material` (eq. 7); `tangent`, `cylinder`; `batch` (the batch
-//! functions); `bsdf` (the BSDF of any model).
+//! functions); `bsdf` (the BSDF of any model); `fit` (a fit between the models' BSDFs).
 
 #![deny(unsafe_code)]
 
@@ -51,6 +51,7 @@ pub mod batch;
 pub mod bsdf;
 pub mod cylinder;
 pub mod error;
+pub mod fit;
 pub mod frame;
 pub mod ggx;
 mod lane_math;
@@ -73,6 +74,7 @@ pub mod tangent;
 pub use batch::{tangents_batch, unit_tangents_batch, unit_tangents_batch_at};
 pub use bsdf::{Bsdf, BsdfSample, Fresnel, Metal};
 pub use error::{BatchError, ParamError, SimdError};
+pub use fit::Fit;
 pub use frame::Frame;
 pub use ggx::Ggx;
 pub use glam;
@@ -82,4 +84,4 @@ pub use model::{MODELS, ModelInfo, ModelKind, ModelSet, ParameterInfo, Specular}
 pub use ohira::Ohira;
 pub use simd::Level;
 pub use soa::{ShadingBatch, ShadingBuf, Soa3, Soa3Buf, Soa3Mut};
-pub use tangent::{Brush, Explicit, Linear, Spiral, Spun, TangentField};
+pub use tangent::{Brush, Explicit, Linear, Rotation, Spiral, Spun, TangentField};

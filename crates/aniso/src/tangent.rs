@@ -157,6 +157,59 @@ impl TangentField for Brush {
     }
 }
 
+/// A rotation of the brush direction about the normal by a fixed angle, as OpenPBR's and
+/// Blender's tangent `rotation`: positive angles turn the tangent counter-clockwise seen from
+/// above the surface (from `u` towards `normal x u`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rotation {
+    cos: f32,
+    sin: f32,
+}
+
+impl Rotation {
+    /// No rotation: tangents pass through unchanged.
+    pub const NONE: Self = Self { cos: 1.0, sin: 0.0 };
+
+    /// A rotation by `degrees` (finite; any number of turns).
+    pub fn degrees(degrees: f32) -> Result<Self, ParamError> {
+        if !degrees.is_finite() {
+            return Err(ParamError::OutOfRange {
+                model: "tangent",
+                name: "rotation",
+                value: degrees,
+                low: f32::MIN,
+                high: f32::MAX,
+            });
+        }
+        let (sin, cos) = f64::from(degrees).to_radians().sin_cos();
+        Ok(Self { cos: cos as f32, sin: sin as f32 })
+    }
+
+    /// The angle in degrees, in `(-180, 180]`.
+    pub fn to_degrees(&self) -> f32 {
+        f64::from(self.sin).atan2(f64::from(self.cos)).to_degrees() as f32
+    }
+
+    /// `tangent` projected into the plane of `normal` and turned about it: `cos t + sin (n x t)`
+    /// with `n` unit and `t` the projection. Unchanged when this is [`Self::NONE`] or `normal`
+    /// has no direction; zero where the tangent has no part across the normal.
+    #[inline]
+    pub fn apply(&self, tangent: Vec3, normal: Vec3) -> Vec3 {
+        if *self == Self::NONE {
+            return tangent;
+        }
+        let Some(n) = direction(normal) else { return tangent };
+        let across = tangent - n * tangent.dot(n);
+        across * self.cos + n.cross(across) * self.sin
+    }
+}
+
+impl Default for Rotation {
+    fn default() -> Self {
+        Self::NONE
+    }
+}
+
 #[inline(always)]
 fn splat3<S: Lanes>(v: Vec3) -> V3<S> {
     V3 { x: S::splat(v.x), y: S::splat(v.y), z: S::splat(v.z) }
@@ -266,6 +319,21 @@ mod tests {
         }
         let gained = p.length() - 0.5;
         assert!((gained - pitch).abs() < 2e-3, "gained {gained}");
+    }
+
+    #[test]
+    fn rotation_turns_the_tangent_about_the_normal() {
+        let quarter = Rotation::degrees(90.0).unwrap();
+        assert!((quarter.apply(Vec3::X, Vec3::Z) - Vec3::Y).length() < 1e-6);
+        // The part along the normal is dropped; the normal need not be unit.
+        assert!((quarter.apply(Vec3::new(2.0, 0.0, 5.0), Vec3::Z * 3.0) - Vec3::new(0.0, 2.0, 0.0)).length() < 1e-5);
+        let thirty = Rotation::degrees(30.0).unwrap();
+        let (s, c) = 30f32.to_radians().sin_cos();
+        assert!((thirty.apply(Vec3::X, Vec3::Z) - Vec3::new(c, s, 0.0)).length() < 1e-6);
+        assert!((Rotation::degrees(390.0).unwrap().to_degrees() - 30.0).abs() < 1e-4);
+        assert_eq!(Rotation::NONE.apply(Vec3::new(1.0, 2.0, 3.0), Vec3::Z), Vec3::new(1.0, 2.0, 3.0));
+        assert_eq!(quarter.apply(Vec3::X, Vec3::ZERO), Vec3::X);
+        assert!(Rotation::degrees(f32::NAN).unwrap_err().to_string().contains("`rotation`"));
     }
 
     #[test]

@@ -230,6 +230,15 @@ impl Visit for ValuePdf {
     }
 }
 
+impl Reflector {
+    /// `f / F(E.h)` in `f64` for unit local `light` and `view` above the surface: the shape the
+    /// fit between models compares (`crate::fit`).
+    pub(crate) fn value(&self, light: DVec3, view: DVec3) -> f64 {
+        let h = (light + view).normalize();
+        self.visit(ValuePdf { light, view, h, with_pdf: false }).0
+    }
+}
+
 /// A light direction drawn by [`Reflection::sample`] for the BSDF's model.
 struct Sample {
     view: DVec3,
