@@ -5,7 +5,8 @@ reflection models": the paper's microfacet model (eq. 6-9, :class:`Takagi`, also
 :class:`Microfacet`) and Ohira's model (eq. 1-5, :class:`Ohira`), the colour equation (eq. 7,
 :class:`Material`), brush tangent fields (:class:`Spun`, :class:`Spiral`, :class:`Linear`)
 and every model as a physically based BSDF (:class:`Bsdf`), anisotropic GGX (:class:`Ggx`,
-a BSDF only) among them, with a conductor's Fresnel term of any kind (:class:`Fresnel`).
+a BSDF only) among them, with a conductor's Fresnel term of any kind (:class:`Fresnel`),
+and the fit between the models' BSDFs (:func:`fit`, :func:`openpbr`, :class:`Fit`).
 
 Every function takes arrays of shape ``(..., 3)`` of float32 or float64 (broadcast against
 each other, so a single vector may stand for all points) and returns ``(...)`` or
@@ -15,7 +16,8 @@ the GIL released. Vectors need not be unit length; degenerate input gives 0, nev
 
 from __future__ import annotations
 
-from typing import Tuple, Union
+from dataclasses import dataclass
+from typing import Optional, Tuple, Union
 
 import numpy as np
 
@@ -23,7 +25,7 @@ from . import _aniso
 
 __all__ = [
     "Takagi", "Microfacet", "Ohira", "Ggx", "Material", "Spun", "Spiral", "Linear", "Fresnel", "Bsdf", "METALS",
-    "METAL_IOR", "__version__",
+    "METAL_IOR", "Fit", "fit", "openpbr", "fit_residual", "FIT_TAKAGI_C", "FIT_OHIRA_R", "FIT_VIEWS", "__version__",
 ]
 __version__: str = _aniso.__version__
 
@@ -365,3 +367,99 @@ class Bsdf:
         u2 = _scalars(u[..., 1], lead, "u")
         light, pdf, weight = self._bsdf._sample(n, t, v, u1, u2)
         return light.reshape(lead + (3,)), pdf.reshape(lead), weight.reshape(lead + (3,))
+
+
+FIT_TAKAGI_C: float = _aniso.FIT_TAKAGI_C
+"""Takagi's ``c`` in every fitted model (40, the paper's value): the normalized NDF depends only
+on ``c/a`` and ``c/b``."""
+FIT_OHIRA_R: float = _aniso.FIT_OHIRA_R
+"""Ohira's ``r`` in every fitted model (20, ``c/2``): the normalized lobe depends only on ``r/p``
+and ``r/q``."""
+FIT_VIEWS: Tuple[Tuple[float, float], ...] = tuple(tuple(view) for view in _aniso.FIT_VIEWS)
+"""The views a fit's error is averaged over, as (angle from the normal, azimuth from the
+scratches) in degrees."""
+
+_MODEL_CLASSES = {"takagi": Takagi, "ohira": Ohira, "ggx": Ggx}
+
+
+def _wrap(inner: "_aniso.Model") -> _Model:
+    """The Python class of a compiled model: :class:`Takagi`, :class:`Ohira` or :class:`Ggx`."""
+    model = _MODEL_CLASSES[inner.name].__new__(_MODEL_CLASSES[inner.name])
+    model._model = inner
+    return model
+
+
+def _compiled(model, name: str) -> "_aniso.Model":
+    if not isinstance(model, _Model):
+        raise TypeError(f"`{name}` must be an aniso model (Takagi, Ohira or Ggx), got {type(model).__name__}")
+    return model._model
+
+
+def _name(value, name: str) -> str:
+    if not isinstance(value, str):
+        raise TypeError(f"`{name}` must be a model name (a str), got {type(value).__name__}")
+    return value
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class Fit:
+    """The result of a fit between the models (beyond the paper; :func:`fit`, :func:`openpbr`).
+
+    ``residual`` is the relative L2 difference of the cosine-weighted BSDFs (``F = 1``) of the
+    source and :attr:`model`, averaged over the views of :data:`FIT_VIEWS`: 0 for the same
+    lobe, about 1 for lobes that do not overlap. ``converged`` says whether the optimizer
+    converged (when not, ``model`` is the best point it found), ``evaluations`` how many times
+    the error was evaluated, ``at_range_end`` whether a fitted width lies at an end of the range
+    a fit explores (slopes ``6.5e-4..1.28``, GGX's ``alpha`` range): the best within the range,
+    not the unconstrained minimum.
+    """
+
+    model: _Model
+    residual: float
+    converged: bool
+    evaluations: int
+    at_range_end: bool
+
+    @classmethod
+    def _of(cls, inner: "_aniso.Fit") -> "Fit":
+        return cls(_wrap(inner.model), float(inner.residual), bool(inner.converged), int(inner.evaluations),
+                   bool(inner.at_range_end))
+
+    def __repr__(self) -> str:
+        model = f"{type(self.model).__name__}{_short(self.model.parameters)}"
+        return (f"Fit({model}, residual={self.residual:.4g}, converged={self.converged}, "
+                f"evaluations={self.evaluations}, at_range_end={self.at_range_end})")
+
+
+def fit(source: _Model, to: str, start: Optional[_Model] = None) -> Fit:
+    """The model of kind ``to`` (``"takagi"``, ``"ohira"``, ``"ggx"`` or an alias such as
+    ``"microfacet"``) whose BSDF is closest to ``source``'s: the two widths are fitted by
+    Levenberg-Marquardt, from the half-width match or from ``start`` (a model of kind ``to``);
+    Takagi's ``c`` is :data:`FIT_TAKAGI_C` and Ohira's ``r`` :data:`FIT_OHIRA_R` by convention.
+    Runs with the GIL released (about 10-50 ms).
+
+    Raises ``ValueError`` naming ``to`` for an unknown model and ``start`` for one of another
+    kind; ``TypeError`` for a source or start that is not a model.
+    """
+    to = _name(to, "to")
+    inner_start = None if start is None else _compiled(start, "start")
+    return Fit._of(_aniso.fit(_compiled(source, "source"), to, inner_start))
+
+
+def openpbr(model: str, roughness: float, anisotropy: float = 0.0) -> Fit:
+    """The model named ``model`` for OpenPBR's ``specular_roughness`` and
+    ``specular_roughness_anisotropy`` (each in ``[0, 1]``): GGX by OpenPBR's mapping
+    ``alpha_t = r^2 sqrt(2 / (1 + (1 - a)^2))``, ``alpha_b = (1 - a) alpha_t`` (each at least
+    0.001), with ``alpha_u = alpha_b`` along the scratches and ``alpha_v = alpha_t`` (residual 0,
+    no evaluations); Takagi's and Ohira's models by their :func:`fit` to that GGX.
+
+    Raises ``ValueError`` naming ``roughness`` or ``anisotropy`` when one is NaN or outside
+    ``[0, 1]``, and ``model`` for an unknown model.
+    """
+    return Fit._of(_aniso.openpbr(_name(model, "model"), float(roughness), float(anisotropy)))
+
+
+def fit_residual(a: _Model, b: _Model) -> float:
+    """The residual of ``b`` against ``a``, as :attr:`Fit.residual` (not symmetric: the
+    quadrature and the normalization are ``a``'s)."""
+    return float(_aniso.fit_residual(_compiled(a, "a"), _compiled(b, "b")))

@@ -1,6 +1,6 @@
 """Type stubs of aniso (see the package docstring)."""
 
-from typing import Dict, Sequence, Tuple, Union
+from typing import Dict, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -78,3 +78,23 @@ class Bsdf:
     def sample(
         self, normal: _Vectors, tangent: _Vectors, view: _Vectors, u: npt.ArrayLike
     ) -> Tuple[npt.NDArray[np.float32], npt.NDArray[np.float32], npt.NDArray[np.float32]]: ...
+
+FIT_TAKAGI_C: float
+FIT_OHIRA_R: float
+FIT_VIEWS: Tuple[Tuple[float, float], ...]
+
+class Fit:
+    @property
+    def model(self) -> _Model: ...
+    @property
+    def residual(self) -> float: ...
+    @property
+    def converged(self) -> bool: ...
+    @property
+    def evaluations(self) -> int: ...
+    @property
+    def at_range_end(self) -> bool: ...
+
+def fit(source: _Model, to: str, start: Optional[_Model] = None) -> Fit: ...
+def openpbr(model: str, roughness: float, anisotropy: float = 0.0) -> Fit: ...
+def fit_residual(a: _Model, b: _Model) -> float: ...

@@ -1,7 +1,7 @@
 //! The compiled part of the `aniso` Python package: the core crate's batch functions over
 //! numpy arrays of shape `(n, 3)` (`float32`, C-contiguous; the Python layer broadcasts and
 //! converts). Each call copies its inputs once into structure-of-arrays columns, then runs
-//! the batch with the GIL released.
+//! the batch with the GIL released. The fit between the models (`aniso::fit`) is here too.
 
 use aniso::bsdf::{SampleBatch, SampleOut};
 use aniso::glam::Vec3;
@@ -421,6 +421,113 @@ impl Bsdf {
     }
 }
 
+/// The model kind named `name` (a registry name or alias), or a `ValueError` naming the
+/// parameter `parameter` and listing the names.
+fn model_kind(name: &str, parameter: &str) -> PyResult<aniso::ModelKind> {
+    aniso::ModelKind::from_name(name).ok_or_else(|| {
+        let names: Vec<&str> = aniso::ModelKind::ALL.iter().map(|k| k.name()).collect();
+        PyValueError::new_err(format!("`{parameter}`: unknown model `{name}` (expected one of {})", names.join(", ")))
+    })
+}
+
+/// The result of a fit between the models (`aniso::fit`): the fitted model, its residual (the
+/// relative L2 difference of `f cos` averaged over the views), whether the optimizer
+/// converged, and how many times the error was evaluated.
+#[pyclass(module = "aniso._aniso", frozen, subclass)]
+pub struct Fit {
+    inner: aniso::Fit,
+}
+
+#[pymethods]
+impl Fit {
+    /// The fitted model (Takagi's `c` = 40, Ohira's `r` = 20 by convention).
+    #[getter]
+    fn model(&self) -> Model {
+        Model { inner: self.inner.model }
+    }
+
+    /// `sqrt(E)` at the fitted model: 0 for the same lobe, about 1 for lobes that do not overlap.
+    #[getter]
+    fn residual(&self) -> f64 {
+        self.inner.residual
+    }
+
+    /// Whether the optimizer converged; when not, the model is the best point it found.
+    #[getter]
+    fn converged(&self) -> bool {
+        self.inner.converged
+    }
+
+    /// How many times the error was evaluated.
+    #[getter]
+    fn evaluations(&self) -> usize {
+        self.inner.evaluations
+    }
+
+    /// Whether a fitted width lies at an end of the range a fit explores.
+    #[getter]
+    fn at_range_end(&self) -> bool {
+        self.inner.at_range_end()
+    }
+
+    fn __repr__(&self) -> String {
+        let fit = &self.inner;
+        format!(
+            "Fit({} {:?}, residual={:.4}, converged={}, evaluations={}, at_range_end={})",
+            fit.model.kind().name(),
+            fit.model.parameters().to_vec(),
+            fit.residual,
+            fit.converged,
+            fit.evaluations,
+            fit.at_range_end()
+        )
+    }
+}
+
+/// The model of kind `to` closest to `source`'s BSDF, from the half-width match or from
+/// `start` (of kind `to`), with the GIL released.
+#[pyfunction]
+#[pyo3(signature = (source, to, start = None))]
+fn fit(py: Python<'_>, source: &Model, to: &str, start: Option<&Model>) -> PyResult<Fit> {
+    let kind = model_kind(to, "to")?;
+    let source = source.inner;
+    let start = match start {
+        Some(start) if start.inner.kind() != kind => {
+            return Err(PyValueError::new_err(format!(
+                "`start` must be a {} model like `to`, got {}",
+                kind.name(),
+                start.inner.kind().name()
+            )));
+        }
+        Some(start) => Some(start.inner),
+        None => None,
+    };
+    let inner = py.detach(move || match start {
+        Some(start) => aniso::fit::fit_from(&source, &start),
+        None => aniso::fit::fit(&source, kind),
+    });
+    Ok(Fit { inner })
+}
+
+/// The model named `model` for OpenPBR's `specular_roughness` and
+/// `specular_roughness_anisotropy` (each in [0, 1]): GGX by OpenPBR's mapping, the others by
+/// their fit to that GGX, with the GIL released.
+#[pyfunction]
+#[pyo3(signature = (model, roughness, anisotropy = 0.0))]
+fn openpbr(py: Python<'_>, model: &str, roughness: f32, anisotropy: f32) -> PyResult<Fit> {
+    let kind = model_kind(model, "model")?;
+    let inner = py.detach(move || aniso::fit::openpbr(kind, roughness, anisotropy)).map_err(value_error)?;
+    Ok(Fit { inner })
+}
+
+/// The residual of `b` against `a` (not symmetric: the quadrature and the normalization are
+/// `a`'s), with the GIL released.
+#[pyfunction]
+fn fit_residual(py: Python<'_>, a: &Model, b: &Model) -> f64 {
+    let (a, b) = (a.inner, b.inner);
+    py.detach(move || aniso::fit::residual(&a, &b))
+}
+
 /// The compiled module.
 #[pymodule]
 fn _aniso(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -429,6 +536,13 @@ fn _aniso(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Field>()?;
     m.add_class::<Fresnel>()?;
     m.add_class::<Bsdf>()?;
+    m.add_class::<Fit>()?;
+    m.add_function(wrap_pyfunction!(fit, m)?)?;
+    m.add_function(wrap_pyfunction!(openpbr, m)?)?;
+    m.add_function(wrap_pyfunction!(fit_residual, m)?)?;
+    m.add("FIT_TAKAGI_C", aniso::fit::TAKAGI_C)?;
+    m.add("FIT_OHIRA_R", aniso::fit::OHIRA_R)?;
+    m.add("FIT_VIEWS", aniso::fit::VIEWS.to_vec())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -338,3 +338,118 @@ def test_bsdf_fresnel_is_the_fresnel_term_of_the_half_vector():
         f = aniso.Bsdf.with_fresnel(model, fresnel).eval([0, 0, 1], [1, 0, 0], light, view)
         ratio = f[ok] / base[ok]
         assert np.max(np.abs(ratio - fresnel.eval(cos[ok]))) < 2e-5, fresnel
+
+
+# The fit between the models (aniso.fit): its expectations come from the source model itself
+# (a GGX fitted to a GGX), from OpenPBR's published formula, and from the fit's own definition
+# (the optimum is independent of the start and no worse than the half-width match).
+
+HALF_WIDTH_PER_ALPHA = np.sqrt(np.sqrt(2) - 1)  # GGX's D falls to half its peak at alpha sqrt(sqrt 2 - 1)
+
+
+def test_fit_recovers_a_ggx_from_a_far_start():
+    source = aniso.Ggx(0.1, 0.3)
+    fitted = aniso.fit(source, "ggx", start=aniso.Ggx(0.25, 0.12))
+    assert isinstance(fitted.model, aniso.Ggx) and isinstance(fitted, aniso.Fit)
+    assert fitted.model.parameters == pytest.approx((0.1, 0.3), rel=5e-3)
+    assert fitted.residual < 5e-3 and fitted.converged and not fitted.at_range_end
+    assert fitted.evaluations > 0
+    assert aniso.fit_residual(source, source) == 0.0
+
+
+def test_fit_to_takagi_fixes_c_and_does_not_depend_on_the_start():
+    source = aniso.Ggx(0.1, 0.3)
+    fits = [
+        aniso.fit(source, "takagi"),
+        aniso.fit(source, "takagi", start=aniso.Takagi(1, 1, 40)),
+        aniso.fit(source, "microfacet", start=aniso.Takagi(8, 4, 40)),  # the alias, a start across
+    ]
+    for fitted in fits:
+        assert isinstance(fitted.model, aniso.Takagi)
+        assert fitted.model.parameters[2] == 40 == aniso.FIT_TAKAGI_C
+        assert fitted.converged and not fitted.at_range_end
+        assert fitted.model.parameters[:2] == pytest.approx(fits[0].model.parameters[:2], rel=1e-2)
+        assert fitted.residual == pytest.approx(aniso.fit_residual(source, fitted.model), rel=1e-6)
+    a, b, _ = fits[0].model.parameters
+    assert a < b  # the source's rougher direction stays across the scratches
+    # The half-width match, computed here (the half-maximum slope of eq. 9 is a/c, b/c), is
+    # where the fit starts: the optimum is no worse, and strictly better since the tails differ.
+    match = aniso.Takagi(40 * 0.1 * HALF_WIDTH_PER_ALPHA, 40 * 0.3 * HALF_WIDTH_PER_ALPHA, 40)
+    assert fits[0].residual < aniso.fit_residual(source, match)
+    ohira = aniso.fit(source, "ohira")
+    assert isinstance(ohira.model, aniso.Ohira) and ohira.model.parameters[2] == 20 == aniso.FIT_OHIRA_R
+    assert 0 < ohira.residual < 1 and ohira.converged
+
+
+def test_residual_is_zero_for_the_same_lobe_and_near_one_for_disjoint_ones():
+    sharp, wide = aniso.Ggx(0.01, 0.01), aniso.Ggx(1.5, 1.5)
+    assert aniso.fit_residual(sharp, sharp) == 0.0
+    assert 0.9 < aniso.fit_residual(sharp, wide) < 1.1
+    assert 0 < aniso.fit_residual(aniso.Ggx(0.1, 0.3), aniso.Ggx(0.11, 0.3)) < 0.2
+    assert len(aniso.FIT_VIEWS) == 13 and all(0 <= theta < 90 for theta, _ in aniso.FIT_VIEWS)
+
+
+@pytest.mark.parametrize("roughness", [0.0, 0.05, 0.2, 0.5, 0.9, 1.0])
+@pytest.mark.parametrize("anisotropy", [0.0, 0.3, 0.8, 1.0])
+def test_openpbr_ggx_is_openpbrs_formula(roughness, anisotropy):
+    r, a = roughness, anisotropy
+    alpha_t = r**2 * np.sqrt(2 / (1 + (1 - a) ** 2))
+    alpha_b = (1 - a) * alpha_t
+    want = (max(alpha_b, 1e-3), max(alpha_t, 1e-3))  # alpha_u along the scratches, alpha_v across
+    fitted = aniso.openpbr("ggx", r, a)
+    assert isinstance(fitted.model, aniso.Ggx)
+    assert fitted.model.parameters == pytest.approx(want, rel=1e-6)
+    assert fitted.residual == 0 and fitted.converged and fitted.evaluations == 0
+
+
+def test_openpbr_defaults_to_isotropic_and_fits_the_other_models_to_its_ggx():
+    assert aniso.openpbr("ggx", 0.4).model.parameters == pytest.approx((0.16, 0.16), rel=1e-6)
+    ggx = aniso.openpbr("ggx", 0.5, 0.6).model
+    for name, cls in [("takagi", aniso.Takagi), ("ohira", aniso.Ohira)]:
+        fitted = aniso.openpbr(name, 0.5, 0.6)
+        assert isinstance(fitted.model, cls) and fitted.converged and fitted.evaluations > 0
+        direct = aniso.fit(ggx, name)
+        assert fitted.model.parameters == direct.model.parameters and fitted.residual == direct.residual
+
+
+def test_fit_is_frozen_and_says_what_it_found():
+    fitted = aniso.openpbr("takagi", 0.3, 0.3)
+    with pytest.raises(AttributeError):
+        fitted.residual = 0.0  # type: ignore[misc]
+    text = repr(fitted)
+    assert text.startswith("Fit(Takagi(") and "residual=" in text and "converged=True" in text
+    assert f"evaluations={fitted.evaluations}" in text
+    assert repr(aniso._aniso.openpbr("ggx", 0.3, 0.0)).startswith("Fit(ggx [")
+
+
+def test_fit_bad_input_raises_errors_naming_the_parameter():
+    source = aniso.Ggx(0.1, 0.3)
+    for make, name in [
+        (lambda: aniso.openpbr("ggx", 1.5), "`roughness`"),
+        (lambda: aniso.openpbr("takagi", -0.1), "`roughness`"),
+        (lambda: aniso.openpbr("ggx", float("nan")), "`roughness`"),
+        (lambda: aniso.openpbr("ggx", 0.5, float("nan")), "`anisotropy`"),
+        (lambda: aniso.openpbr("ohira", 0.5, 1.01), "`anisotropy`"),
+        (lambda: aniso.openpbr("phong", 0.5), "`model`: unknown model `phong`"),
+        (lambda: aniso.fit(source, "phong"), "`to`: unknown model `phong`"),
+        (lambda: aniso.fit(source, "ggx", start=aniso.Takagi(1, 4, 40)), "`start`"),
+    ]:
+        with pytest.raises(ValueError, match=name):
+            make()
+    for make, name in [
+        (lambda: aniso.fit("ggx", "takagi"), "`source`"),
+        (lambda: aniso.fit(source, aniso.Takagi), "`to`"),
+        (lambda: aniso.fit(source, "ggx", start=(0.1, 0.3)), "`start`"),
+        (lambda: aniso.fit_residual(source, None), "`b`"),
+    ]:
+        with pytest.raises(TypeError, match=name):
+            make()
+
+
+def test_fits_in_many_threads_give_the_single_threaded_result():
+    source = aniso.Ggx(0.08, 0.25)
+    want = aniso.fit(source, "takagi")
+    with concurrent.futures.ThreadPoolExecutor(max_workers=4) as pool:
+        results = list(pool.map(lambda _: aniso.fit(source, "takagi"), range(8)))
+    for got in results:
+        assert got.model.parameters == want.model.parameters and got.residual == want.residual

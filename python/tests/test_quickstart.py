@@ -1,6 +1,6 @@
 """The README's Python and Mitsuba quick starts (python/examples/quickstart*.py, kept equal
-to the README by scripts/check-readme.sh) and docs/python.md's Fresnel example
-(python/examples/fresnel.py) run and give what they say."""
+to the README by scripts/check-readme.sh) and docs/python.md's Fresnel and fit examples
+(python/examples/fresnel.py, fit.py) run and give what they say."""
 
 import importlib.util
 import os
@@ -34,6 +34,14 @@ def test_fresnel_example(capsys):
     f = names["gold"].eval(names["cos"])
     assert f.shape == (4, 3) and f.dtype == np.float64 and np.all((f > 0) & (f <= 1))
     assert names["f"].shape == (3,) and np.all(names["f"] > 0)
+
+
+def test_fit_example(capsys):
+    names = runpy.run_path(str(EXAMPLES / "fit.py"), run_name="__main__")
+    assert capsys.readouterr().out.startswith("Fit(Takagi(")
+    assert names["ggx"].residual == 0 and names["takagi"].converged and names["back"].converged
+    assert names["takagi"].model.parameters[2] == 40
+    assert 0 < names["takagi"].residual < 1
 
 
 @pytest.mark.skipif(importlib.util.find_spec("mitsuba") is None, reason="`make python` installs Mitsuba")

@@ -160,7 +160,7 @@ fn figures_writes_an_index_and_stays_quiet_off_a_terminal() {
     // The progress bar draws only on a terminal: with stderr piped, nothing is drawn.
     assert!(result.stderr.is_empty(), "unexpected output: {}", String::from_utf8_lossy(&result.stderr));
     let stdout = String::from_utf8_lossy(&result.stdout);
-    assert!(stdout.starts_with("wrote 17 figures") && stdout.contains("index.html"), "{stdout}");
+    assert!(stdout.starts_with("wrote 19 figures") && stdout.contains("index.html"), "{stdout}");
     assert!(out.join("index.html").exists());
     let _ = std::fs::remove_dir_all(&out);
     assert_eq!(aniso(&["figures", "--size", "4"]).status.code(), Some(2));
@@ -223,4 +223,32 @@ fn render_path_writes_tone_mapped_png_and_linear_exr_and_refuses_bad_options() {
         assert!(String::from_utf8_lossy(&result.stderr).starts_with("aniso: error: "), "{bad:?}");
     }
     let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn fit_prints_the_fitted_parameters_the_convention_and_the_residual() {
+    let output = aniso(&["fit", "--from", "ggx", "--alpha-u", "0.1", "--alpha-v", "0.3", "--to", "takagi"]);
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(output.status.success(), "{stdout}");
+    let line = stdout.lines().find(|l| l.starts_with("takagi ")).expect("the fitted model's line");
+    assert!(line.contains("c=40.0000") && line.contains("c=40 fixed") && line.contains(" converged "), "{line}");
+    let value = |key: &str| -> f64 {
+        let rest = &line[line.find(&format!(" {key}=")).expect("key") + key.len() + 2..];
+        rest.split_whitespace().next().unwrap().parse().expect("a number")
+    };
+    // The widths lie between the half-width match's and a third of it; the residual in (0, 1).
+    let (a, b, residual) = (value("a"), value("b"), value("residual"));
+    assert!(a > 0.5 && a < 2.6 && b > 1.5 && b < 7.8 && residual > 0.0 && residual < 1.0, "{line}");
+    // Both other models by default, from an OpenPBR source.
+    let output = aniso(&["fit", "--roughness", "0.3", "--anisotropy", "0.6"]);
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert!(
+        stdout.lines().any(|l| l.starts_with("takagi ")) && stdout.lines().any(|l| l.starts_with("ohira ")),
+        "{stdout}"
+    );
+    for bad in [&["fit", "--roughness", "1.5"][..], &["fit", "--from", "takagi", "--alpha-u", "0.1"][..]] {
+        let output = aniso(bad);
+        assert_eq!(output.status.code(), Some(2), "{bad:?}");
+        assert!(String::from_utf8_lossy(&output.stderr).starts_with("aniso: error: "), "{bad:?}");
+    }
 }

@@ -24,8 +24,26 @@ fn index_names_every_figure_and_every_file_decodes_at_its_size() {
     let figures = generate(&out, &options, &mut |_| steps += 1).expect("figures are written");
     assert_eq!(steps as u64, aniso_figures::STEPS);
     let html = std::fs::read_to_string(out.join("index.html")).unwrap();
-    for number in ["10", "15", "16", "17a", "17b", "17c", "17d", "18", "19", "20", "22, 24, 25", "26", "P1", "P2", "P3"]
-    {
+    for number in [
+        "10",
+        "15",
+        "16",
+        "17a",
+        "17b",
+        "17c",
+        "17d",
+        "18",
+        "19",
+        "20",
+        "22, 24, 25",
+        "26",
+        "L1",
+        "L2",
+        "L3",
+        "P1",
+        "P2",
+        "P3",
+    ] {
         assert!(html.contains(&format!("<h2>Figure {number}: ")), "figure {number} is missing from the index");
     }
     assert!(!html.contains("http://") && !html.contains("https://"), "no external resources");
