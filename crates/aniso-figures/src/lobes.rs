@@ -134,7 +134,7 @@ where
 }
 
 /// Writes the figures as SVG and PNG: the lobes at matched widths, then at the fitted
-/// equivalents of each of [`FITTED`].
+/// equivalents of each OpenPBR roughness and anisotropy of `FITTED`.
 pub fn figure(out: &Path, options: &Options) -> Result<Vec<Figure>, FigureError> {
     let samples = options.samples.min(3600);
     fn failed(path: &str) -> impl Fn(aniso::ParamError) -> FigureError + '_ {
