@@ -37,7 +37,7 @@ pub struct FitArgs {
 /// The source model the options give.
 fn source(args: &FitArgs) -> Result<Specular, String> {
     if let Some(roughness) = args.roughness {
-        if ModelKind::ALL.iter().any(|&kind| args.parameters.any(kind)) {
+        if args.parameters.any_model() {
             return Err("--roughness and --anisotropy give the source; drop the model parameters".into());
         }
         let ggx = Ggx::from_openpbr(roughness, args.anisotropy.unwrap_or(0.0));

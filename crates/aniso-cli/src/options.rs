@@ -45,6 +45,11 @@ impl ModelParameters {
     pub(crate) fn any(&self, kind: ModelKind) -> bool {
         self.of(kind).next().is_some()
     }
+
+    /// Whether any parameter of any model was given.
+    pub(crate) fn any_model(&self) -> bool {
+        !self.given.is_empty()
+    }
 }
 
 impl clap::FromArgMatches for ModelParameters {

@@ -186,7 +186,7 @@ pub fn render_settings(args: &RenderArgs) -> Result<(SceneKind, Settings), Strin
     settings.height = args.height.unwrap_or(settings.height);
     apply_parameters(&args.parameters, &mut settings.models)?;
     if let Some(roughness) = args.roughness {
-        if ModelKind::ALL.iter().any(|&kind| args.parameters.any(kind)) {
+        if args.parameters.any_model() {
             return Err("--roughness and --anisotropy set every model; drop the models' own parameters".into());
         }
         for kind in ModelKind::ALL {

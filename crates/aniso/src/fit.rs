@@ -99,9 +99,8 @@ pub fn widths(model: &Specular) -> (f64, f64) {
 
 /// The model of `kind` with these half-widths (see [`widths`]), each clamped to the range a fit
 /// explores; `c` and `r` by convention.
-pub fn with_widths(kind: ModelKind, (along, across): (f64, f64)) -> Specular {
-    let clamp = |width: f64| width.clamp(WIDTH_RANGE.0, WIDTH_RANGE.1);
-    let (along, across) = (clamp(along), clamp(across));
+pub fn with_widths(kind: ModelKind, widths: (f64, f64)) -> Specular {
+    let (along, across) = clamped(widths);
     let built = match kind {
         ModelKind::Takagi => {
             let c = f64::from(TAKAGI_C);
@@ -138,9 +137,9 @@ pub fn fit(source: &Specular, to: ModelKind) -> Fit {
 pub fn fit_from(source: &Specular, start: &Specular) -> Fit {
     let problem = Problem::new(source);
     let kind = start.kind();
-    let (along, across) = widths(start);
-    let x = [along.clamp(WIDTH_RANGE.0, WIDTH_RANGE.1).ln(), across.clamp(WIDTH_RANGE.0, WIDTH_RANGE.1).ln()];
-    let mut evaluate = Evaluation { problem: &problem, kind, count: 0, residuals: Vec::new() };
+    let (along, across) = clamped(widths(start));
+    let mut evaluate = Evaluation::new(&problem, kind);
+    let x = [along.ln(), across.ln()];
     let (x, error, converged) = levenberg_marquardt(&mut evaluate, x);
     Fit { model: model_at(kind, x), residual: error.sqrt(), converged, evaluations: evaluate.count }
 }
@@ -160,8 +159,12 @@ pub fn openpbr(kind: ModelKind, roughness: f32, anisotropy: f32) -> Result<Fit, 
 /// are `a`'s).
 pub fn residual(a: &Specular, b: &Specular) -> f64 {
     let problem = Problem::new(a);
-    let mut evaluate = Evaluation { problem: &problem, kind: b.kind(), count: 0, residuals: Vec::new() };
-    evaluate.error_of(b).sqrt()
+    Evaluation::new(&problem, b.kind()).error_of(b).sqrt()
+}
+
+/// Both widths within the range a fit explores.
+fn clamped((along, across): (f64, f64)) -> (f64, f64) {
+    (along.clamp(WIDTH_RANGE.0, WIDTH_RANGE.1), across.clamp(WIDTH_RANGE.0, WIDTH_RANGE.1))
 }
 
 fn model_at(kind: ModelKind, x: [f64; 2]) -> Specular {
@@ -179,8 +182,7 @@ struct Problem {
 
 impl Problem {
     fn new(source: &Specular) -> Self {
-        let (along, across) = widths(source);
-        let (along, across) = (along.clamp(WIDTH_RANGE.0, WIDTH_RANGE.1), across.clamp(WIDTH_RANGE.0, WIDTH_RANGE.1));
+        let (along, across) = clamped(widths(source));
         let radial: Vec<(f64, f64)> = gauss_legendre(RADIAL_NODES)
             .into_iter()
             .map(|(s, w)| {
@@ -241,7 +243,11 @@ struct Evaluation<'a> {
     residuals: Vec<f64>,
 }
 
-impl Evaluation<'_> {
+impl<'a> Evaluation<'a> {
+    fn new(problem: &'a Problem, kind: ModelKind) -> Self {
+        Self { problem, kind, count: 0, residuals: Vec::new() }
+    }
+
     /// `sqrt(w_i) (g_S - g_T)` at the model of widths `exp(x)`, into `self.residuals`; returns
     /// their sum of squares, `E`.
     fn at(&mut self, x: [f64; 2]) -> f64 {
