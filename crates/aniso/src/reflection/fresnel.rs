@@ -26,7 +26,6 @@ impl Fresnel {
     /// `F(cos)` per channel for the cosine between the eye and the facet normal (clamped to
     /// `[0, 1]`).
     pub fn eval(&self, cos: f64) -> DVec3 {
-        let cos = cos.clamp(0.0, 1.0);
         match self {
             Self::Schlick(schlick) => schlick.eval(cos),
             Self::Conductor(ior) => ior.eval(cos),
@@ -177,9 +176,14 @@ impl Schlick {
     /// `F(cos)`, `cos` clamped to `[0, 1]`.
     #[inline]
     pub fn eval(&self, cos: f64) -> DVec3 {
-        let m = (1.0 - cos.clamp(0.0, 1.0)).powi(5);
-        self.f0 + (DVec3::ONE - self.f0) * m
+        schlick_f64(self.f0, cos.clamp(0.0, 1.0))
     }
+}
+
+/// Schlick's `F0 + (1 - F0)(1 - cos)^5` in `f64`, for `cos` in `[0, 1]` (the lanes: `schlick`).
+#[inline]
+fn schlick_f64(f0: DVec3, cos: f64) -> DVec3 {
+    f0 + (DVec3::ONE - f0) * (1.0 - cos).powi(5)
 }
 
 /// The unpolarized Fresnel reflectance of a conductor with the complex index of refraction
@@ -272,8 +276,7 @@ impl F82Tint {
     /// `F0` and the tint, each component finite and in `[0, 1]`.
     pub fn new(f0: Vec3, tint: Vec3) -> Result<Self, ParamError> {
         let (f0, tint) = (unit_colour("F0", f0)?, unit_colour("tint", tint)?);
-        let schlick = f0 + (DVec3::ONE - f0) * (1.0 - F82_COS).powi(5);
-        let a = schlick * (DVec3::ONE - tint) / (F82_COS * (1.0 - F82_COS).powi(6));
+        let a = schlick_f64(f0, F82_COS) * (DVec3::ONE - tint) / (F82_COS * (1.0 - F82_COS).powi(6));
         Ok(Self { f0, tint, a })
     }
 
@@ -292,8 +295,7 @@ impl F82Tint {
     /// conductor above Schlick's curve there keeps tint 1).
     pub fn matching(ior: &ComplexIor) -> Self {
         let f0 = ior.eval(1.0);
-        let schlick = f0 + (DVec3::ONE - f0) * (1.0 - F82_COS).powi(5);
-        let tint = (ior.eval(F82_COS) / schlick).clamp(DVec3::ZERO, DVec3::ONE);
+        let tint = (ior.eval(F82_COS) / schlick_f64(f0, F82_COS)).clamp(DVec3::ZERO, DVec3::ONE);
         Self::new(f0.as_vec3(), tint.as_vec3()).expect("F0 and tint of a conductor lie in [0, 1]")
     }
 
