@@ -128,6 +128,10 @@ typedef struct AnisoFresnelDesc {
   float parameters[ANISO_MAX_FRESNEL_PARAMETERS];
 } AnisoFresnelDesc;
 
+// Options of `aniso_bsdf_new_with_flags`: `ANISO_BSDF_FLAG_*` or-ed together, 0 for the
+// defaults. Values are never reused.
+typedef uint32_t AnisoBsdfFlags;
+
 // `n` read-only 3-vectors: `x[i]`, `y[i]`, `z[i]`. Each array holds `n` floats, 4-byte aligned.
 typedef struct AnisoSoa3 {
   // x components.
@@ -278,7 +282,7 @@ typedef struct AnisoModelInfo {
 // it was built with) and `struct_size` (at least the size it knows) before using the rest.
 // Later versions only append fields, within ABI 1: 0.2 appended the `bsdf_*` entries up to
 // `bsdf_eval_pdf`, 0.3 the model registry's entries from `model_count` to `bsdf_new`, 0.4
-// `fresnel_metal_conductor`. A host
+// `fresnel_metal_conductor` and `bsdf_new_with_flags`. A host
 // uses a field only when `struct_size` covers it.
 typedef struct AnisoPlugin {
   // `ANISO_ABI_VERSION` of the library.
@@ -411,7 +415,17 @@ typedef struct AnisoPlugin {
                           struct AnisoBsdf**);
   // `aniso_fresnel_metal_conductor`.
   AnisoStatus (*fresnel_metal_conductor)(AnisoMetal, struct AnisoFresnelDesc*);
+  // `aniso_bsdf_new_with_flags`.
+  AnisoStatus (*bsdf_new_with_flags)(const struct AnisoModelDesc*,
+                                     const struct AnisoFresnelDesc*,
+                                     AnisoBsdfFlags,
+                                     struct AnisoBsdf**);
 } AnisoPlugin;
+
+// Draw Takagi's facet normals with density `D cos(theta_h)`, the paper-exact sampler (no
+// tables, unbounded weights at grazing views), instead of its visible normals. GGX keeps its
+// visible normals and Ohira's lobe has no facets: for them the flag changes nothing.
+#define ANISO_BSDF_FLAG_SAMPLE_DISTRIBUTION (1 << 0)
 
 // Schlick's `F = F0 + (1 - F0) (1 - cos)^5`; parameters `F0` red, green, blue, each in
 // `[0, 1]` (`parameter_count` 3).
@@ -527,10 +541,11 @@ AnisoStatus aniso_bsdf_new_metal(const struct AnisoSpecular *model,
                                  struct AnisoBsdf **out);
 
 // A conductor BSDF of the model `*model` (any model with the BSDF form) with the Fresnel
-// term `*fresnel`; it builds the model's tables. On success `*out` receives the handle; on
-// any error `*out` is untouched. Errors, checked in this order: a NULL `model`, `fresnel` or
-// `out`: `NULL_POINTER`; an unknown model or Fresnel kind, or a parameter count other than
-// the kind's: `INVALID_ARGUMENT`; parameters out of their domain: `INVALID_PARAMETERS`.
+// term `*fresnel` and the default options (`aniso_bsdf_new_with_flags` with 0); it builds
+// the model's tables. On success `*out` receives the handle; on any error `*out` is
+// untouched. Errors, checked in this order: a NULL `model`, `fresnel` or `out`:
+// `NULL_POINTER`; an unknown model or Fresnel kind, or a parameter count other than the
+// kind's: `INVALID_ARGUMENT`; parameters out of their domain: `INVALID_PARAMETERS`.
 // Thread-safe.
 //
 // # Safety
@@ -538,6 +553,16 @@ AnisoStatus aniso_bsdf_new_metal(const struct AnisoSpecular *model,
 AnisoStatus aniso_bsdf_new(const struct AnisoModelDesc *model,
                            const struct AnisoFresnelDesc *fresnel,
                            struct AnisoBsdf **out);
+
+// `aniso_bsdf_new` with the options `flags` (`ANISO_BSDF_FLAG_*`); a flag this library does
+// not know is `INVALID_ARGUMENT`, checked after the NULL pointers.
+//
+// # Safety
+// `model`, `fresnel` and `out` must be NULL or valid.
+AnisoStatus aniso_bsdf_new_with_flags(const struct AnisoModelDesc *model,
+                                      const struct AnisoFresnelDesc *fresnel,
+                                      AnisoBsdfFlags flags,
+                                      struct AnisoBsdf **out);
 
 // Releases a BSDF. NULL is accepted and ignored. Not concurrently with its use.
 //

@@ -3,9 +3,9 @@
 //! single-point functions in a loop, the plain alternative), `scalar` (the lane form at one
 //! lane) and `simd` (the lane form at the best level of this CPU).
 
-use aniso::bsdf::{F82Tint, Fresnel, SampleBatch, SampleOut};
+use aniso::bsdf::{F82Tint, Fresnel, SampleBatch, SampleOut, Schlick};
 use aniso::glam::Vec3;
-use aniso::{Bsdf, Level, ModelKind, Soa3Buf};
+use aniso::{Bsdf, BsdfOptions, FacetSampling, Level, ModelKind, Soa3Buf};
 use aniso_benches::Points;
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 
@@ -74,6 +74,26 @@ fn bsdf(c: &mut Criterion) {
             });
         }
     }
+    // Takagi's paper-exact D cos sampler beside its default visible normals: no tables to build,
+    // a cheaper draw, unbounded weights.
+    let takagi = ModelKind::Takagi.paper_model();
+    let options = BsdfOptions::default().with_sampling(FacetSampling::Distribution);
+    group.throughput(Throughput::Elements(1));
+    group.bench_function(BenchmarkId::new("takagi_distribution_new", 1), |b| {
+        b.iter(|| Bsdf::with_options(std::hint::black_box(takagi), Schlick::new(Vec3::ONE).expect("valid"), options))
+    });
+    let paper = Bsdf::with_options(takagi, Schlick::new(Vec3::new(0.95, 0.64, 0.54)).expect("valid"), options);
+    group.throughput(Throughput::Elements(length as u64));
+    let (mut light, mut weight, mut pdf) = (Soa3Buf::zeros(length), Soa3Buf::zeros(length), vec![0.0f32; length]);
+    group.bench_function(BenchmarkId::new("takagi_distribution_pdf", "simd"), |b| {
+        b.iter(|| paper.pdf_batch_at(Level::best(), std::hint::black_box(&batch), &mut pdf).expect("ok"))
+    });
+    group.bench_function(BenchmarkId::new("takagi_distribution_sample", "simd"), |b| {
+        b.iter(|| {
+            let out = SampleOut { light: light.as_soa_mut(), pdf: &mut pdf, weight: weight.as_soa_mut() };
+            paper.sample_batch_at(Level::best(), std::hint::black_box(&input), out).expect("ok")
+        })
+    });
     // The exact conductor and F82-tint in place of Schlick: the Fresnel term's own cost.
     let gold = aniso::Metal::Gold.conductor();
     let fresnels: [(&str, Fresnel); 2] = [("conductor", gold.into()), ("f82", F82Tint::matching(&gold).into())];

@@ -1170,6 +1170,25 @@ static void check_bsdf_registry(BsdfPoints *b) {
     CHECK(aniso_bsdf_new(&bad_model, &unknown_fresnel, &untouched) == ANISO_STATUS_INVALID_ARGUMENT);
     CHECK(aniso_bsdf_new(&bad_model, &short_fresnel, &untouched) == ANISO_STATUS_INVALID_ARGUMENT);
     CHECK(aniso_bsdf_new(&bad_model, &too_bright, &untouched) == ANISO_STATUS_INVALID_PARAMETERS);
+    /* Flags: 0 is aniso_bsdf_new bit for bit; the D cos sampler draws other directions with the
+     * same f; an unknown flag is refused after the NULL pointers. */
+    {
+        AnisoBsdf *visible = NULL, *paper = NULL;
+        CHECK(aniso_bsdf_new_with_flags(&takagi, &white, 0u, &visible) == ANISO_STATUS_OK && visible != NULL);
+        CHECK(aniso_bsdf_new_with_flags(&takagi, &white, ANISO_BSDF_FLAG_SAMPLE_DISTRIBUTION, &paper) == ANISO_STATUS_OK
+              && paper != NULL);
+        CHECK(aniso_bsdf_eval(visible, &b->in, M, &b->value) == ANISO_STATUS_OK);
+        CHECK(aniso_bsdf_eval(paper, &b->in, M, &back) == ANISO_STATUS_OK);
+        CHECK(memcmp(gr, b->fr, sizeof gr) == 0 && memcmp(gg, b->fg, sizeof gg) == 0 && memcmp(gb, b->fb, sizeof gb) == 0);
+        CHECK(aniso_bsdf_pdf(visible, &b->in, M, gr) == ANISO_STATUS_OK);
+        CHECK(aniso_bsdf_pdf(paper, &b->in, M, gg) == ANISO_STATUS_OK);
+        CHECK(memcmp(gr, gg, sizeof gr) != 0);
+        aniso_bsdf_free(visible);
+        aniso_bsdf_free(paper);
+        CHECK(aniso_bsdf_new_with_flags(&takagi, &white, 1u << 31, &untouched) == ANISO_STATUS_INVALID_ARGUMENT);
+        CHECK(aniso_bsdf_new_with_flags(&takagi, &white, 1u << 31, NULL) == ANISO_STATUS_NULL_POINTER);
+        CHECK(aniso_bsdf_new_with_flags(&bad_model, &white, 1u << 1, &untouched) == ANISO_STATUS_INVALID_ARGUMENT);
+    }
     CHECK(untouched == (AnisoBsdf *)&passed);
 }
 
@@ -1205,9 +1224,10 @@ static void check_plugin(const Points *p) {
     CHECK(plugin->model_find == aniso_model_find && plugin->model_default == aniso_model_default);
     CHECK(plugin->model_eval == aniso_model_eval && plugin->model_eval_one == aniso_model_eval_one);
     CHECK(plugin->fresnel_metal == aniso_fresnel_metal && plugin->bsdf_new == aniso_bsdf_new);
-    /* 0.4's field. */
-    CHECK(plugin->struct_size >= offsetof(AnisoPlugin, fresnel_metal_conductor) + sizeof plugin->fresnel_metal_conductor);
+    /* 0.4's fields. */
+    CHECK(plugin->struct_size >= offsetof(AnisoPlugin, bsdf_new_with_flags) + sizeof plugin->bsdf_new_with_flags);
     CHECK(plugin->fresnel_metal_conductor == aniso_fresnel_metal_conductor);
+    CHECK(plugin->bsdf_new_with_flags == aniso_bsdf_new_with_flags);
     CHECK(plugin->model_count() == aniso_model_count());
     {
         const AnisoModelDesc takagi = model_desc(ANISO_MODEL_TAKAGI, 3, 1.0f, 4.0f, 40.0f);

@@ -336,16 +336,24 @@ class Bsdf:
         return cls(_aniso.Bsdf.conductor(model._model, tuple(float(c) for c in f0)))
 
     @classmethod
-    def with_fresnel(cls, model: _Model, fresnel: Fresnel) -> "Bsdf":
-        """A conductor with the Fresnel term ``fresnel`` of any kind."""
+    def with_fresnel(cls, model: _Model, fresnel: Fresnel, sample_visible: bool = True) -> "Bsdf":
+        """A conductor with the Fresnel term ``fresnel`` of any kind. ``sample_visible=False``
+        draws Takagi's facet normals with density ``D cos`` (the paper-exact sampler) instead of
+        its visible normals, as Mitsuba's ``roughconductor`` names the choice; GGX always
+        samples its visible normals and Ohira's lobe has no facets."""
         if not isinstance(fresnel, Fresnel):
             raise TypeError(f"`fresnel` must be an aniso.Fresnel, got {type(fresnel).__name__}")
-        return cls(_aniso.Bsdf.with_fresnel(model._model, fresnel._fresnel))
+        return cls(_aniso.Bsdf.with_fresnel(model._model, fresnel._fresnel, bool(sample_visible)))
 
     @property
     def fresnel(self) -> Fresnel:
         """Its Fresnel term."""
         return Fresnel(self._bsdf.fresnel)
+
+    @property
+    def sample_visible(self) -> bool:
+        """Whether the facet normals are drawn from the visible normals."""
+        return self._bsdf.sample_visible
 
     def eval(self, normal, tangent, light, view) -> np.ndarray:
         """``f(L, E)``, RGB per steradian without the cosine, shape ``(..., 3)``."""

@@ -32,7 +32,10 @@ Parameters (unset ones take the registry's defaults):
 
   ``F = 1`` when none is given (``material: 'none'``, ``roughconductor``'s default);
 - ``specular_reflectance`` (default 1): a factor on ``f`` and the sample weight, as in
-  ``roughconductor``.
+  ``roughconductor``;
+- ``sample_visible`` (default true), as in ``roughconductor``: false draws ``aniso_takagi``'s
+  facet normals with density ``D cos`` (the paper-exact sampler) instead of its visible
+  normals; ``aniso_ggx`` always samples its visible normals.
 
 Colours (``eta``, ``k``, ``f0``, ``specular_reflectance``) are a float, a ``"r g b"`` string,
 or an ``rgb`` value (``<rgb>`` in XML, ``{"type": "rgb", "value": [...]}`` or a
@@ -168,7 +171,8 @@ def register() -> None:
             self.parameters = _parameters(props, name)
             self.fresnel = _fresnel(props)
             self.reflectance = _specular_reflectance(props)
-            self.bsdf = aniso.Bsdf.with_fresnel(model(*self.parameters), self.fresnel)
+            sample_visible = bool(props.get("sample_visible", True))
+            self.bsdf = aniso.Bsdf.with_fresnel(model(*self.parameters), self.fresnel, sample_visible)
             flags = mi.BSDFFlags.GlossyReflection | mi.BSDFFlags.FrontSide | mi.BSDFFlags.Anisotropic
             self.m_components = [flags]
             self.m_flags = flags

@@ -5,7 +5,7 @@
 
 use aniso::bsdf::{SampleBatch, SampleOut};
 use aniso::glam::Vec3;
-use aniso::{ShadingBuf, Soa3Buf};
+use aniso::{BsdfOptions, FacetSampling, ShadingBuf, Soa3Buf};
 use numpy::ndarray::ArrayView2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::exceptions::{PyTypeError, PyValueError};
@@ -345,10 +345,21 @@ impl Bsdf {
         Ok(Self { inner: aniso::Bsdf::metal(model.inner, metal(name)?) })
     }
 
-    /// A conductor with any Fresnel term.
+    /// A conductor with any Fresnel term. `sample_visible=False` draws Takagi's facet normals
+    /// with density `D cos` (the paper-exact sampler) instead of its visible normals, as
+    /// Mitsuba's `roughconductor` names the choice; GGX always samples its visible normals.
     #[staticmethod]
-    fn with_fresnel(model: &Model, fresnel: &Fresnel) -> Self {
-        Self { inner: aniso::Bsdf::with_fresnel(model.inner, fresnel.inner) }
+    #[pyo3(signature = (model, fresnel, sample_visible = true))]
+    fn with_fresnel(model: &Model, fresnel: &Fresnel, sample_visible: bool) -> Self {
+        let sampling = if sample_visible { FacetSampling::VisibleNormals } else { FacetSampling::Distribution };
+        let options = BsdfOptions::default().with_sampling(sampling);
+        Self { inner: aniso::Bsdf::with_options(model.inner, fresnel.inner, options) }
+    }
+
+    /// Whether the facet normals are drawn from the visible normals.
+    #[getter]
+    fn sample_visible(&self) -> bool {
+        self.inner.options().sampling == FacetSampling::VisibleNormals
     }
 
     /// Its Fresnel term.

@@ -248,6 +248,19 @@ def test_bsdf_sampling_is_consistent_and_conserves_energy():
     assert set(aniso.METALS) == names and set(aniso.METAL_IOR) == names
 
 
+def test_takagi_samples_visible_normals_unless_told_not_to():
+    model, white = aniso.Microfacet(1, 4, 40), aniso.Fresnel.schlick((1.0, 1.0, 1.0))
+    visible, paper = aniso.Bsdf.with_fresnel(model, white), aniso.Bsdf.with_fresnel(model, white, sample_visible=False)
+    assert visible.sample_visible and not paper.sample_visible
+    view = np.array([np.sin(np.radians(80)), 0.0, np.cos(np.radians(80))])
+    u = RNG.random((100000, 2))
+    largest = [b.sample([0, 0, 1], [1, 0, 0], view, u)[2][:, 0].max() for b in (visible, paper)]
+    # Visible normals bound the weight near G2 / G1 <= 1; D cos sampling reaches about 20 here.
+    assert largest[0] <= 1.3 and largest[1] > 5.0, largest
+    means = [b.sample([0, 0, 1], [1, 0, 0], view, u)[2][:, 0].mean() for b in (visible, paper)]
+    assert abs(means[0] - means[1]) < 0.02, means
+
+
 def test_many_threads_at_once_give_the_single_threaded_results(points):
     n, t, l, e = points
     m = aniso.Microfacet(1, 4, 40)

@@ -40,7 +40,8 @@ def test_mitsuba_chi_square(name, params):
     for wi in ([0.0, 0.0, 1.0], [0.6, 0.2, float(np.sqrt(1 - 0.4))]):
         sample_func, pdf_func = BSDFAdapter(name, xml(params), wi=wi)
         test = ChiSquareTest(domain=SphericalDomain(), sample_func=sample_func, pdf_func=pdf_func, sample_dim=3)
-        assert test.run(), test.messages
+        # A family-wise significance of 1% over every case and view (Sidak's correction).
+        assert test.run(test_count=2 * len(CASES)), test.messages
 
 
 @pytest.mark.parametrize("name,params", CASES[:1] + CASES[3:4] + CASES[6:7])

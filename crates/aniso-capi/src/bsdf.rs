@@ -6,7 +6,7 @@
 //! is below the surface (both models), so that the integral of `pdf` equals the share of
 //! successful samples. Degenerate input gives `f = 0`, `pdf = 0` and a failed sample.
 
-use aniso_core::Bsdf;
+use aniso_core::{Bsdf, BsdfOptions, FacetSampling};
 
 use crate::fresnel::{self, AnisoFresnelDesc, AnisoMetal};
 use crate::guard;
@@ -14,7 +14,7 @@ use crate::material::AnisoSpecular;
 use crate::pointers::{self, components, components_mut, read, writable};
 use crate::registry::AnisoModelDesc;
 use crate::soa::{AnisoShadingSoa, AnisoSoa3, AnisoSoa3Mut, AnisoVec3};
-use crate::status::{self, AnisoStatus};
+use crate::status::{self, ANISO_STATUS_INVALID_ARGUMENT, AnisoStatus};
 
 /// An immutable BSDF. Create with `aniso_bsdf_new_*`, release with `aniso_bsdf_free`; it may
 /// be used from many threads at once.
@@ -117,11 +117,22 @@ pub unsafe extern "C" fn aniso_bsdf_new_metal(
     unsafe { construct(model, out, make) }
 }
 
+/// Options of `aniso_bsdf_new_with_flags`: `ANISO_BSDF_FLAG_*` or-ed together, 0 for the
+/// defaults. Values are never reused.
+pub type AnisoBsdfFlags = u32;
+/// Draw Takagi's facet normals with density `D cos(theta_h)`, the paper-exact sampler (no
+/// tables, unbounded weights at grazing views), instead of its visible normals. GGX keeps its
+/// visible normals and Ohira's lobe has no facets: for them the flag changes nothing.
+pub const ANISO_BSDF_FLAG_SAMPLE_DISTRIBUTION: AnisoBsdfFlags = 1 << 0;
+/// Every flag this library knows.
+const KNOWN_FLAGS: AnisoBsdfFlags = ANISO_BSDF_FLAG_SAMPLE_DISTRIBUTION;
+
 /// A conductor BSDF of the model `*model` (any model with the BSDF form) with the Fresnel
-/// term `*fresnel`; it builds the model's tables. On success `*out` receives the handle; on
-/// any error `*out` is untouched. Errors, checked in this order: a NULL `model`, `fresnel` or
-/// `out`: `NULL_POINTER`; an unknown model or Fresnel kind, or a parameter count other than
-/// the kind's: `INVALID_ARGUMENT`; parameters out of their domain: `INVALID_PARAMETERS`.
+/// term `*fresnel` and the default options (`aniso_bsdf_new_with_flags` with 0); it builds
+/// the model's tables. On success `*out` receives the handle; on any error `*out` is
+/// untouched. Errors, checked in this order: a NULL `model`, `fresnel` or `out`:
+/// `NULL_POINTER`; an unknown model or Fresnel kind, or a parameter count other than the
+/// kind's: `INVALID_ARGUMENT`; parameters out of their domain: `INVALID_PARAMETERS`.
 /// Thread-safe.
 ///
 /// # Safety
@@ -132,15 +143,39 @@ pub unsafe extern "C" fn aniso_bsdf_new(
     fresnel: *const AnisoFresnelDesc,
     out: *mut *mut AnisoBsdf,
 ) -> AnisoStatus {
+    // SAFETY: the caller's contract.
+    unsafe { aniso_bsdf_new_with_flags(model, fresnel, 0, out) }
+}
+
+/// `aniso_bsdf_new` with the options `flags` (`ANISO_BSDF_FLAG_*`); a flag this library does
+/// not know is `INVALID_ARGUMENT`, checked after the NULL pointers.
+///
+/// # Safety
+/// `model`, `fresnel` and `out` must be NULL or valid.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn aniso_bsdf_new_with_flags(
+    model: *const AnisoModelDesc,
+    fresnel: *const AnisoFresnelDesc,
+    flags: AnisoBsdfFlags,
+    out: *mut *mut AnisoBsdf,
+) -> AnisoStatus {
     guard::status(|| {
         // SAFETY: the caller's contract.
         let (model, fresnel) = unsafe { (read(model)?, read(fresnel)?) };
         writable(out)?;
+        if flags & !KNOWN_FLAGS != 0 {
+            return Err(ANISO_STATUS_INVALID_ARGUMENT);
+        }
         // Both kinds and counts before either's parameters.
         model.kind()?;
         fresnel.check_kind()?;
         let (model, fresnel) = (model.model()?, fresnel.fresnel()?);
-        publish(out, Bsdf::with_fresnel(model, fresnel))
+        let sampling = if flags & ANISO_BSDF_FLAG_SAMPLE_DISTRIBUTION != 0 {
+            FacetSampling::Distribution
+        } else {
+            FacetSampling::VisibleNormals
+        };
+        publish(out, Bsdf::with_options(model, fresnel, BsdfOptions::default().with_sampling(sampling)))
     })
 }
 

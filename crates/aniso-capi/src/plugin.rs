@@ -3,7 +3,7 @@
 
 use std::ffi::c_char;
 
-use crate::bsdf::{AnisoBsdf, AnisoSampleOut, AnisoSampleSoa};
+use crate::bsdf::{AnisoBsdf, AnisoBsdfFlags, AnisoSampleOut, AnisoSampleSoa};
 use crate::fresnel::{AnisoFresnelDesc, AnisoMetal};
 use crate::material::{AnisoMaterial, AnisoMaterialDesc, AnisoSpecular};
 use crate::models::{AnisoMicrofacetParams, AnisoOhiraParams};
@@ -17,7 +17,7 @@ use crate::version::ANISO_ABI_VERSION;
 /// it was built with) and `struct_size` (at least the size it knows) before using the rest.
 /// Later versions only append fields, within ABI 1: 0.2 appended the `bsdf_*` entries up to
 /// `bsdf_eval_pdf`, 0.3 the model registry's entries from `model_count` to `bsdf_new`, 0.4
-/// `fresnel_metal_conductor`. A host
+/// `fresnel_metal_conductor` and `bsdf_new_with_flags`. A host
 /// uses a field only when `struct_size` covers it.
 #[repr(C)]
 pub struct AnisoPlugin {
@@ -149,6 +149,13 @@ pub struct AnisoPlugin {
         unsafe extern "C" fn(*const AnisoModelDesc, *const AnisoFresnelDesc, *mut *mut AnisoBsdf) -> AnisoStatus,
     /// `aniso_fresnel_metal_conductor`.
     pub fresnel_metal_conductor: unsafe extern "C" fn(AnisoMetal, *mut AnisoFresnelDesc) -> AnisoStatus,
+    /// `aniso_bsdf_new_with_flags`.
+    pub bsdf_new_with_flags: unsafe extern "C" fn(
+        *const AnisoModelDesc,
+        *const AnisoFresnelDesc,
+        AnisoBsdfFlags,
+        *mut *mut AnisoBsdf,
+    ) -> AnisoStatus,
 }
 
 // SAFETY: the table is immutable and its pointers refer to static text and functions.
@@ -189,6 +196,7 @@ static PLUGIN: AnisoPlugin = AnisoPlugin {
     fresnel_metal: crate::fresnel::aniso_fresnel_metal,
     bsdf_new: crate::bsdf::aniso_bsdf_new,
     fresnel_metal_conductor: crate::fresnel::aniso_fresnel_metal_conductor,
+    bsdf_new_with_flags: crate::bsdf::aniso_bsdf_new_with_flags,
 };
 
 /// The plugin table: static, immutable, never NULL. Thread-safe.

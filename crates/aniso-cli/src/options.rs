@@ -119,6 +119,24 @@ pub(crate) enum Ground {
     Off,
 }
 
+/// `--facet-sampling`: how the path tracer draws Takagi's facet normals.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub(crate) enum FacetSamplingChoice {
+    /// From the visible normals (bounded weights).
+    Visible,
+    /// With density `D cos`, the paper-exact sampler.
+    Distribution,
+}
+
+impl From<FacetSamplingChoice> for aniso::FacetSampling {
+    fn from(choice: FacetSamplingChoice) -> Self {
+        match choice {
+            FacetSamplingChoice::Visible => Self::VisibleNormals,
+            FacetSamplingChoice::Distribution => Self::Distribution,
+        }
+    }
+}
+
 /// `--fresnel`: the kinds of `aniso::bsdf::FresnelKind`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub(crate) enum FresnelChoice {

@@ -14,8 +14,8 @@ use aniso_render::output::{write_exr, write_png, write_side_by_side};
 use aniso_render::{Image, Light, ModelKind, Output, Renderer, SceneDescription, SceneKind, Settings, description};
 
 use crate::options::{
-    FresnelChoice, Ground, Integrator, MetalChoice, ModelChoice, ModelParameters, colour, model_parser, scene_parser,
-    vector,
+    FacetSamplingChoice, FresnelChoice, Ground, Integrator, MetalChoice, ModelChoice, ModelParameters, colour,
+    model_parser, scene_parser, vector,
 };
 
 /// The options of `aniso render`.
@@ -114,6 +114,10 @@ pub struct RenderArgs {
     /// Path tracing: a diffuse ground under the object.
     #[arg(long, value_enum, default_value_t = Ground::On)]
     ground: Ground,
+    /// Path tracing: how Takagi's facet normals are drawn (`distribution`: the paper-exact
+    /// `D cos` sampler).
+    #[arg(long, value_enum, default_value_t = FacetSamplingChoice::Visible)]
+    facet_sampling: FacetSamplingChoice,
     /// Path tracing: radiance of the scene's distant or point light (0: the environment only).
     #[arg(long, default_value_t = 0.0)]
     light_intensity: f32,
@@ -125,6 +129,7 @@ pub fn path_settings(args: &RenderArgs) -> Result<(PathSettings, Environment), S
         spp: args.spp,
         max_depth: args.max_depth,
         ground: args.ground == Ground::On,
+        sampling: args.facet_sampling.into(),
         ..Default::default()
     };
     if path.spp == 0 || path.max_depth == 0 {

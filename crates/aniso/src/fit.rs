@@ -21,6 +21,7 @@
 
 use glam::DVec3;
 
+use crate::bsdf::FacetSampling;
 use crate::ggx::Ggx;
 use crate::lobe::gauss_legendre;
 use crate::microfacet::Microfacet;
@@ -230,7 +231,7 @@ impl Problem {
 
     /// `f cos(theta_L)` of `model` (`F = 1`) at every point, by the BSDF's `f64` reference.
     fn f_cos(&self, model: &Specular) -> Vec<f64> {
-        let reflector = model.reflector();
+        let reflector = model.reflector(FacetSampling::Distribution);
         self.points.iter().map(|&(l, e)| reflector.value(l, e) * l.z).collect()
     }
 }

@@ -143,19 +143,38 @@ impl AzimuthTable {
     pub(crate) fn sample(&self, u: f64) -> (f64, f64) {
         let scaled = (u.clamp(0.0, 1.0) * 4.0).min(4.0 - 1e-12);
         let quadrant = scaled as usize;
-        let target = (scaled - quadrant as f64) * self.cdf[BINS];
-        let bin = self.cdf.partition_point(|&c| c <= target).clamp(1, BINS) - 1;
-        let mass = self.cdf[bin + 1] - self.cdf[bin];
-        let within = if mass > 0.0 { ((target - self.cdf[bin]) / mass).clamp(0.0, 1.0) } else { 0.5 };
-        let psi = FRAC_PI_2 / BINS as f64 * (bin as f64 + within);
-        let az = (self.a * psi.sin()).atan2(self.b * psi.cos());
-        let (sin, cos) = az.sin_cos();
+        let (cos, sin) = self.sample_in_quadrant(scaled - quadrant as f64);
         match quadrant {
             0 => (cos, sin),
             1 => (-cos, sin),
             2 => (-cos, -sin),
             _ => (cos, -sin),
         }
+    }
+
+    /// The azimuth in the first quadrant whose share of the quadrant's mass is `fraction`
+    /// (in `[0, 1]`), as `(cos, sin)`.
+    pub(crate) fn sample_in_quadrant(&self, fraction: f64) -> (f64, f64) {
+        let target = fraction.clamp(0.0, 1.0) * self.cdf[BINS];
+        let bin = self.cdf.partition_point(|&c| c <= target).clamp(1, BINS) - 1;
+        let mass = self.cdf[bin + 1] - self.cdf[bin];
+        let within = if mass > 0.0 { ((target - self.cdf[bin]) / mass).clamp(0.0, 1.0) } else { 0.5 };
+        let psi = FRAC_PI_2 / BINS as f64 * (bin as f64 + within);
+        let az = (self.a * psi.sin()).atan2(self.b * psi.cos());
+        let (sin, cos) = az.sin_cos();
+        (cos, sin)
+    }
+
+    /// The inverse of [`Self::sample_in_quadrant`] for a direction with tangent components
+    /// `along`, `across` (their signs ignored): its azimuth's share of the quadrant's mass.
+    pub(crate) fn fraction(&self, along: f64, across: f64) -> f64 {
+        let psi = (self.b * across.abs()).atan2(self.a * along.abs());
+        let width = FRAC_PI_2 / BINS as f64;
+        let scaled = psi / width;
+        let bin = (scaled as usize).min(BINS - 1);
+        let within = (scaled - bin as f64).clamp(0.0, 1.0);
+        let mass = self.cdf[bin + 1] - self.cdf[bin];
+        ((self.cdf[bin] + within * mass) / self.cdf[BINS]).clamp(0.0, 1.0)
     }
 
     /// The density per radian with which [`Self::sample`] draws the azimuth of a direction
@@ -277,6 +296,18 @@ pub(crate) mod lanes {
             let psi = atan2_positive(splat::<S>(self.b) * across.abs(), splat::<S>(self.a) * along.abs());
             let bin = floor(psi * splat((1.0 / BIN_WIDTH) as f32)).min(splat((BINS - 1) as f32));
             quotient(S::gather(&self.density, bin), k2)
+        }
+
+        /// [`Self::density`] and the azimuth's share of its quadrant's mass (the inverse of the
+        /// bin and `psi` [`Self::sample`] draws), from one angle.
+        #[inline(always)]
+        pub(crate) fn density_and_fraction<S: Lanes>(&self, along: S, across: S, k2: S) -> (S, S) {
+            let psi = atan2_positive(splat::<S>(self.b) * across.abs(), splat::<S>(self.a) * along.abs());
+            let scaled = psi * splat((1.0 / BIN_WIDTH) as f32);
+            let bin = floor(scaled).min(splat((BINS - 1) as f32));
+            let (start, mass) = S::gather_pair(&self.start_mass, bin + bin);
+            let within = (scaled - bin).max(zero()).min(splat(1.0));
+            (quotient(S::gather(&self.density, bin), k2), within.mul_add(mass, start).min(splat(1.0)))
         }
 
         /// An azimuth drawn with `u` ([`Self::sample`]) and the lobe's `k^2` there.

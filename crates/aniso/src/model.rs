@@ -9,6 +9,7 @@
 
 use glam::Vec3;
 
+use crate::bsdf::FacetSampling;
 use crate::error::ParamError;
 use crate::frame::Frame;
 use crate::ggx::{Ggx, GgxDistribution};
@@ -357,10 +358,14 @@ impl Specular {
         }
     }
 
-    /// The model's BSDF shape with its tables.
-    pub(crate) fn reflector(&self) -> Reflector {
+    /// The model's BSDF shape with its tables, its facet normals drawn by `sampling` (Takagi's;
+    /// GGX draws its visible normals in closed form, Ohira's lobe has no facets).
+    pub(crate) fn reflector(&self, sampling: FacetSampling) -> Reflector {
         match self {
-            Self::Takagi(model) => Reflector::Takagi(Conductor(TakagiDistribution::new(model))),
+            Self::Takagi(model) => {
+                let visible = sampling == FacetSampling::VisibleNormals;
+                Reflector::Takagi(Conductor(TakagiDistribution::new(model, visible)))
+            }
             Self::Ohira(model) => Reflector::Ohira(AboutMirror(OhiraMirrorLobe::new(model))),
             Self::Ggx(model) => Reflector::Ggx(Conductor(GgxDistribution::new(model))),
         }

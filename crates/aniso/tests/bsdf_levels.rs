@@ -202,9 +202,12 @@ fn samples_are_consistent_with_the_eval_and_pdf_batches() {
                     pdf[i],
                     batch_pdf[i]
                 );
-                let want = f.get(i) * l.dot(normal) / pdf[i];
+                let cos = l.dot(normal);
+                let want = f.get(i) * cos / pdf[i];
+                // The kernel's cosine is the light's local z in its own frame: the two roundings
+                // differ by a few 1e-8 absolute, which matters for grazing lights.
                 assert!(
-                    (w - want).abs().max_element() <= 1e-4 * want.max_element(),
+                    (w - want).abs().max_element() <= (1e-4 + 1e-7 / cos) * want.max_element(),
                     "{level} point {i}: {w} vs {want}"
                 );
             }

@@ -9,8 +9,10 @@
 //!
 //! - **microfacet models** (Takagi's eq. 9 as an NDF, GGX): the conductor of
 //!   `crate::reflection::conductor`, `f = F(E.h) D(h) G2(L, E) / (4 |n.L| |n.E|)`, Smith's
-//!   height-correlated `G2`. Reciprocal. Takagi's `h` is drawn with density `D cos(theta_h)`,
-//!   GGX's from its visible normals; `pdf = p(h) / (4 |E.h|)`.
+//!   height-correlated `G2`. Reciprocal. `h` is drawn from the visible normals (density close to
+//!   `<E,h>+ D(h) G1(E) / E.z`, weights close to `G2 / G1(E) <= 1`: GGX's in closed form,
+//!   Takagi's from per-BSDF tables), or for Takagi with the paper-exact density `D cos(theta_h)`
+//!   ([`FacetSampling`]); `pdf = p(h) / (4 |E.h|)`.
 //! - **lobe models** (Ohira's eq. 5): a normalized lobe about the mirror direction of the eye
 //!   (`crate::reflection::mirror`), `f = F(E.h) psi(L) / Z_psi`. Not reciprocal.
 //! - `F` is a conductor's Fresnel term ([`Fresnel`]: the exact reflectance of a complex
@@ -55,12 +57,44 @@ pub use batch::{SampleBatch, SampleOut};
 pub const TOLERANCE: f32 = 5e-3;
 pub use fresnel::{ComplexIor, F82Tint, Fresnel, FresnelKind, Metal, Schlick};
 
+/// How a microfacet BSDF draws its facet normal `h`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum FacetSampling {
+    /// From the visible normals, density `<E,h>+ D(h) G1(E) / E.z` (Heitz and d'Eon 2014): a
+    /// sample's weight is `F G2 / G1(E) <= 1`. GGX's in closed form; Takagi's from per-BSDF
+    /// tables over the exact `D cos` sampler, within their resolution (weights up to about
+    /// 1.1, see `docs/bsdf.md`).
+    #[default]
+    VisibleNormals,
+    /// With density `D(h) cos(theta_h)`: the paper-exact sampler of Takagi's NDF, no tables,
+    /// unbounded weights at grazing views. GGX keeps its visible normals; Ohira's lobe has
+    /// no facets.
+    Distribution,
+}
+
+/// A BSDF's options beyond its model and Fresnel term; [`Default`] is what
+/// [`Bsdf::conductor`] and [`Bsdf::with_fresnel`] use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[non_exhaustive]
+pub struct BsdfOptions {
+    /// How the facet normal is drawn.
+    pub sampling: FacetSampling,
+}
+
+impl BsdfOptions {
+    /// These options with `sampling`.
+    pub fn with_sampling(self, sampling: FacetSampling) -> Self {
+        Self { sampling, ..self }
+    }
+}
+
 /// A conductor BSDF of any model with the BSDF form. Immutable; share it between threads
 /// freely.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Bsdf {
     model: Specular,
     fresnel: Fresnel,
+    options: BsdfOptions,
     /// The model's shape with its tables, in `f64` and in `f32`.
     reflector: Reflector,
     fresnel_lanes: FresnelLanes,
@@ -112,8 +146,15 @@ impl Bsdf {
     /// A conductor with the Fresnel term `fresnel` (any kind, or a [`Schlick`],
     /// [`ComplexIor`] or [`F82Tint`]); builds the model's tables.
     pub fn with_fresnel(model: Specular, fresnel: impl Into<Fresnel>) -> Self {
+        Self::with_options(model, fresnel, BsdfOptions::default())
+    }
+
+    /// A conductor with the Fresnel term `fresnel` and `options`; builds the model's tables
+    /// (for Takagi's visible normals, 45 tables of 64 x 32 cells, about 0.4 MB).
+    pub fn with_options(model: Specular, fresnel: impl Into<Fresnel>, options: BsdfOptions) -> Self {
         let fresnel = fresnel.into();
-        Self { model, fresnel, reflector: model.reflector(), fresnel_lanes: fresnel.lanes() }
+        let reflector = model.reflector(options.sampling);
+        Self { model, fresnel, options, reflector, fresnel_lanes: fresnel.lanes() }
     }
 
     /// A conductor of a measured metal: the exact Fresnel reflectance of its complex index
@@ -130,6 +171,11 @@ impl Bsdf {
     /// The Fresnel term.
     pub fn fresnel(&self) -> &Fresnel {
         &self.fresnel
+    }
+
+    /// The options.
+    pub fn options(&self) -> BsdfOptions {
+        self.options
     }
 
     /// `f(L, E)` and, when `with_pdf`, `pdf(L | E)`, for unit local `light` and `view`.

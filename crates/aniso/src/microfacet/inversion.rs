@@ -153,7 +153,7 @@ impl Sweep for StartBuild {
 /// `C = e (x + t^2 S(w))`, `1 - w = (k^2 y + x^2) (1 + x)^2 / D^2` (`S` as in [`s_series`]).
 /// Returns `C`, `x` and `k^2 y + x^2 = 1 + m y`.
 #[inline(always)]
-fn microfacet_partial_from_pole<S: Lanes>(k2: S, m: S, y: S) -> (S, S, S) {
+pub(crate) fn microfacet_partial_from_pole<S: Lanes>(k2: S, m: S, y: S) -> (S, S, S) {
     let one = splat::<S>(1.0);
     let x = (one - y).max(zero()).sqrt();
     let q = k2 * y + x * x;

@@ -18,6 +18,7 @@ pub(crate) mod distribution;
 mod inversion;
 pub mod ndf;
 mod smith_table;
+mod visible;
 
 pub use ndf::TakagiNdf;
 

@@ -16,7 +16,7 @@ mod wavefront;
 use std::time::{Duration, Instant};
 
 use aniso::bsdf::Schlick;
-use aniso::{Bsdf, Fresnel, Metal, ModelKind};
+use aniso::{Bsdf, BsdfOptions, FacetSampling, Fresnel, Metal, ModelKind};
 use rayon::prelude::*;
 
 pub use self::statistics::TileStatistics;
@@ -55,6 +55,8 @@ pub struct PathSettings {
     pub ground_albedo: f32,
     /// The conductor's Fresnel term (default: Schlick's of aluminium's `F0`).
     pub fresnel: Fresnel,
+    /// How the conductor draws its facet normals (default: its visible normals).
+    pub sampling: FacetSampling,
     /// Radiance scale of the scene's distant or point light (0: the environment alone).
     pub light_intensity: f32,
     /// The seed of the random numbers.
@@ -74,6 +76,7 @@ impl Default for PathSettings {
             ground: true,
             ground_albedo: 0.18,
             fresnel: Schlick::new(Metal::Aluminium.f0()).expect("a measured F0 lies in [0, 1]").into(),
+            sampling: FacetSampling::VisibleNormals,
             light_intensity: 0.0,
             seed: 0x0061_6e69_736f,
             jitter: true,
@@ -132,7 +135,8 @@ impl Renderer {
                 path.spp, path.max_depth
             )));
         }
-        let bsdf = Bsdf::with_fresnel(settings.models.get(model), path.fresnel);
+        let options = BsdfOptions::default().with_sampling(path.sampling);
+        let bsdf = Bsdf::with_options(settings.models.get(model), path.fresnel, options);
         let camera = self.camera(settings)?;
         let (scene, ground) = self.scene_with_ground(path.ground)?;
         let settings = &Settings { light: settings.light.normalized(), ..*settings };
