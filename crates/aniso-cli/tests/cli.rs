@@ -185,7 +185,8 @@ fn render_path_writes_tone_mapped_png_and_linear_exr_and_refuses_bad_options() {
     for file in ["cylinder_microfacet_path.png", "cylinder_ohira_path.exr", "cylinder_path_compare.png"] {
         assert!(out.join(file).exists(), "{file} missing");
     }
-    // The EXR is linear and an environment file works: render lit by the EXR just written.
+    // The EXR is linear and an environment file works: render lit by the EXR just written
+    // (with Takagi's paper-exact D cos sampler).
     let env = out.join("cylinder_ohira_path.exr");
     let lit = aniso(&[
         "render",
@@ -205,6 +206,8 @@ fn render_path_writes_tone_mapped_png_and_linear_exr_and_refuses_bad_options() {
         "gold",
         "--ground",
         "off",
+        "--facet-sampling",
+        "distribution",
         "--out",
         dir,
     ]);
