@@ -4,8 +4,8 @@
 //! against exact visible-normal sampling's, computed here by quadrature of eq. 9 written out in
 //! `f64`: `int <E,h>+ phi(h) [2 (E.h) h_z < E_z] dw_h / int <E,h>+ phi(h) dw_h` (the
 //! normalization of `D` and `G1(E)` drop out). The paper-exact `D cos` sampler's figures are
-//! printed beside (`cargo test --test visible_normals -- --nocapture`). The goals are
-//! 1.25 and 1%; the measured worst cases are 1.284 and 1.8% (`docs/bsdf.md`).
+//! printed beside (`cargo test --test visible_normals -- --nocapture`). Exact visible normals
+//! would meet 1.25 and 1%; the tables' worst cases are 1.284 and 1.8% (`docs/bsdf.md`).
 
 use aniso::bsdf::{SampleBatch, SampleOut, Schlick};
 use aniso::glam::Vec3;

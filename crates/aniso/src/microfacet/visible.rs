@@ -129,8 +129,8 @@ impl VisibleNormals {
     /// The tables of `ndf`.
     pub(crate) fn new(ndf: &TakagiNdf) -> Self {
         let edges: Vec<f32> = (0..=ROWS).map(|j| row_edge(j) as f32).collect();
-        // The base map's nodes in the first quadrant: cell corners, then cell centres, each
-        // as `h` and the factor `D / p_base dt`-Jacobian `3 t^2` (0 at the horizon, t = 0).
+        // A node of the base map in the first quadrant: `h` and the factor `D / p_base` times
+        // the Jacobian `3 t^2` of `u2 = t^3` (0 at the horizon, t = 0).
         let node = |fraction: f64, t: f64| -> (DVec3, f64) {
             if t <= 0.0 {
                 return (DVec3::X, 0.0);
