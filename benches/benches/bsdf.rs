@@ -5,7 +5,7 @@
 
 use aniso::bsdf::{F82Tint, Fresnel, SampleBatch, SampleOut, Schlick};
 use aniso::glam::Vec3;
-use aniso::{Bsdf, BsdfOptions, FacetSampling, Level, ModelKind, Soa3Buf};
+use aniso::{Bsdf, BsdfOptions, FacetSampling, Level, ModelKind, Scattering, Soa3Buf};
 use aniso_benches::Points;
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 
@@ -94,6 +94,32 @@ fn bsdf(c: &mut Criterion) {
             paper.sample_batch_at(Level::best(), std::hint::black_box(&input), out).expect("ok")
         })
     });
+    // The energy compensation of Takagi and GGX: its albedo table at creation, then the mixture.
+    let compensated = BsdfOptions::default().with_scattering(Scattering::Compensated);
+    for kind in [ModelKind::Takagi, ModelKind::Ggx] {
+        let (name, model) = (kind.name(), kind.paper_model());
+        group.throughput(Throughput::Elements(1));
+        group.bench_function(BenchmarkId::new(format!("{name}_compensated_new"), 1), |b| {
+            b.iter(|| {
+                Bsdf::with_options(std::hint::black_box(model), Schlick::new(Vec3::ONE).expect("valid"), compensated)
+            })
+        });
+        let bsdf = Bsdf::with_options(model, Schlick::new(Vec3::new(0.95, 0.64, 0.54)).expect("valid"), compensated);
+        group.throughput(Throughput::Elements(length as u64));
+        let mut value = Soa3Buf::zeros(length);
+        group.bench_function(BenchmarkId::new(format!("{name}_compensated_eval"), "simd"), |b| {
+            b.iter(|| bsdf.eval_batch_at(Level::best(), std::hint::black_box(&batch), value.as_soa_mut()).expect("ok"))
+        });
+        group.bench_function(BenchmarkId::new(format!("{name}_compensated_pdf"), "simd"), |b| {
+            b.iter(|| bsdf.pdf_batch_at(Level::best(), std::hint::black_box(&batch), &mut pdf).expect("ok"))
+        });
+        group.bench_function(BenchmarkId::new(format!("{name}_compensated_sample"), "simd"), |b| {
+            b.iter(|| {
+                let out = SampleOut { light: light.as_soa_mut(), pdf: &mut pdf, weight: weight.as_soa_mut() };
+                bsdf.sample_batch_at(Level::best(), std::hint::black_box(&input), out).expect("ok")
+            })
+        });
+    }
     // The exact conductor and F82-tint in place of Schlick: the Fresnel term's own cost.
     let gold = aniso::Metal::Gold.conductor();
     let fresnels: [(&str, Fresnel); 2] = [("conductor", gold.into()), ("f82", F82Tint::matching(&gold).into())];

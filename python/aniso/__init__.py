@@ -336,14 +336,21 @@ class Bsdf:
         return cls(_aniso.Bsdf.conductor(model._model, tuple(float(c) for c in f0)))
 
     @classmethod
-    def with_fresnel(cls, model: _Model, fresnel: Fresnel, sample_visible: bool = True) -> "Bsdf":
+    def with_fresnel(
+        cls, model: _Model, fresnel: Fresnel, sample_visible: bool = True, energy_compensation: bool = False
+    ) -> "Bsdf":
         """A conductor with the Fresnel term ``fresnel`` of any kind. ``sample_visible=False``
         draws Takagi's facet normals with density ``D cos`` (the paper-exact sampler) instead of
         its visible normals, as Mitsuba's ``roughconductor`` names the choice; GGX always
-        samples its visible normals and Ohira's lobe has no facets."""
+        samples its visible normals and Ohira's lobe has no facets. ``energy_compensation=True``
+        adds the lobe that keeps the energy of multiple scattering between facets (Takagi and
+        GGX: with ``F = 1`` the albedo is 1; Ohira's lobe is left as it is)."""
         if not isinstance(fresnel, Fresnel):
             raise TypeError(f"`fresnel` must be an aniso.Fresnel, got {type(fresnel).__name__}")
-        return cls(_aniso.Bsdf.with_fresnel(model._model, fresnel._fresnel, bool(sample_visible)))
+        inner = _aniso.Bsdf.with_fresnel(
+            model._model, fresnel._fresnel, bool(sample_visible), bool(energy_compensation)
+        )
+        return cls(inner)
 
     @property
     def fresnel(self) -> Fresnel:
@@ -354,6 +361,11 @@ class Bsdf:
     def sample_visible(self) -> bool:
         """Whether the facet normals are drawn from the visible normals."""
         return self._bsdf.sample_visible
+
+    @property
+    def energy_compensation(self) -> bool:
+        """Whether the energy of multiple scattering between facets is compensated."""
+        return self._bsdf.energy_compensation
 
     def eval(self, normal, tangent, light, view) -> np.ndarray:
         """``f(L, E)``, RGB per steradian without the cosine, shape ``(..., 3)``."""

@@ -35,7 +35,9 @@ Parameters (unset ones take the registry's defaults):
   ``roughconductor``;
 - ``sample_visible`` (default true), as in ``roughconductor``: false draws ``aniso_takagi``'s
   facet normals with density ``D cos`` (the paper-exact sampler) instead of its visible
-  normals; ``aniso_ggx`` always samples its visible normals.
+  normals; ``aniso_ggx`` always samples its visible normals;
+- ``energy_compensation`` (default false): adds the lobe that keeps the energy of multiple
+  scattering between facets (``aniso_takagi``, ``aniso_ggx``; ``aniso_ohira`` has no facets).
 
 Colours (``eta``, ``k``, ``f0``, ``specular_reflectance``) are a float, a ``"r g b"`` string,
 or an ``rgb`` value (``<rgb>`` in XML, ``{"type": "rgb", "value": [...]}`` or a
@@ -172,7 +174,8 @@ def register() -> None:
             self.fresnel = _fresnel(props)
             self.reflectance = _specular_reflectance(props)
             sample_visible = bool(props.get("sample_visible", True))
-            self.bsdf = aniso.Bsdf.with_fresnel(model(*self.parameters), self.fresnel, sample_visible)
+            compensation = bool(props.get("energy_compensation", False))
+            self.bsdf = aniso.Bsdf.with_fresnel(model(*self.parameters), self.fresnel, sample_visible, compensation)
             flags = mi.BSDFFlags.GlossyReflection | mi.BSDFFlags.FrontSide | mi.BSDFFlags.Anisotropic
             self.m_components = [flags]
             self.m_flags = flags

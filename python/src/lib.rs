@@ -5,7 +5,7 @@
 
 use aniso::bsdf::{SampleBatch, SampleOut};
 use aniso::glam::Vec3;
-use aniso::{BsdfOptions, FacetSampling, ShadingBuf, Soa3Buf};
+use aniso::{BsdfOptions, FacetSampling, Scattering, ShadingBuf, Soa3Buf};
 use numpy::ndarray::ArrayView2;
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
 use pyo3::exceptions::{PyTypeError, PyValueError};
@@ -348,11 +348,14 @@ impl Bsdf {
     /// A conductor with any Fresnel term. `sample_visible=False` draws Takagi's facet normals
     /// with density `D cos` (the paper-exact sampler) instead of its visible normals, as
     /// Mitsuba's `roughconductor` names the choice; GGX always samples its visible normals.
+    /// `energy_compensation=True` adds the lobe that keeps the energy of multiple scattering
+    /// between facets (Takagi and GGX; Ohira's lobe has no facets).
     #[staticmethod]
-    #[pyo3(signature = (model, fresnel, sample_visible = true))]
-    fn with_fresnel(model: &Model, fresnel: &Fresnel, sample_visible: bool) -> Self {
+    #[pyo3(signature = (model, fresnel, sample_visible = true, energy_compensation = false))]
+    fn with_fresnel(model: &Model, fresnel: &Fresnel, sample_visible: bool, energy_compensation: bool) -> Self {
         let sampling = if sample_visible { FacetSampling::VisibleNormals } else { FacetSampling::Distribution };
-        let options = BsdfOptions::default().with_sampling(sampling);
+        let scattering = if energy_compensation { Scattering::Compensated } else { Scattering::Single };
+        let options = BsdfOptions::default().with_sampling(sampling).with_scattering(scattering);
         Self { inner: aniso::Bsdf::with_options(model.inner, fresnel.inner, options) }
     }
 
@@ -360,6 +363,12 @@ impl Bsdf {
     #[getter]
     fn sample_visible(&self) -> bool {
         self.inner.options().sampling == FacetSampling::VisibleNormals
+    }
+
+    /// Whether the energy of multiple scattering is compensated.
+    #[getter]
+    fn energy_compensation(&self) -> bool {
+        self.inner.options().scattering == Scattering::Compensated
     }
 
     /// Its Fresnel term.

@@ -44,21 +44,51 @@ def test_mitsuba_chi_square(name, params):
         assert test.run(test_count=2 * len(CASES)), test.messages
 
 
+def sample_weights(bsdf, theta, n, rng):
+    """The red sample weights of ``n`` draws through Mitsuba's BSDF context at the view
+    ``theta`` degrees from the normal."""
+    t = np.radians(theta)
+    si = dr.zeros(mi.SurfaceInteraction3f, n)
+    si.wi = mi.Vector3f(float(np.sin(t)), 0.0, float(np.cos(t)))
+    si.sh_frame = mi.Frame3f(mi.Vector3f(0, 0, 1))
+    u = rng.random((3, n)).astype(np.float32)
+    _, weight = bsdf.sample(mi.BSDFContext(), si, mi.Float(u[0]), mi.Point2f(u[1], u[2]))
+    return np.array(weight)[0]
+
+
 @pytest.mark.parametrize("name,params", CASES[:1] + CASES[3:4] + CASES[6:7])
 def test_white_furnace_through_the_bsdf_context(name, params):
     bsdf = mi.load_dict({"type": name, **params, "f0": 1.0})
     n = 200_000
     rng = np.random.default_rng(3)
     for theta in (0.0, 45.0, 80.0):
-        t = np.radians(theta)
-        si = dr.zeros(mi.SurfaceInteraction3f, n)
-        si.wi = mi.Vector3f(float(np.sin(t)), 0.0, float(np.cos(t)))
-        si.sh_frame = mi.Frame3f(mi.Vector3f(0, 0, 1))
-        u = rng.random((3, n)).astype(np.float32)
-        _, weight = bsdf.sample(mi.BSDFContext(), si, mi.Float(u[0]), mi.Point2f(u[1], u[2]))
-        w = np.array(weight)[0]
+        w = sample_weights(bsdf, theta, n, rng)
         assert np.all(np.isfinite(w)) and np.all(w >= 0)
         assert w.mean() <= 1.0 + 3.0 * w.std() / np.sqrt(n), (theta, w.mean())
+
+
+COMPENSATED_CASES = [CASES[2], CASES[6]]
+
+
+@pytest.mark.parametrize("name,params", COMPENSATED_CASES)
+def test_energy_compensation_passes_mitsubas_chi_square_and_keeps_the_energy(name, params):
+    """The compensated mixture samples its own pdf (Mitsuba's chi-square), and with ``F = 1``
+    its mean sample weight is 1: the energy single scattering loses is back."""
+    compensated = xml(params) + '<boolean name="energy_compensation" value="true"/>'
+    for wi in ([0.0, 0.0, 1.0], [0.6, 0.2, float(np.sqrt(1 - 0.4))]):
+        sample_func, pdf_func = BSDFAdapter(name, compensated, wi=wi)
+        test = ChiSquareTest(domain=SphericalDomain(), sample_func=sample_func, pdf_func=pdf_func, sample_dim=3)
+        assert test.run(test_count=2 * len(COMPENSATED_CASES)), test.messages
+    n = 200_000
+    rng = np.random.default_rng(5)
+    for compensation, theta in [(True, 0.0), (True, 70.0), (False, 0.0)]:
+        bsdf = mi.load_dict({"type": name, **params, "f0": 1.0, "energy_compensation": compensation})
+        w = sample_weights(bsdf, theta, n, rng)
+        bound = 3.0 * w.std() / np.sqrt(n) + 2e-3
+        if compensation:
+            assert abs(w.mean() - 1.0) <= bound, (name, theta, w.mean())
+        else:
+            assert w.mean() < 0.97, (name, w.mean())
 
 
 GGX_ALPHAS = [(0.05, 0.3), (0.3, 0.05), (0.2, 0.2), (0.5, 0.9), (0.02, 0.1)]

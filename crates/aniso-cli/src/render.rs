@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use aniso::bsdf::{ComplexIor, F82Tint, Schlick};
 use aniso::fit::openpbr;
 use aniso::glam::Vec3;
-use aniso::{Fresnel, Metal, ModelSet, Ohira, Rotation, Specular};
+use aniso::{Fresnel, Metal, ModelSet, Ohira, Rotation, Scattering, Specular};
 use aniso_render::environment::Environment;
 use aniso_render::integrator::TILE;
 use aniso_render::integrator::path::PathSettings;
@@ -118,6 +118,10 @@ pub struct RenderArgs {
     /// `D cos` sampler).
     #[arg(long, value_enum, default_value_t = FacetSamplingChoice::Visible)]
     facet_sampling: FacetSamplingChoice,
+    /// Path tracing: keep the energy of multiple scattering between the facets (Takagi and
+    /// GGX; the paper's model is single scattering).
+    #[arg(long)]
+    energy_compensation: bool,
     /// Path tracing: radiance of the scene's distant or point light (0: the environment only).
     #[arg(long, default_value_t = 0.0)]
     light_intensity: f32,
@@ -130,6 +134,7 @@ pub fn path_settings(args: &RenderArgs) -> Result<(PathSettings, Environment), S
         max_depth: args.max_depth,
         ground: args.ground == Ground::On,
         sampling: args.facet_sampling.into(),
+        scattering: if args.energy_compensation { Scattering::Compensated } else { Scattering::Single },
         ..Default::default()
     };
     if path.spp == 0 || path.max_depth == 0 {

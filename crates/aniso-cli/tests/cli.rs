@@ -208,6 +208,7 @@ fn render_path_writes_tone_mapped_png_and_linear_exr_and_refuses_bad_options() {
         "off",
         "--facet-sampling",
         "distribution",
+        "--energy-compensation",
         "--out",
         dir,
     ]);

@@ -3,7 +3,7 @@
 //! image does not depend on the thread count.
 
 use aniso::glam::Vec3;
-use aniso::{Microfacet, Ohira, Specular};
+use aniso::{BsdfOptions, Microfacet, Ohira, Scattering, Specular};
 use aniso_render::environment::Environment;
 use aniso_render::integrator::path::{PathOutput, PathSettings, Strategy};
 use aniso_render::{ModelKind, Renderer, SceneDescription, SceneKind, Settings, description};
@@ -73,10 +73,10 @@ fn bsdf_sampling_light_sampling_and_mis_agree_in_every_tile() {
 
 /// The furnace test's bounds, Sidak-corrected for a 1% chance of a false alarm in the whole
 /// test: per pixel over about 150 pixels (two-sided `z` 3.9; a plain 3 SE per pixel fails
-/// by chance for about one seed in three), per case for the sum over the pixels (4 cases:
-/// 3.0).
+/// by chance for about one seed in three), per case for the sum over the pixels (6 cases:
+/// 3.2).
 const PIXEL_Z: f64 = 4.0;
-const SUM_Z: f64 = 3.0;
+const SUM_Z: f64 = 3.2;
 
 #[test]
 fn a_white_furnace_gives_the_directional_albedo() {
@@ -84,17 +84,27 @@ fn a_white_furnace_gives_the_directional_albedo() {
     let renderer = Renderer::new(SceneDescription::new(SceneKind::Cylinder)).unwrap();
     for (name, models) in parameter_sets() {
         let settings = settings(24, &models);
-        for model in [ModelKind::Takagi, ModelKind::Ohira] {
+        // The paper's single scattering, whose albedo is below 1, and Takagi's with the energy
+        // compensation, whose albedo is 1 (within the 2e-3 of its table, 3e-3 at grazing).
+        let cases = [
+            (ModelKind::Takagi, Scattering::Single),
+            (ModelKind::Ohira, Scattering::Single),
+            (ModelKind::Takagi, Scattering::Compensated),
+        ];
+        for (model, scattering) in cases {
+            let fresnel = aniso::bsdf::Schlick::new(Vec3::ONE).unwrap();
             let path = PathSettings {
                 spp: 256,
                 max_depth: 1,
                 ground: false,
-                fresnel: aniso::bsdf::Schlick::new(Vec3::ONE).unwrap().into(),
+                fresnel: fresnel.into(),
+                scattering,
                 jitter: false,
                 ..Default::default()
             };
             let output = render(&renderer, model, &settings, &path, &environment);
-            let bsdf = aniso::Bsdf::conductor(settings.models.get(model), Vec3::ONE).unwrap();
+            let options = BsdfOptions::default().with_scattering(scattering);
+            let bsdf = aniso::Bsdf::with_options(settings.models.get(model), fresnel, options);
             let (mut checked, mut sum, mut variance) = (0, 0.0, 0.0);
             for y in (1..settings.height).step_by(3) {
                 for x in (1..settings.width).step_by(3) {
@@ -110,14 +120,20 @@ fn a_white_furnace_gives_the_directional_albedo() {
                     );
                     assert!(
                         (value - albedo).abs() <= PIXEL_Z * error + 1e-4,
-                        "{name} {model:?} pixel ({x}, {y}): furnace {value} +- {error} vs albedo {albedo}"
+                        "{name} {model:?} {scattering:?} pixel ({x}, {y}): furnace {value} +- {error} vs albedo {albedo}"
                     );
+                    if scattering == Scattering::Compensated {
+                        assert!(
+                            (value - 1.0).abs() <= PIXEL_Z * error + 3e-3,
+                            "{name} {model:?} compensated pixel ({x}, {y}): furnace {value} +- {error}, not 1"
+                        );
+                    }
                     (checked, sum, variance) = (checked + 1, sum + value - albedo, variance + error * error);
                 }
             }
             // A bias too small for one pixel shows in the sum over all of them.
             let z = sum / variance.sqrt();
-            assert!(z.abs() <= SUM_Z, "{name} {model:?}: the pixels' differences sum to {z} SE");
+            assert!(z.abs() <= SUM_Z, "{name} {model:?} {scattering:?}: the pixels' differences sum to {z} SE");
             assert!(checked > 20, "{name} {model:?}: only {checked} pixels on the object");
         }
     }

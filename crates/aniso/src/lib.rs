@@ -72,7 +72,7 @@ pub mod soa;
 pub mod tangent;
 
 pub use batch::{tangents_batch, unit_tangents_batch, unit_tangents_batch_at};
-pub use bsdf::{Bsdf, BsdfOptions, BsdfSample, FacetSampling, Fresnel, Metal};
+pub use bsdf::{Bsdf, BsdfOptions, BsdfSample, FacetSampling, Fresnel, Metal, Scattering};
 pub use error::{BatchError, ParamError, SimdError};
 pub use fit::Fit;
 pub use frame::Frame;

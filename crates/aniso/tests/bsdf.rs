@@ -7,10 +7,11 @@
 
 use std::f64::consts::PI;
 
+use aniso::bsdf::Schlick;
 use aniso::bsdf::{SampleBatch, SampleOut};
 use aniso::glam::Vec3;
 use aniso::microfacet::TakagiNdf;
-use aniso::{Bsdf, Level, Microfacet, ShadingBatch, Soa3, Soa3Buf, Soa3Mut, Specular};
+use aniso::{Bsdf, BsdfOptions, Level, Microfacet, Scattering, ShadingBatch, Soa3, Soa3Buf, Soa3Mut, Specular};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 use statrs::distribution::{ChiSquared, ContinuousCDF};
@@ -108,23 +109,47 @@ fn forms() -> [Form; 2] {
 
 struct Case {
     model: Specular,
+    options: BsdfOptions,
     view: Vec3,
     tangent: Vec3,
     label: String,
 }
 
+impl Case {
+    /// The case's BSDF with `F = 1`.
+    fn white(&self) -> Bsdf {
+        Bsdf::with_options(self.model, Schlick::new(Vec3::ONE).unwrap(), self.options)
+    }
+}
+
+/// Every model at every view with the tangent along and across; then the models made of facets
+/// with their multiple scattering compensated, at three views with the tangent along.
 fn cases() -> Vec<Case> {
     let mut out = Vec::new();
+    let single = BsdfOptions::default();
     for model in models() {
         for degrees in VIEW_DEGREES {
             for (tangent, along) in [(Vec3::X, "along"), (Vec3::Y, "across")] {
                 out.push(Case {
                     model,
+                    options: single,
                     view: view(degrees),
                     tangent,
                     label: format!("{model:?} at {degrees} deg, tangent {along}"),
                 });
             }
+        }
+    }
+    let compensated = single.with_scattering(Scattering::Compensated);
+    for model in models().into_iter().filter(|model| !matches!(model, Specular::Ohira(_))) {
+        for degrees in [0.0, 60.0, 89.0] {
+            out.push(Case {
+                model,
+                options: compensated,
+                view: view(degrees),
+                tangent: Vec3::X,
+                label: format!("{model:?} compensated at {degrees} deg, tangent along"),
+            });
         }
     }
     out
@@ -182,7 +207,7 @@ fn sampling_matches_the_pdf_by_chi_square() {
 
 fn chi_square(form: Form, case: &Case, significance: f64) -> Result<(), String> {
     {
-        let bsdf = Bsdf::conductor(case.model, Vec3::ONE).unwrap();
+        let bsdf = case.white();
         let mut rng = Pcg64::seed_from_u64(7);
         let mut observed = vec![0.0; COS_CELLS * AZ_CELLS];
         for (light, _, _) in form.sample(&bsdf, case, SAMPLES, &mut rng).into_iter().flatten() {
@@ -216,7 +241,7 @@ fn white_furnace_and_normalization() {
 
 fn furnace(form: Form, case: &Case) -> Result<(), String> {
     {
-        let bsdf = Bsdf::conductor(case.model, Vec3::ONE).unwrap();
+        let bsdf = case.white();
         let integrand = |cos: f64, az: f64| {
             let light = direction(cos, az);
             let (f, pdf) = form.eval_pdf(&bsdf, case.tangent, light, case.view);
@@ -251,7 +276,9 @@ fn furnace(form: Form, case: &Case) -> Result<(), String> {
         if (mean - albedo).abs() > 3.0 * error + 1e-4 {
             albedo = albedo_on((16, 64));
         }
-        if albedo > 1.0 + 1e-3 {
+        // The compensation's albedo is 1 within 2e-3, 2.3e-3 for the sharpest lobe at 89 degrees.
+        let excess = if case.options.scattering == Scattering::Compensated { 3e-3 } else { 1e-3 };
+        if albedo > 1.0 + excess {
             problems.push(format!("albedo {albedo} > 1"));
         }
         if (mean - albedo).abs() > 3.0 * error + 1e-4 {
@@ -293,13 +320,18 @@ fn the_microfacet_models_are_reciprocal() {
     let unit_above = |rng: &mut Pcg64| {
         Vec3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(0.02..1.0)).normalize()
     };
+    let scatterings = [Scattering::Single, Scattering::Compensated];
     for model in models().into_iter().filter(|m| !matches!(m, Specular::Ohira(_))) {
-        let bsdf = Bsdf::conductor(model, Vec3::new(0.9, 0.6, 0.3)).unwrap();
-        for _ in 0..500 {
-            let (l, e, t) = (unit_above(&mut rng), unit_above(&mut rng), Vec3::new(rng.random(), rng.random(), 0.0));
-            let (forward, backward) = (bsdf.eval(Vec3::Z, t, l, e), bsdf.eval(Vec3::Z, t, e, l));
-            let scale = forward.max_element().max(1e-30);
-            assert!((forward - backward).abs().max_element() <= 1e-5 * scale, "{model:?}: {forward} vs {backward}");
+        for scattering in scatterings {
+            let options = BsdfOptions::default().with_scattering(scattering);
+            let bsdf = Bsdf::with_options(model, Schlick::new(Vec3::new(0.9, 0.6, 0.3)).unwrap(), options);
+            for _ in 0..500 {
+                let (l, e, t) =
+                    (unit_above(&mut rng), unit_above(&mut rng), Vec3::new(rng.random(), rng.random(), 0.0));
+                let (forward, backward) = (bsdf.eval(Vec3::Z, t, l, e), bsdf.eval(Vec3::Z, t, e, l));
+                let scale = forward.max_element().max(1e-30);
+                assert!((forward - backward).abs().max_element() <= 1e-5 * scale, "{model:?}: {forward} vs {backward}");
+            }
         }
     }
 }
@@ -307,8 +339,9 @@ fn the_microfacet_models_are_reciprocal() {
 #[test]
 fn samples_are_consistent_with_eval_and_pdf() {
     let mut rng = Pcg64::seed_from_u64(9);
-    for model in models() {
-        let bsdf = Bsdf::conductor(model, Vec3::new(0.95, 0.64, 0.54)).unwrap();
+    let compensated = BsdfOptions::default().with_scattering(Scattering::Compensated);
+    for (model, options) in models().into_iter().flat_map(|m| [(m, BsdfOptions::default()), (m, compensated)]) {
+        let bsdf = Bsdf::with_options(model, Schlick::new(Vec3::new(0.95, 0.64, 0.54)).unwrap(), options);
         for _ in 0..2000 {
             let v = Vec3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(0.0..1.0));
             let t = Vec3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));

@@ -5,17 +5,23 @@
 
 use aniso::bsdf::{SampleBatch, SampleOut, TOLERANCE};
 use aniso::glam::Vec3;
-use aniso::{Bsdf, Level, ShadingBuf, Soa3Buf};
+use aniso::{Bsdf, BsdfOptions, Level, Scattering, ShadingBuf, Soa3Buf, Specular};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 
 mod bsdf_cases;
 use bsdf_cases::{fresnel_kinds, models};
 
-/// Every model, with the Fresnel kinds in turn.
+/// Every model, with the Fresnel kinds in turn, then every model made of facets with its
+/// multiple scattering compensated.
 fn bsdfs() -> Vec<Bsdf> {
     let kinds = fresnel_kinds();
-    models().into_iter().enumerate().map(|(i, model)| Bsdf::with_fresnel(model, kinds[i % kinds.len()])).collect()
+    let compensated = BsdfOptions::default().with_scattering(Scattering::Compensated);
+    let single = models().into_iter().enumerate().map(|(i, model)| Bsdf::with_fresnel(model, kinds[i % kinds.len()]));
+    let facets = models().into_iter().filter(|model| !matches!(model, Specular::Ohira(_)));
+    let compensated =
+        facets.enumerate().map(|(i, model)| Bsdf::with_options(model, kinds[(i + 1) % kinds.len()], compensated));
+    single.chain(compensated).collect()
 }
 
 fn hemisphere(rng: &mut Pcg64) -> Vec3 {

@@ -4,6 +4,7 @@
 use super::Bsdf;
 use super::kernels::{EvalKernel, EvalPdfKernel, PdfKernel, SampleKernel, Shape};
 use crate::error::BatchError;
+use crate::reflection::compensation::Compensation;
 use crate::reflection::{FresnelLanes, Reflection, Visit};
 use crate::simd::{self, Level};
 use crate::soa::{ShadingBatch, Soa3, Soa3Mut, check_length};
@@ -15,6 +16,7 @@ struct Run<'a, 'b, const K: usize> {
     input: &'a ShadingBatch<'b>,
     out: [&'a mut [f32]; K],
     fresnel: &'a FresnelLanes,
+    compensation: Option<&'a Compensation>,
 }
 
 /// A [`Visit`] for each kernel: the reflection's type picks the monomorphized kernel.
@@ -26,8 +28,8 @@ macro_rules! kernel_runs {
             type Output = Result<(), BatchError>;
 
             fn visit<R: Reflection>(self, reflection: &R) -> Self::Output {
-                let Run { level, input, out, fresnel } = self.0;
-                simd::run(level, &$kernel(Shape { reflection, fresnel }), input, out)
+                let Run { level, input, out, fresnel, compensation } = self.0;
+                simd::run(level, &$kernel(Shape { reflection, fresnel, compensation }), input, out)
             }
         }
     )*};
@@ -157,6 +159,6 @@ impl Bsdf {
         input: &'a ShadingBatch<'b>,
         out: [&'a mut [f32]; K],
     ) -> Run<'a, 'b, K> {
-        Run { level, input, out, fresnel: &self.fresnel_lanes }
+        Run { level, input, out, fresnel: &self.fresnel_lanes, compensation: self.compensation.as_ref() }
     }
 }

@@ -9,12 +9,15 @@ use crate::frame::{LaneFrame, unit};
 use crate::lane_math::{finite, finite_non_negative, quotient};
 use crate::lanes::{Lanes, V3};
 use crate::point::{Kernel, zero};
+use crate::reflection::compensation::Compensation;
 use crate::reflection::{Evaluated, FresnelLanes, Reflection, evaluate};
 
 /// A reflection with its Fresnel term, as every kernel evaluates it.
 pub(crate) struct Shape<'a, R> {
     pub(crate) reflection: &'a R,
     pub(crate) fresnel: &'a FresnelLanes,
+    /// The energy-compensation lobe, if the BSDF has one.
+    pub(crate) compensation: Option<&'a Compensation>,
 }
 
 impl<R: Reflection> Shape<'_, R> {
@@ -42,7 +45,12 @@ impl<R: Reflection> Shape<'_, R> {
         light: V3<S>,
     ) -> Evaluated<S> {
         let (l, light_ok) = unit(light);
-        evaluate::<R, S, PDF>(self.reflection, self.fresnel, frame.to_local(l), e, frame.ok & light_ok & view_ok)
+        let (l, ok) = (frame.to_local(l), frame.ok & light_ok & view_ok);
+        let single = evaluate::<R, S, PDF>(self.reflection, self.fresnel, l, e, ok);
+        match self.compensation {
+            Some(compensation) => compensation.add_lanes::<S, PDF>(single, l, e, ok),
+            None => single,
+        }
     }
 }
 
@@ -97,7 +105,11 @@ impl<R: Reflection> Kernel<7> for SampleKernel<'_, R> {
         let (e_world, view_ok) = unit(view);
         let e = frame.to_local(e_world);
         let ok = frame.ok & view_ok & e.z.gt(zero());
-        let (l, drawn) = shape.reflection.sample_lanes(e, uniforms.x, uniforms.y, ok);
+        let single = |u1| shape.reflection.sample_lanes(e, u1, uniforms.y, ok);
+        let (l, drawn) = match shape.compensation {
+            Some(compensation) => compensation.sample_lanes(e, uniforms.x, uniforms.y, ok, single),
+            None => single(uniforms.x),
+        };
         let (light, light_ok) = unit(frame.to_world(l));
         // f and pdf of the stored direction, exactly as the eval and pdf batches compute them
         // (the same frame and eye, made once).

@@ -36,6 +36,7 @@ use glam::{DVec3, Vec3};
 use crate::error::ParamError;
 use crate::frame::{Frame, direction};
 use crate::model::{Reflector, Specular};
+use crate::reflection::compensation::Compensation;
 use crate::reflection::{FresnelLanes, Reflection, Visit};
 
 mod batch;
@@ -72,6 +73,21 @@ pub enum FacetSampling {
     Distribution,
 }
 
+/// Whether a microfacet BSDF keeps the energy of light scattered more than once between
+/// its facets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Scattering {
+    /// Smith's single scattering, the paper's model: light that a facet sends into another
+    /// facet is lost (`G2`), which darkens rough lobes and grazing views.
+    #[default]
+    Single,
+    /// Single scattering plus an energy-compensation lobe (Kulla and Conty 2017) from a
+    /// per-BSDF table of the anisotropic single-scattering albedo: with `F = 1` the albedo is
+    /// 1 wherever the table is exact (`crate::reflection::compensation`, `docs/bsdf.md`).
+    /// Ohira's lobe is not made of facets and stays as it is.
+    Compensated,
+}
+
 /// A BSDF's options beyond its model and Fresnel term; [`Default`] is what
 /// [`Bsdf::conductor`] and [`Bsdf::with_fresnel`] use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -79,12 +95,19 @@ pub enum FacetSampling {
 pub struct BsdfOptions {
     /// How the facet normal is drawn.
     pub sampling: FacetSampling,
+    /// Whether multiple scattering is compensated.
+    pub scattering: Scattering,
 }
 
 impl BsdfOptions {
     /// These options with `sampling`.
     pub fn with_sampling(self, sampling: FacetSampling) -> Self {
         Self { sampling, ..self }
+    }
+
+    /// These options with `scattering`.
+    pub fn with_scattering(self, scattering: Scattering) -> Self {
+        Self { scattering, ..self }
     }
 }
 
@@ -98,6 +121,8 @@ pub struct Bsdf {
     /// The model's shape with its tables, in `f64` and in `f32`.
     reflector: Reflector,
     fresnel_lanes: FresnelLanes,
+    /// The energy-compensation lobe, where the options ask for it and the model has facets.
+    compensation: Option<Compensation>,
 }
 
 /// A drawn direction: `light` unit, `pdf` as [`Bsdf::pdf`] gives it, `weight = f |n.L| / pdf`.
@@ -154,7 +179,11 @@ impl Bsdf {
     pub fn with_options(model: Specular, fresnel: impl Into<Fresnel>, options: BsdfOptions) -> Self {
         let fresnel = fresnel.into();
         let reflector = model.reflector(options.sampling);
-        Self { model, fresnel, options, reflector, fresnel_lanes: fresnel.lanes() }
+        let compensation = match options.scattering {
+            Scattering::Single => None,
+            Scattering::Compensated => reflector.visit(Compensate(&fresnel)),
+        };
+        Self { model, fresnel, options, reflector, fresnel_lanes: fresnel.lanes(), compensation }
     }
 
     /// A conductor of a measured metal: the exact Fresnel reflectance of its complex index
@@ -186,7 +215,11 @@ impl Bsdf {
         let h = (light + view).normalize();
         let fresnel = self.fresnel.eval(view.dot(h));
         let (value, pdf) = self.reflector.visit(ValuePdf { light, view, h, with_pdf });
-        (fresnel * value, pdf)
+        let single = (fresnel * value, pdf);
+        match &self.compensation {
+            Some(compensation) => compensation.add(single, light, view),
+            None => single,
+        }
     }
 
     /// The shared body of the public evaluations.
@@ -246,7 +279,11 @@ impl Bsdf {
             return None;
         }
         let (u1, u2) = (f64::from(u1), f64::from(u2));
-        let light = self.reflector.visit(Sample { view: e, u1, u2 })?;
+        let single = |u1| self.reflector.visit(Sample { view: e, u1, u2 });
+        let light = match &self.compensation {
+            Some(compensation) => compensation.sample(e, u1, u2, single)?,
+            None => single(u1)?,
+        };
         if !(light.z > 0.0) {
             return None;
         }
@@ -296,6 +333,16 @@ impl Visit for Sample {
     type Output = Option<DVec3>;
     fn visit<R: Reflection>(self, reflection: &R) -> Option<DVec3> {
         reflection.sample(self.view, self.u1, self.u2)
+    }
+}
+
+/// The compensation lobe of the BSDF's model for a Fresnel term.
+struct Compensate<'a>(&'a Fresnel);
+
+impl Visit for Compensate<'_> {
+    type Output = Option<Compensation>;
+    fn visit<R: Reflection>(self, reflection: &R) -> Option<Compensation> {
+        reflection.compensation(self.0)
     }
 }
 

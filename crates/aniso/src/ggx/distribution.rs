@@ -8,6 +8,7 @@ use glam::DVec3;
 use super::Ggx;
 use crate::lane_math::{cos_sin_turns, splat};
 use crate::lanes::{Lanes, V3};
+use crate::lobe::gauss_legendre;
 use crate::point::zero;
 use crate::reflection::Distribution;
 
@@ -50,6 +51,30 @@ impl Distribution for GgxDistribution {
 
     fn h_density(&self, e: DVec3, h: DVec3) -> f64 {
         self.model.visible_density(e, h)
+    }
+
+    fn facet_quadrature(&self) -> Vec<(DVec3, f64)> {
+        // D cos is uniform in (u, phi) of the stretched slopes, r^2 = u / (1 - u); with
+        // u = 1 - tau^2, D dw = 2 sqrt(tau^2 + (1 - tau^2) k^2) dtau dphi / (2 pi),
+        // k^2 = alpha_u^2 cos^2 phi + alpha_v^2 sin^2 phi: smooth up to the horizon (tau = 0).
+        let (au, av) = (f64::from(self.model.alpha_u()), f64::from(self.model.alpha_v()));
+        let rule = gauss_legendre(8);
+        let (azimuths, panels) = (128, 8);
+        let mut nodes = Vec::with_capacity(azimuths * panels * rule.len());
+        for i in 0..azimuths {
+            let (sin, cos) = (2.0 * PI * (i as f64 + 0.5) / azimuths as f64).sin_cos();
+            let k2 = au * au * cos * cos + av * av * sin * sin;
+            for panel in 0..panels {
+                for &(x, w) in &rule {
+                    let tau = (panel as f64 + 0.5 * (x + 1.0)) / panels as f64;
+                    let r = (1.0 - tau * tau).max(0.0).sqrt() / tau;
+                    let h = DVec3::new(au * r * cos, av * r * sin, 1.0).normalize();
+                    let weight = 2.0 * (tau * tau + (1.0 - tau * tau) * k2).sqrt() * 0.5 * w / panels as f64;
+                    nodes.push((h, weight / azimuths as f64));
+                }
+            }
+        }
+        nodes
     }
 
     #[inline(always)]

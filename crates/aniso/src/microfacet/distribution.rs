@@ -7,7 +7,7 @@ use glam::DVec3;
 
 use super::inversion::{StartTable, invert_microfacet_cdf};
 use super::smith_table::SmithLanes;
-use super::visible::VisibleNormals;
+use super::visible::{self, VisibleNormals};
 use super::{Microfacet, TakagiNdf};
 use crate::lane_math::{negate, splat};
 use crate::lanes::{Lanes, V3};
@@ -74,6 +74,10 @@ impl Distribution for TakagiDistribution {
             Some(visible) => visible.density(&self.ndf, e, h),
             None => self.ndf.sample_density(h),
         }
+    }
+
+    fn facet_quadrature(&self) -> Vec<(DVec3, f64)> {
+        visible::facet_quadrature(&self.ndf)
     }
 
     #[inline(always)]

@@ -30,17 +30,15 @@ use crate::lanes::{Lanes, V3};
 use crate::lobe::lanes::microfacet_partial_with;
 use crate::lobe::{i_integral, microfacet_partial};
 use crate::point::zero;
+use crate::reflection::view_grid::ViewGrid;
 
 /// Columns of a table per quadrant of `s`, and in all.
 const QUADRANT_COLUMNS: usize = 16;
 const COLUMNS: usize = 4 * QUADRANT_COLUMNS;
 /// Rows of a table in `t`.
 const ROWS: usize = 32;
-/// Eyes of the grid in `p = 1 - sqrt(1 - 2 theta / pi)` (finer towards grazing, where the
-/// eyes' visible hemispheres of facets part fastest) and in `r = |E_y| / (|E_x| + |E_y|)`.
-const POLAR_NODES: usize = 17;
-const AZIMUTH_NODES: usize = 5;
-const EYES: usize = POLAR_NODES * AZIMUTH_NODES;
+/// The eyes of the tables: 17 polar angles by 5 azimuths over a quadrant.
+const EYES: ViewGrid = ViewGrid { polar: 17, azimuth: 5 };
 /// How far a cell's value may lie below the largest at its nodes: the bound on the weights'
 /// excess over `G2 / G1(E)` that the cells' resolution leaves.
 const OVERESTIMATE: f64 = 1.15;
@@ -74,20 +72,81 @@ fn reflect(quadrant: usize, d: DVec3) -> DVec3 {
     }
 }
 
-/// The eye of the grid's node `(i, j)`.
-fn grid_eye(i: usize, j: usize) -> DVec3 {
-    let rest = 1.0 - i as f64 / (POLAR_NODES - 1) as f64;
-    let theta = std::f64::consts::FRAC_PI_2 * (1.0 - rest * rest);
-    let r = j as f64 / (AZIMUTH_NODES - 1) as f64;
-    let (sin, z) = theta.sin_cos();
-    let (x, y) = (1.0 - r, r);
-    let length = x.hypot(y);
-    DVec3::new(sin * x / length, sin * y / length, z)
-}
-
 /// The row edges `t_j = sin^2(pi j / (2 ROWS))`, finer towards the horizon and the pole.
 fn row_edge(j: usize) -> f64 {
     (std::f64::consts::FRAC_PI_2 * j as f64 / ROWS as f64).sin().powi(2)
+}
+
+/// The row edges `t_j` in `f32`, as the tables store them.
+fn row_edges() -> Vec<f32> {
+    (0..=ROWS).map(|j| row_edge(j) as f32).collect()
+}
+
+/// The half-step nodes of the base map in the first quadrant (corners, edge midpoints and
+/// centres of every cell; row-major, `2 QUADRANT_COLUMNS + 1` per row of `t`): `h` and the
+/// factor `D / p_base` times the Jacobian `3 t^2` of `u2 = t^3` (0 at the horizon, `t = 0`).
+fn base_nodes(ndf: &TakagiNdf, edges: &[f32]) -> Vec<(DVec3, f64)> {
+    let node = |fraction: f64, t: f64| -> (DVec3, f64) {
+        if t <= 0.0 {
+            return (DVec3::X, 0.0);
+        }
+        let (cos, sin) = ndf.azimuth().sample_in_quadrant(fraction);
+        let x = invert_cdf(ndf.k_squared(cos, sin), t * t * t);
+        let sin_theta = ((1.0 - x) * (1.0 + x)).max(0.0).sqrt();
+        let h = DVec3::new(sin_theta * cos, sin_theta * sin, x);
+        let base = ndf.sample_density(h);
+        let factor = if base > 0.0 { ndf.phi(h) / ndf.normalization() / base * 3.0 * t * t } else { 0.0 };
+        (h, factor)
+    };
+    let half = |j: usize| {
+        if j.is_multiple_of(2) {
+            f64::from(edges[j / 2])
+        } else {
+            0.5 * (f64::from(edges[j / 2]) + f64::from(edges[j / 2 + 1]))
+        }
+    };
+    (0..=2 * ROWS)
+        .flat_map(|j| (0..=2 * QUADRANT_COLUMNS).map(move |c| (c, j)))
+        .map(|(c, j)| node(c as f64 / (2 * QUADRANT_COLUMNS) as f64, half(j)))
+        .collect()
+}
+
+/// Facet normals and weights with `sum w g(h) ~ int g(h) D(h) dw_h` for `g` smooth over the
+/// base map: composite Simpson over the tables' cells in `(s, t)`, every quadrant by
+/// reflection.
+pub(crate) fn facet_quadrature(ndf: &TakagiNdf) -> Vec<(DVec3, f64)> {
+    let edges = row_edges();
+    let width = |row: usize| f64::from(edges[row + 1]) - f64::from(edges[row]);
+    let last_column = 2 * QUADRANT_COLUMNS;
+    let s_weight = |c: usize| {
+        let simpson = if c == 0 || c == last_column {
+            1.0
+        } else if c % 2 == 1 {
+            4.0
+        } else {
+            2.0
+        };
+        simpson / (6.0 * COLUMNS as f64)
+    };
+    let t_weight = |j: usize| {
+        let row = j / 2;
+        if j % 2 == 1 {
+            4.0 * width(row) / 6.0
+        } else {
+            let lower = if row > 0 { width(row - 1) } else { 0.0 };
+            let upper = if row < ROWS { width(row) } else { 0.0 };
+            (lower + upper) / 6.0
+        }
+    };
+    base_nodes(ndf, &edges)
+        .into_iter()
+        .enumerate()
+        .filter(|(_, (_, factor))| *factor > 0.0)
+        .flat_map(|(k, (h, factor))| {
+            let weight = factor * s_weight(k % (last_column + 1)) * t_weight(k / (last_column + 1));
+            (0..4).map(move |quadrant| (reflect(quadrant, h), weight))
+        })
+        .collect()
 }
 
 /// The entry of `cdf` whose interval holds `u`, and `u`'s place in it.
@@ -128,40 +187,15 @@ fn cumulative(weights: impl Iterator<Item = f64>, out: &mut Vec<f32>) {
 impl VisibleNormals {
     /// The tables of `ndf`.
     pub(crate) fn new(ndf: &TakagiNdf) -> Self {
-        let edges: Vec<f32> = (0..=ROWS).map(|j| row_edge(j) as f32).collect();
-        // A node of the base map in the first quadrant: `h` and the factor `D / p_base` times
-        // the Jacobian `3 t^2` of `u2 = t^3` (0 at the horizon, t = 0).
-        let node = |fraction: f64, t: f64| -> (DVec3, f64) {
-            if t <= 0.0 {
-                return (DVec3::X, 0.0);
-            }
-            let (cos, sin) = ndf.azimuth().sample_in_quadrant(fraction);
-            let x = invert_cdf(ndf.k_squared(cos, sin), t * t * t);
-            let sin_theta = ((1.0 - x) * (1.0 + x)).max(0.0).sqrt();
-            let h = DVec3::new(sin_theta * cos, sin_theta * sin, x);
-            let base = ndf.sample_density(h);
-            let factor = if base > 0.0 { ndf.phi(h) / ndf.normalization() / base * 3.0 * t * t } else { 0.0 };
-            (h, factor)
-        };
-        // Half-step nodes: corners, edge midpoints and centres of every cell.
-        let half = |j: usize| {
-            if j.is_multiple_of(2) {
-                f64::from(edges[j / 2])
-            } else {
-                0.5 * (f64::from(edges[j / 2]) + f64::from(edges[j / 2 + 1]))
-            }
-        };
-        let nodes: Vec<(DVec3, f64)> = (0..=2 * ROWS)
-            .flat_map(|j| (0..=2 * QUADRANT_COLUMNS).map(move |c| (c, j)))
-            .map(|(c, j)| node(c as f64 / (2 * QUADRANT_COLUMNS) as f64, half(j)))
-            .collect();
+        let edges = row_edges();
+        let nodes = base_nodes(ndf, &edges);
         let t = |j: usize| f64::from(edges[j]);
         let widths: Vec<f64> = (0..ROWS).map(|j| t(j + 1) - t(j)).collect();
 
         let mut tables = Self {
-            marginal: Vec::with_capacity(EYES * (COLUMNS + 1)),
-            conditional: Vec::with_capacity(EYES * COLUMNS * (ROWS + 1)),
-            mass: Vec::with_capacity(EYES),
+            marginal: Vec::with_capacity(EYES.views() * (COLUMNS + 1)),
+            conditional: Vec::with_capacity(EYES.views() * COLUMNS * (ROWS + 1)),
+            mass: Vec::with_capacity(EYES.views()),
             edges,
         };
         let node_columns = 2 * QUADRANT_COLUMNS + 1;
@@ -169,9 +203,9 @@ impl VisibleNormals {
         let mut node_values = vec![0.0f64; nodes.len()];
         // Per row of nodes and cell column: Simpson's sum and the largest of its three nodes.
         let mut rows = vec![(0.0f64, 0.0f64); (2 * ROWS + 1) * QUADRANT_COLUMNS];
-        for i in 0..POLAR_NODES {
-            for j in 0..AZIMUTH_NODES {
-                let eye = grid_eye(i, j);
+        for i in 0..EYES.polar {
+            for j in 0..EYES.azimuth {
+                let eye = EYES.node(i, j);
                 // Cell (column, row), column = quadrant * QUADRANT_COLUMNS + c: Simpson's average
                 // of `<E,h>+ D / p_base 3 t^2` over its nine nodes, raised to within OVERESTIMATE
                 // of their largest (E.reflect(h) = reflect(E).h).
@@ -218,19 +252,7 @@ impl VisibleNormals {
 
     /// The four tables around the canonical eye `e` and their probabilities `w_k`.
     fn mixture(&self, e: DVec3) -> [(usize, f64); 4] {
-        let theta = (e.x.hypot(e.y)).atan2(e.z.max(0.0)) / std::f64::consts::FRAC_PI_2;
-        let p = (1.0 - (1.0 - theta).max(0.0).sqrt()).clamp(0.0, 1.0) * (POLAR_NODES - 1) as f64;
-        let tangential = e.x + e.y;
-        let r = if tangential > 0.0 { e.y / tangential } else { 0.0 } * (AZIMUTH_NODES - 1) as f64;
-        let (i, j) = ((p as usize).min(POLAR_NODES - 2), (r as usize).min(AZIMUTH_NODES - 2));
-        let (a, b) = (p - i as f64, r - j as f64);
-        let first = i * AZIMUTH_NODES + j;
-        let mut mixture = [
-            (first, (1.0 - a) * (1.0 - b)),
-            (first + 1, (1.0 - a) * b),
-            (first + AZIMUTH_NODES, a * (1.0 - b)),
-            (first + AZIMUTH_NODES + 1, a * b),
-        ];
+        let mut mixture = EYES.bilinear(e);
         for (k, w) in &mut mixture {
             *w *= f64::from(self.mass[*k]);
         }
@@ -309,18 +331,8 @@ impl VisibleNormals {
     #[inline(always)]
     fn mixture_lanes<S: Lanes>(&self, ex: S, ey: S, ez: S) -> ([S; 4], [S; 4]) {
         let one = splat::<S>(1.0);
-        let tangential = ex + ey;
-        let sin = ex.mul_add(ex, ey * ey).sqrt();
-        let theta = atan2_positive(sin, ez.max(zero())) * splat(std::f32::consts::FRAC_2_PI);
-        let p = (one - (one - theta).max(zero()).sqrt()).max(zero()).min(one) * splat((POLAR_NODES - 1) as f32);
-        let r = S::select(tangential.gt(zero()), quotient(ey, tangential), zero()).min(one)
-            * splat((AZIMUTH_NODES - 1) as f32);
-        let i = p.truncate().min(splat((POLAR_NODES - 2) as f32));
-        let j = r.truncate().min(splat((AZIMUTH_NODES - 2) as f32));
-        let (a, b) = (p - i, r - j);
-        let first = i.mul_add(splat(AZIMUTH_NODES as f32), j);
-        let tables =
-            [first, first + one, first + splat(AZIMUTH_NODES as f32), first + splat((AZIMUTH_NODES + 1) as f32)];
+        let (first, a, b) = EYES.bilinear_lanes(ex, ey, ez);
+        let tables = [first, first + one, first + splat(EYES.azimuth as f32), first + splat((EYES.azimuth + 1) as f32)];
         let (pairs_low, pairs_high) = (S::gather_pair(&self.mass, tables[0]), S::gather_pair(&self.mass, tables[2]));
         let weights = [
             (one - a) * (one - b) * pairs_low.0,

@@ -4,6 +4,8 @@
 
 use glam::DVec3;
 
+use super::compensation::Compensation;
+use super::fresnel::Fresnel;
 use super::{Distribution, Reflection, half_vector};
 use crate::lanes::{Lanes, V3};
 use crate::point::zero;
@@ -46,5 +48,9 @@ impl<N: Distribution> Reflection for Conductor<N> {
         let eh = e.dot(h);
         let l = h.scale(eh + eh) - e;
         (l, ok & eh.gt(zero()) & l.z.gt(zero()))
+    }
+
+    fn compensation(&self, fresnel: &Fresnel) -> Option<Compensation> {
+        Compensation::new(&self.0, fresnel)
     }
 }

@@ -18,10 +18,14 @@ use glam::DVec3;
 use crate::lane_math::{finite_non_negative, splat};
 use crate::lanes::{Lanes, V3};
 use crate::point::zero;
+use compensation::Compensation;
+use fresnel::Fresnel;
 
+pub mod compensation;
 pub mod conductor;
 pub mod fresnel;
 pub mod mirror;
+pub(crate) mod view_grid;
 
 pub(crate) use fresnel::FresnelLanes;
 
@@ -46,6 +50,11 @@ pub(crate) trait Distribution {
     fn light_density_lanes<S: Lanes>(&self, h: V3<S>, e: V3<S>, eh: S, quarter_d: (S, S), cos_lambda_e: S) -> S;
     /// [`Self::sample_h`] in lanes, for the lanes `ok`.
     fn sample_h_lanes<S: Lanes>(&self, e: V3<S>, u1: S, u2: S, ok: S::Mask) -> V3<S>;
+
+    /// Facet normals `h` and weights `w` with `sum w g(h) ~ int g(h) D(h) dw_h` for `g`
+    /// continuous (the energy compensation's albedo integrals): nodes of a quadrature over a
+    /// map that resolves the peak.
+    fn facet_quadrature(&self) -> Vec<(DVec3, f64)>;
 }
 
 /// A normalized lobe about the mirror direction of the eye, in its own frame
@@ -78,6 +87,12 @@ pub(crate) trait Reflection {
     fn value_pdf_lanes<S: Lanes, const PDF: bool>(&self, l: V3<S>, e: V3<S>) -> (S, S, S);
     /// A light direction for the lanes `ok` and whether it is above the surface.
     fn sample_lanes<S: Lanes>(&self, e: V3<S>, u1: S, u2: S, ok: S::Mask) -> (V3<S>, S::Mask);
+
+    /// The lobe that compensates the energy this shape loses to multiple scattering, with
+    /// `fresnel`'s colour; `None` for shapes that are not made of facets.
+    fn compensation(&self, _fresnel: &Fresnel) -> Option<Compensation> {
+        None
+    }
 }
 
 /// Something done with a [`Reflection`] of any type: how code that names no model runs the

@@ -16,7 +16,7 @@ mod wavefront;
 use std::time::{Duration, Instant};
 
 use aniso::bsdf::Schlick;
-use aniso::{Bsdf, BsdfOptions, FacetSampling, Fresnel, Metal, ModelKind};
+use aniso::{Bsdf, BsdfOptions, FacetSampling, Fresnel, Metal, ModelKind, Scattering};
 use rayon::prelude::*;
 
 pub use self::statistics::TileStatistics;
@@ -57,6 +57,9 @@ pub struct PathSettings {
     pub fresnel: Fresnel,
     /// How the conductor draws its facet normals (default: its visible normals).
     pub sampling: FacetSampling,
+    /// Whether the conductor keeps the energy of multiple scattering between its facets
+    /// (default: the paper's single scattering).
+    pub scattering: Scattering,
     /// Radiance scale of the scene's distant or point light (0: the environment alone).
     pub light_intensity: f32,
     /// The seed of the random numbers.
@@ -77,6 +80,7 @@ impl Default for PathSettings {
             ground_albedo: 0.18,
             fresnel: Schlick::new(Metal::Aluminium.f0()).expect("a measured F0 lies in [0, 1]").into(),
             sampling: FacetSampling::VisibleNormals,
+            scattering: Scattering::Single,
             light_intensity: 0.0,
             seed: 0x0061_6e69_736f,
             jitter: true,
@@ -135,7 +139,7 @@ impl Renderer {
                 path.spp, path.max_depth
             )));
         }
-        let options = BsdfOptions::default().with_sampling(path.sampling);
+        let options = BsdfOptions::default().with_sampling(path.sampling).with_scattering(path.scattering);
         let bsdf = Bsdf::with_options(settings.models.get(model), path.fresnel, options);
         let camera = self.camera(settings)?;
         let (scene, ground) = self.scene_with_ground(path.ground)?;
