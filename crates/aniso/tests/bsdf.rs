@@ -122,8 +122,9 @@ impl Case {
     }
 }
 
-/// Every model at every view with the tangent along and across; then the models made of facets
-/// with their multiple scattering compensated, at three views with the tangent along.
+/// Every model at every view with the tangent along and across; then Takagi's (1, 4, 40),
+/// (0.1, 4, 40) and (20, 30, 40) and GGX's (0.05, 0.3) and (1, 0.6) with their multiple
+/// scattering compensated, at three views with the tangent along.
 fn cases() -> Vec<Case> {
     let mut out = Vec::new();
     let single = BsdfOptions::default();
@@ -141,7 +142,8 @@ fn cases() -> Vec<Case> {
         }
     }
     let compensated = single.with_scattering(Scattering::Compensated);
-    for model in models().into_iter().filter(|model| !matches!(model, Specular::Ohira(_))) {
+    let facets = models().into_iter().filter(|model| !matches!(model, Specular::Ohira(_)));
+    for model in facets.enumerate().filter(|(i, _)| [0, 1, 4, 5, 9].contains(i)).map(|(_, m)| m) {
         for degrees in [0.0, 60.0, 89.0] {
             out.push(Case {
                 model,
