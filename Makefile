@@ -14,7 +14,8 @@ setup:
 
 # Renders the paper's brushed cylinder with both models into out/.
 demo: setup
-	$(CARGO) run --release -q -p aniso-cli -- render --out out
+	scripts/release-build.sh >/dev/null
+	target/release/aniso render --out out
 	@echo "images: $(CURDIR)/out/cylinder_microfacet.png, cylinder_ohira.png, cylinder_compare.png"
 
 # `make demo && make test` in a fresh minimal Debian 12 root (a clean clone of committed main,
@@ -42,11 +43,9 @@ test-ffi:
 
 # Miri cannot be installed here (no nightly component can be fetched), so the unsafe code's
 # unit tests, the SIMD suite and the BSDF batches at every level (their gathers) run under
-# valgrind memcheck instead.
-VALGRIND_RUNNER := valgrind -q --error-exitcode=3 --leak-check=full --show-possibly-lost=no --errors-for-leak-kinds=definite
+# valgrind memcheck instead: the binaries of `cargo test --workspace`.
 test-valgrind: setup
-	CARGO_TARGET_X86_64_UNKNOWN_LINUX_GNU_RUNNER="$(VALGRIND_RUNNER)" $(CARGO) test -q -p aniso-capi --lib
-	CARGO_TARGET_X86_64_UNKNOWN_LINUX_GNU_RUNNER="$(VALGRIND_RUNNER)" $(CARGO) test -q -p aniso --test simd_levels --test bsdf_levels --test tangent_levels
+	scripts/valgrind-tests.sh
 
 # libFuzzer through cargo-fuzz, FUZZ_SECONDS (default 60) per target; grows fuzz/corpus.
 fuzz: setup
@@ -54,7 +53,8 @@ fuzz: setup
 
 # Every figure of the paper into figures/ (open figures/index.html).
 figures: setup
-	$(CARGO) run --release -q -p aniso-cli -- figures --out figures
+	scripts/release-build.sh >/dev/null
+	target/release/aniso figures --out figures
 
 # A small `aniso figures`, loaded in headless Chromium: every image must decode.
 test-figures: setup
@@ -81,7 +81,7 @@ python: setup
 # pytest in that environment, from outside the source tree (so the installed package is
 # imported); ANISO_LIB lets it compare with the C ABI.
 python-test: python
-	$(CARGO) build --release -q -p aniso-capi
+	scripts/release-build.sh >/dev/null
 	cd build && ANISO_LIB=$(CURDIR)/target/release/libaniso.so \
 	  DRJIT_LIBLLVM_PATH=$${DRJIT_LIBLLVM_PATH:-/usr/lib/x86_64-linux-gnu/libLLVM-19.so} \
 	  $(VENV)/bin/python -m pytest -q $(CURDIR)/python/tests

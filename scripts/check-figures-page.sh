@@ -12,7 +12,8 @@ if ! command -v chromium >/dev/null; then
   echo "check-figures-page: installing chromium"
   apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null
 fi
-cargo run --release -q -p aniso-cli -- figures --out "$out" --size 96 --path-spp 8
+aniso=$(scripts/release-build.sh)
+"$aniso" figures --out "$out" --size 96 --path-spp 8
 profile=$(mktemp -d)
 trap 'rm -rf "$profile"' EXIT
 flags=(--headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking

@@ -18,12 +18,13 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 cd "$root"
 mkdir -p build
+aniso=$(scripts/release-build.sh)
 ANISO_SANITIZE=1 ffi_tests/cpp_host/run.sh | tee build/cpp_host.log
-cargo run --release -q -p aniso-cli -- render --out out | tee build/aniso_render.log
+"$aniso" render --out out | tee build/aniso_render.log
 # `highlight MODEL: top=T side=S ...` -> "T S"
 centres() { sed -n "s/^highlight $2: top=\([0-9.]*\) side=\([0-9.]*\).*/\1 \2/p" "$1" | head -n 1; }
 for model in microfacet ohira; do
-  cargo run --release -q -p aniso-cli -- compare --max-diff 8 out/cylinder_$model.png out/cpp_host_$model.png
+  "$aniso" compare --max-diff 8 out/cylinder_$model.png out/cpp_host_$model.png
   rust=$(centres build/aniso_render.log "$model")
   host=$(centres build/cpp_host.log "$model")
   [ -n "$rust" ] && [ -n "$host" ] || { echo "cpp_host check: no highlight line for $model" >&2; exit 1; }
@@ -52,9 +53,9 @@ host_path() { # model env out tiles
 for model in microfacet ohira; do
   host_path "$model" studio "out/cpp_host_${model}_path.png" "build/cpp_host_${model}_tiles.txt"
 done
-cargo run --release -q -p aniso-cli -- render --integrator path --width $size --height $size --spp $spp --out build/path_check >/dev/null
+"$aniso" render --integrator path --width $size --height $size --spp $spp --out build/path_check >/dev/null
 for model in microfacet ohira; do
-  cargo run --release -q -p aniso-cli -- compare --max-diff 8 "build/path_check/cylinder_${model}_path.png" \
+  "$aniso" compare --max-diff 8 "build/path_check/cylinder_${model}_path.png" \
     "out/cpp_host_${model}_path.png"
   agree "build/path_check/cylinder_${model}_path_tiles.txt" "build/cpp_host_${model}_tiles.txt" "$model"
 done
@@ -63,9 +64,9 @@ done
 # plugin; the direct integrator must refuse it. `takagi`, the registry's name of the model whose
 # alias and label are `microfacet`, must give the microfacet image.
 host_path ggx studio out/cpp_host_ggx_path.png build/cpp_host_ggx_tiles.txt
-cargo run --release -q -p aniso-cli -- render --integrator path --model ggx --width $size --height $size --spp $spp \
+"$aniso" render --integrator path --model ggx --width $size --height $size --spp $spp \
   --out build/path_check_ggx >/dev/null
-cargo run --release -q -p aniso-cli -- compare --max-diff 8 build/path_check_ggx/cylinder_ggx_path.png \
+"$aniso" compare --max-diff 8 build/path_check_ggx/cylinder_ggx_path.png \
   out/cpp_host_ggx_path.png
 agree build/path_check_ggx/cylinder_ggx_path_tiles.txt build/cpp_host_ggx_tiles.txt ggx
 build/cpp_host/release/cpp_host_plugin --plugin build/cpp_host/prefix/lib/libaniso.so --model ggx --integrator path \
@@ -92,15 +93,15 @@ echo "cpp_host: --model takagi gives the image of --model microfacet; --model gg
 # Environment files: the studio written by `aniso environment` as OpenEXR (float) must give the
 # host exactly its built-in studio's image; as Radiance .hdr (8-bit mantissas), both renderers
 # read the same file and must agree.
-cargo run --release -q -p aniso-cli -- environment --out build/studio.exr >/dev/null
-cargo run --release -q -p aniso-cli -- environment --out build/studio.hdr >/dev/null
+"$aniso" environment --out build/studio.exr >/dev/null
+"$aniso" environment --out build/studio.hdr >/dev/null
 host_path microfacet build/studio.exr build/cpp_host_exr.png build/cpp_host_exr_tiles.txt
 cmp build/cpp_host_exr_tiles.txt build/cpp_host_microfacet_tiles.txt
 echo "cpp_host: --env studio.exr gives the image of --env studio"
 host_path microfacet build/studio.hdr build/cpp_host_hdr.png build/cpp_host_hdr_tiles.txt
-cargo run --release -q -p aniso-cli -- render --integrator path --model microfacet --width $size --height $size \
+"$aniso" render --integrator path --model microfacet --width $size --height $size \
   --spp $spp --env build/studio.hdr --out build/path_check_hdr >/dev/null
-cargo run --release -q -p aniso-cli -- compare --max-diff 8 build/path_check_hdr/cylinder_microfacet_path.png \
+"$aniso" compare --max-diff 8 build/path_check_hdr/cylinder_microfacet_path.png \
   build/cpp_host_hdr.png
 agree build/path_check_hdr/cylinder_microfacet_path_tiles.txt build/cpp_host_hdr_tiles.txt "microfacet (--env studio.hdr)"
 if build/cpp_host/release/cpp_host --integrator path --env build/missing.exr --out build/none.png 2>build/env_error.txt; then

@@ -42,7 +42,8 @@ if [ "${ANISO_SANITIZE:-0}" = 1 ]; then
   done
   # The path integrator once under ASan+UBSan (through the C ABI's BSDF batches), in the studio
   # read from an EXR file.
-  cargo run --release -q -p aniso-cli -- environment --out "$build/studio.exr" >/dev/null
+  aniso=$(scripts/release-build.sh)
+  "$aniso" environment --out "$build/studio.exr" >/dev/null
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     "$build/sanitize/cpp_host" --scene scenes/default.scene --model microfacet --integrator path --spp 2 \
     --env "$build/studio.exr" \

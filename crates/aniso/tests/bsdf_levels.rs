@@ -3,6 +3,8 @@
 //! agreement between levels (to 1e-3), samples consistent with the `eval` and `pdf` batches of their
 //! level, every tail length, and degenerate input.
 
+use std::sync::OnceLock;
+
 use aniso::bsdf::{SampleBatch, SampleOut, TOLERANCE};
 use aniso::glam::Vec3;
 use aniso::{Bsdf, BsdfOptions, Level, Scattering, ShadingBuf, Soa3Buf, Specular};
@@ -13,8 +15,14 @@ mod bsdf_cases;
 use bsdf_cases::{fresnel_kinds, models};
 
 /// Every model, with the Fresnel kinds in turn, then Takagi's and GGX's first parameter sets
-/// with their multiple scattering compensated.
-fn bsdfs() -> Vec<Bsdf> {
+/// with their multiple scattering compensated. Built once for every test (their tables are slow
+/// under valgrind).
+fn bsdfs() -> &'static [Bsdf] {
+    static BSDFS: OnceLock<Vec<Bsdf>> = OnceLock::new();
+    BSDFS.get_or_init(build_bsdfs)
+}
+
+fn build_bsdfs() -> Vec<Bsdf> {
     let kinds = fresnel_kinds();
     let compensated = BsdfOptions::default().with_scattering(Scattering::Compensated);
     let single = models().into_iter().enumerate().map(|(i, model)| Bsdf::with_fresnel(model, kinds[i % kinds.len()]));
@@ -80,7 +88,7 @@ fn every_level_agrees_with_the_f64_reference() {
         let peak_f = reference.iter().map(|(f, _)| f.max_element()).fold(0.0, f32::max);
         let peak_pdf = reference.iter().map(|&(_, p)| p).fold(0.0, f32::max);
         for level in Level::supported() {
-            let (f, pdf) = eval_pdf(&bsdf, level, &input);
+            let (f, pdf) = eval_pdf(bsdf, level, &input);
             for (i, &(want_f, want_pdf)) in reference.iter().enumerate() {
                 let got = f.get(i);
                 // The stated domain: directions not nearly opposite (their half vector is
@@ -123,7 +131,7 @@ fn the_fused_eval_pdf_batch_equals_the_eval_and_pdf_batches() {
     let input = points(1000, 5);
     for bsdf in bsdfs() {
         for level in Level::supported() {
-            let (f, pdf) = eval_pdf(&bsdf, level, &input);
+            let (f, pdf) = eval_pdf(bsdf, level, &input);
             let (mut fused_f, mut fused_pdf) = (Soa3Buf::zeros(input.len()), vec![0.0; input.len()]);
             bsdf.eval_pdf_batch_at(level, &input.batch(), fused_f.as_soa_mut(), &mut fused_pdf).unwrap();
             for i in 0..input.len() {
@@ -141,10 +149,10 @@ fn the_fused_eval_pdf_batch_equals_the_eval_and_pdf_batches() {
 fn levels_agree_with_the_scalar_level() {
     let input = points(1000, 2);
     for bsdf in bsdfs() {
-        let (scalar_f, scalar_pdf) = eval_pdf(&bsdf, Level::Scalar, &input);
+        let (scalar_f, scalar_pdf) = eval_pdf(bsdf, Level::Scalar, &input);
         let peak = (0..input.len()).map(|i| scalar_f.get(i).max_element()).fold(0.0, f32::max);
         for level in Level::supported() {
-            let (f, pdf) = eval_pdf(&bsdf, level, &input);
+            let (f, pdf) = eval_pdf(bsdf, level, &input);
             // The levels differ by their estimates of 1/sqrt and 1/x (one Newton step each, about
             // 2e-7), which the sharpest lobe (A = c/a = 400) amplifies up to 400 times; and so,
             // at the edges of the azimuth bins, in `pdf`.
@@ -184,14 +192,14 @@ fn samples_are_consistent_with_the_eval_and_pdf_batches() {
     let input = points(2000, 3);
     for bsdf in bsdfs() {
         for level in Level::supported() {
-            let (light, pdf, weight) = samples(&bsdf, level, &input, 4);
+            let (light, pdf, weight) = samples(bsdf, level, &input, 4);
             // The eval and pdf batches at the drawn lights.
             let mut at_lights = ShadingBuf::with_capacity(input.len());
             let batch = input.batch();
             for i in 0..input.len() {
                 at_lights.push(batch.normal.get(i), batch.tangent.get(i), light.get(i), batch.view.get(i));
             }
-            let (f, batch_pdf) = eval_pdf(&bsdf, level, &at_lights);
+            let (f, batch_pdf) = eval_pdf(bsdf, level, &at_lights);
             let mut drawn = 0;
             for i in 0..input.len() {
                 let (l, w) = (light.get(i), weight.get(i));
@@ -286,8 +294,8 @@ fn degenerate_input_gives_zeros_and_extreme_input_stays_finite_at_every_level() 
     }
     for bsdf in bsdfs() {
         for level in Level::supported() {
-            let (f, pdf) = eval_pdf(&bsdf, level, &degenerate);
-            let (light, sample_pdf, weight) = samples(&bsdf, level, &degenerate, 7);
+            let (f, pdf) = eval_pdf(bsdf, level, &degenerate);
+            let (light, sample_pdf, weight) = samples(bsdf, level, &degenerate, 7);
             let (mut light3, mut pdf3, mut weight3) = (Soa3Buf::zeros(3), vec![1.0; 3], Soa3Buf::zeros(3));
             let out = SampleOut { light: light3.as_soa_mut(), pdf: &mut pdf3, weight: weight3.as_soa_mut() };
             bsdf.sample_batch_at(level, &sample_input, out).unwrap();
@@ -304,8 +312,8 @@ fn degenerate_input_gives_zeros_and_extreme_input_stays_finite_at_every_level() 
                     );
                 }
             }
-            let (f, pdf) = eval_pdf(&bsdf, level, &extreme);
-            let (light, sample_pdf, weight) = samples(&bsdf, level, &extreme, 8);
+            let (f, pdf) = eval_pdf(bsdf, level, &extreme);
+            let (light, sample_pdf, weight) = samples(bsdf, level, &extreme, 8);
             for i in 0..extreme.len() {
                 let values = [f.get(i), light.get(i).abs(), weight.get(i)].map(|v| v.to_array()).concat();
                 let all = values.into_iter().chain([pdf[i], sample_pdf[i]]);
