@@ -1187,9 +1187,63 @@ static void check_bsdf_registry(BsdfPoints *b) {
         aniso_bsdf_free(paper);
         CHECK(aniso_bsdf_new_with_flags(&takagi, &white, 1u << 31, &untouched) == ANISO_STATUS_INVALID_ARGUMENT);
         CHECK(aniso_bsdf_new_with_flags(&takagi, &white, 1u << 31, NULL) == ANISO_STATUS_NULL_POINTER);
-        CHECK(aniso_bsdf_new_with_flags(&bad_model, &white, 1u << 1, &untouched) == ANISO_STATUS_INVALID_ARGUMENT);
+        CHECK(aniso_bsdf_new_with_flags(&bad_model, &white, 1u << 30, &untouched) == ANISO_STATUS_INVALID_ARGUMENT);
     }
     CHECK(untouched == (AnisoBsdf *)&passed);
+}
+
+/* The mean weight of M samples at b's view (the directional albedo) and its standard error. */
+static double sampled_albedo(const AnisoBsdf *bsdf, BsdfPoints *b, double *error) {
+    double sum = 0.0, sum2 = 0.0, mean;
+    size_t k;
+    CHECK(aniso_bsdf_sample(bsdf, &b->sample_in, M, &b->sample_out) == ANISO_STATUS_OK);
+    for (k = 0; k < M; k++) {
+        sum += b->wr[k];
+        sum2 += (double)b->wr[k] * b->wr[k];
+    }
+    mean = sum / M;
+    *error = sqrt((sum2 / M - mean * mean) / M);
+    return mean;
+}
+
+/* ANISO_BSDF_FLAG_ENERGY_COMPENSATION: with F0 = 1 a white furnace, the albedo 1 that single
+ * scattering misses (Takagi, GGX), the f of single scattering plus a lobe that is >= 0;
+ * Ohira's lobe bit for bit without the flag. */
+static void check_bsdf_energy_compensation(BsdfPoints *b) {
+    static float gr[M], gg[M], gb[M];
+    const AnisoModelDesc models[3] = {model_desc(ANISO_MODEL_TAKAGI, 3, 1.0f, 4.0f, 40.0f),
+                                      model_desc(ANISO_MODEL_GGX, 2, 1.0f, 0.6f, 0.0f),
+                                      model_desc(ANISO_MODEL_OHIRA, 3, 1.0f, 4.0f, 20.0f)};
+    const AnisoFresnelDesc white = schlick_desc(1.0f, 1.0f, 1.0f);
+    AnisoSoa3Mut back;
+    size_t m, k;
+    back.x = gr; back.y = gg; back.z = gb;
+    for (m = 0; m < 3; m++) {
+        AnisoBsdf *single = NULL, *compensated = NULL;
+        double single_error, compensated_error, single_albedo, compensated_albedo;
+        int facets = models[m].kind != ANISO_MODEL_OHIRA, larger = 0;
+        CHECK(aniso_bsdf_new_with_flags(&models[m], &white, 0u, &single) == ANISO_STATUS_OK);
+        CHECK(aniso_bsdf_new_with_flags(&models[m], &white, ANISO_BSDF_FLAG_ENERGY_COMPENSATION, &compensated)
+              == ANISO_STATUS_OK);
+        CHECK(aniso_bsdf_eval(single, &b->in, M, &b->value) == ANISO_STATUS_OK);
+        CHECK(aniso_bsdf_eval(compensated, &b->in, M, &back) == ANISO_STATUS_OK);
+        for (k = 0; k < M; k++) {
+            CHECK(facets ? gr[k] >= b->fr[k] * (1.0f - 1e-6f) && gb[k] >= b->fb[k] * (1.0f - 1e-6f)
+                         : gr[k] == b->fr[k] && gg[k] == b->fg[k] && gb[k] == b->fb[k]);
+            larger += gr[k] > b->fr[k] * 1.01f;
+        }
+        CHECK(facets ? larger > M / 4 : larger == 0);
+        single_albedo = sampled_albedo(single, b, &single_error);
+        compensated_albedo = sampled_albedo(compensated, b, &compensated_error);
+        if (facets) {
+            CHECK(single_albedo < 0.97 - 3.0 * single_error);
+            CHECK(fabs(compensated_albedo - 1.0) <= 3e-3 + 4.0 * compensated_error);
+        } else {
+            CHECK(compensated_albedo == single_albedo);
+        }
+        aniso_bsdf_free(single);
+        aniso_bsdf_free(compensated);
+    }
 }
 
 static void check_bsdfs(void) {
@@ -1197,6 +1251,7 @@ static void check_bsdfs(void) {
     init_bsdf_points(&b);
     check_bsdf_new(&b);
     check_bsdf_registry(&b);
+    check_bsdf_energy_compensation(&b);
     check_bsdf_ohira_closed_form(&b);
     check_bsdf_takagi_at_normal(&b);
     check_bsdf_reciprocity(&b);

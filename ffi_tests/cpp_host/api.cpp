@@ -14,7 +14,8 @@ namespace {
 Api linked_api() {
     Api api{};
     api.model = {aniso_model_count, aniso_model_info,  aniso_model_find,        aniso_model_default,
-                 aniso_model_eval,  aniso_fresnel_metal, aniso_bsdf_new, aniso_material_new_metal};
+                 aniso_model_eval,  aniso_fresnel_metal, aniso_bsdf_new, aniso_material_new_metal,
+                 aniso_bsdf_new_with_flags};
     api.material_free = aniso_material_free;
     api.material_shade = aniso_material_shade;
     api.tangents_spun = aniso_tangents_spun;
@@ -45,7 +46,11 @@ Api plugin_api(const std::string &path) {
              "model_count..bsdf_new, which this host needs (" + std::to_string(needed) + " bytes, aniso 0.3 on)");
     Api api{};
     api.model = {plugin->model_count, plugin->model_info, plugin->model_find,  plugin->model_default,
-                 plugin->model_eval,  plugin->fresnel_metal, plugin->bsdf_new, plugin->material_new_metal};
+                 plugin->model_eval,  plugin->fresnel_metal, plugin->bsdf_new, plugin->material_new_metal,
+                 nullptr};
+    // Entries past `needed` are read only where the table holds them.
+    if (plugin->struct_size >= offsetof(AnisoPlugin, bsdf_new_with_flags) + sizeof(plugin->bsdf_new_with_flags))
+        api.model.bsdf_new_with_flags = plugin->bsdf_new_with_flags;
     api.material_free = plugin->material_free;
     api.material_shade = plugin->material_shade;
     api.tangents_spun = plugin->tangents_spun;
@@ -126,11 +131,13 @@ AnisoMaterial *SpecularModel::new_metal_material(V3 f0) const {
     return material;
 }
 
-AnisoBsdf *SpecularModel::new_aluminium_bsdf() const {
+AnisoBsdf *SpecularModel::new_aluminium_bsdf(AnisoBsdfFlags flags) const {
     AnisoFresnelDesc fresnel{};
     check(api_, api_.model.fresnel_metal(ANISO_METAL_ALUMINIUM, &fresnel), "fresnel");
     AnisoBsdf *bsdf = nullptr;
-    check(api_, api_.model.bsdf_new(&desc_, &fresnel, &bsdf), "bsdf");
+    if (flags == 0) check(api_, api_.model.bsdf_new(&desc_, &fresnel, &bsdf), "bsdf");
+    else if (!api_.model.bsdf_new_with_flags) fail("--facet-sampling and --energy-compensation need aniso 0.4 on");
+    else check(api_, api_.model.bsdf_new_with_flags(&desc_, &fresnel, flags, &bsdf), "bsdf");
     return bsdf;
 }
 

@@ -24,6 +24,9 @@ struct ModelEntryPoints {
     AnisoStatus (*fresnel_metal)(AnisoMetal, AnisoFresnelDesc *);
     AnisoStatus (*bsdf_new)(const AnisoModelDesc *, const AnisoFresnelDesc *, AnisoBsdf **);
     AnisoStatus (*material_new_metal)(const AnisoSpecular *, AnisoVec3, AnisoMaterial **);
+    // 0.4; NULL when a plugin's table is older (then only flags 0 can be asked for).
+    AnisoStatus (*bsdf_new_with_flags)(const AnisoModelDesc *, const AnisoFresnelDesc *, AnisoBsdfFlags,
+                                       AnisoBsdf **);
 };
 
 // The entry points the host uses: from the linked library or from the plugin table.
@@ -78,8 +81,9 @@ class SpecularModel {
     bool has_form(AnisoForms form) const { return (info_.forms & form) != 0; }
     // A metal material (the direct integrator's) of specular colour `f0`; free with material_free.
     AnisoMaterial *new_metal_material(V3 f0) const;
-    // The path tracer's conductor, aluminium; free with bsdf_free.
-    AnisoBsdf *new_aluminium_bsdf() const;
+    // The path tracer's conductor, aluminium, with the options `flags` (ANISO_BSDF_FLAG_*);
+    // free with bsdf_free.
+    AnisoBsdf *new_aluminium_bsdf(AnisoBsdfFlags flags) const;
     // The local-shading factor alone of every point of `shading` (aniso_model_eval).
     void eval(const AnisoShadingSoa &shading, size_t n, float *factor) const;
 

@@ -46,9 +46,9 @@ agree() {
         if (d / bound > worst) worst = d / bound } n++ }
     END { if (bad || n == 0) exit 1; printf "path tracing %s: %d tiles agree with aniso render (largest difference %.2f of 4 SE)\n", m, n, worst }'
 }
-host_path() { # model env out tiles
+host_path() { # model env out tiles [options]
   build/cpp_host/release/cpp_host --scene scenes/default.scene --model "$1" --integrator path --spp $spp \
-    --width $size --height $size --env "$2" --out "$3" --tile-stats "$4" >/dev/null
+    --width $size --height $size --env "$2" --out "$3" --tile-stats "$4" "${@:5}" >/dev/null
 }
 for model in microfacet ohira; do
   host_path "$model" studio "out/cpp_host_${model}_path.png" "build/cpp_host_${model}_tiles.txt"
@@ -59,6 +59,24 @@ for model in microfacet ohira; do
     "out/cpp_host_${model}_path.png"
   agree "build/path_check/cylinder_${model}_path_tiles.txt" "build/cpp_host_${model}_tiles.txt" "$model"
 done
+
+# The BSDF's flags: the energy-compensated Takagi and GGX, and Takagi's D cos sampler, against
+# `aniso render` with the same options.
+host_path microfacet studio out/cpp_host_microfacet_compensated_path.png build/cpp_host_compensated_tiles.txt \
+  --energy-compensation
+"$aniso" render --integrator path --model microfacet --energy-compensation --width $size --height $size \
+  --spp $spp --out build/path_check_compensated >/dev/null
+"$aniso" compare --max-diff 8 build/path_check_compensated/cylinder_microfacet_path.png \
+  out/cpp_host_microfacet_compensated_path.png
+agree build/path_check_compensated/cylinder_microfacet_path_tiles.txt build/cpp_host_compensated_tiles.txt \
+  "microfacet (--energy-compensation)"
+host_path microfacet studio build/cpp_host_distribution.png build/cpp_host_distribution_tiles.txt \
+  --facet-sampling distribution
+"$aniso" render --integrator path --model microfacet --facet-sampling distribution --width $size --height $size \
+  --spp $spp --out build/path_check_distribution >/dev/null
+"$aniso" compare --max-diff 8 build/path_check_distribution/cylinder_microfacet_path.png build/cpp_host_distribution.png
+agree build/path_check_distribution/cylinder_microfacet_path_tiles.txt build/cpp_host_distribution_tiles.txt \
+  "microfacet (--facet-sampling distribution)"
 
 # GGX, a BSDF only: the host's path tracer against `aniso render --model ggx`, linked and as a
 # plugin; the direct integrator must refuse it. `takagi`, the registry's name of the model whose

@@ -9,7 +9,8 @@
 //
 //   cpp_host        --scene FILE --model NAME|both|all --out FILE.png [--width W --height H] [--threads N]
 //                   [--integrator direct|path] [--spp N] [--max-depth N] [--env studio|FILE.hdr|FILE.exr]
-//                   [--tile-stats FILE] [--PARAMETER VALUE ...]
+//                   [--tile-stats FILE] [--facet-sampling visible|distribution] [--energy-compensation]
+//                   [--PARAMETER VALUE ...]
 //   cpp_host_plugin --plugin libaniso.so ... (the same options): uses nothing but aniso_plugin()
 //
 // The models come from the library's registry (aniso_model_count / _info): --model takes a
@@ -20,7 +21,9 @@
 // scene file names a model's parameters by its name or an alias (one key per model); each
 // registry parameter also has an option, its name with - for _ (--a --b --c --p --q --r
 // --alpha-u --alpha-v), which overrides the scene file's value. Unlike `aniso render`, Ohira's
-// parameters do not follow Takagi's when only Takagi's are given.
+// parameters do not follow Takagi's when only Takagi's are given. --facet-sampling and
+// --energy-compensation are the path tracer's BSDF flags (aniso_bsdf_new_with_flags), as
+// `aniso render` has them.
 //
 // The files: api (the C ABI, linked or plugin, and the one place of model-specific calls),
 // options (this command line), scene (the scene file and camera), tessellation, embree,

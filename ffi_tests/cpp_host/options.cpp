@@ -28,6 +28,12 @@ Options parse_options(int argc, char **argv) {
         else if (arg == "--max-depth") options.path.max_depth = number();
         else if (arg == "--tile-stats") options.path.tile_stats = value();
         else if (arg == "--env") options.path.env = value();
+        else if (arg == "--energy-compensation") options.path.bsdf_flags |= ANISO_BSDF_FLAG_ENERGY_COMPENSATION;
+        else if (arg == "--facet-sampling") {
+            const std::string sampling = value();
+            if (sampling == "distribution") options.path.bsdf_flags |= ANISO_BSDF_FLAG_SAMPLE_DISTRIBUTION;
+            else if (sampling != "visible") fail("--facet-sampling must be visible or distribution");
+        }
         else if (arg.rfind("--", 0) == 0 && arg.size() > 2) options.parameters.emplace_back(arg.substr(2), value());
         else fail("unknown option " + arg);
     }

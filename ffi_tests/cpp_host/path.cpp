@@ -309,7 +309,7 @@ void write_tile_stats(const std::string &path, const TileGrid &grid, const std::
 void render_path(const Api &api, const SpecularModel &model, const Scene &scene, const Embree &embree,
                  const PathOptions &options, unsigned threads, const std::string &out) {
     // An aluminium conductor of the model, in the environment, on the ground.
-    AnisoBsdf *bsdf = model.new_aluminium_bsdf();
+    AnisoBsdf *bsdf = model.new_aluminium_bsdf(options.bsdf_flags);
     const Environment environment = Environment::load(options.env);
     const TileGrid grid(scene.camera.width, scene.camera.height);
     PixelSums sums(static_cast<size_t>(grid.width) * grid.height);

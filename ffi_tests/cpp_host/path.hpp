@@ -18,6 +18,7 @@ struct PathOptions {
     unsigned ground_id = 0;  // the ground's geometry id
     std::string env = "studio";
     std::string tile_stats;  // a file for each tile's channel means and standard errors, or none
+    AnisoBsdfFlags bsdf_flags = 0;  // --facet-sampling distribution, --energy-compensation
 };
 
 // Renders on `threads` threads, writes `out` (and the tile statistics) and prints the lines

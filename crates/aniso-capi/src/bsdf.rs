@@ -6,7 +6,7 @@
 //! is below the surface (both models), so that the integral of `pdf` equals the share of
 //! successful samples. Degenerate input gives `f = 0`, `pdf = 0` and a failed sample.
 
-use aniso_core::{Bsdf, BsdfOptions, FacetSampling};
+use aniso_core::{Bsdf, BsdfOptions, FacetSampling, Scattering};
 
 use crate::fresnel::{self, AnisoFresnelDesc, AnisoMetal};
 use crate::guard;
@@ -124,8 +124,14 @@ pub type AnisoBsdfFlags = u32;
 /// tables, unbounded weights at grazing views), instead of its visible normals. GGX keeps its
 /// visible normals and Ohira's lobe has no facets: for them the flag changes nothing.
 pub const ANISO_BSDF_FLAG_SAMPLE_DISTRIBUTION: AnisoBsdfFlags = 1 << 0;
+/// Add the energy-compensation lobe of multiple scattering between facets to Takagi's and
+/// GGX's single scattering (`Scattering::Compensated`, Kulla and Conty's form with a
+/// per-BSDF anisotropic albedo table; with `F = 1` the albedo is 1). Building its tables
+/// takes tens of milliseconds. Ohira's lobe has no facets and is unchanged. Without the flag
+/// the BSDF is Smith's single scattering, the paper's model.
+pub const ANISO_BSDF_FLAG_ENERGY_COMPENSATION: AnisoBsdfFlags = 1 << 1;
 /// Every flag this library knows.
-const KNOWN_FLAGS: AnisoBsdfFlags = ANISO_BSDF_FLAG_SAMPLE_DISTRIBUTION;
+const KNOWN_FLAGS: AnisoBsdfFlags = ANISO_BSDF_FLAG_SAMPLE_DISTRIBUTION | ANISO_BSDF_FLAG_ENERGY_COMPENSATION;
 
 /// A conductor BSDF of the model `*model` (any model with the BSDF form) with the Fresnel
 /// term `*fresnel` and the default options (`aniso_bsdf_new_with_flags` with 0); it builds
@@ -170,13 +176,23 @@ pub unsafe extern "C" fn aniso_bsdf_new_with_flags(
         model.kind()?;
         fresnel.check_kind()?;
         let (model, fresnel) = (model.model()?, fresnel.fresnel()?);
-        let sampling = if flags & ANISO_BSDF_FLAG_SAMPLE_DISTRIBUTION != 0 {
-            FacetSampling::Distribution
-        } else {
-            FacetSampling::VisibleNormals
-        };
-        publish(out, Bsdf::with_options(model, fresnel, BsdfOptions::default().with_sampling(sampling)))
+        publish(out, Bsdf::with_options(model, fresnel, options(flags)))
     })
+}
+
+/// The options that known `flags` ask for.
+fn options(flags: AnisoBsdfFlags) -> BsdfOptions {
+    let sampling = if flags & ANISO_BSDF_FLAG_SAMPLE_DISTRIBUTION != 0 {
+        FacetSampling::Distribution
+    } else {
+        FacetSampling::VisibleNormals
+    };
+    let scattering = if flags & ANISO_BSDF_FLAG_ENERGY_COMPENSATION != 0 {
+        Scattering::Compensated
+    } else {
+        Scattering::Single
+    };
+    BsdfOptions::default().with_sampling(sampling).with_scattering(scattering)
 }
 
 /// Releases a BSDF. NULL is accepted and ignored. Not concurrently with its use.
