@@ -427,6 +427,13 @@ typedef struct AnisoPlugin {
 // visible normals and Ohira's lobe has no facets: for them the flag changes nothing.
 #define ANISO_BSDF_FLAG_SAMPLE_DISTRIBUTION (1 << 0)
 
+// Add the energy-compensation lobe of multiple scattering between facets to Takagi's and
+// GGX's single scattering (`Scattering::Compensated`, Kulla and Conty's form with a
+// per-BSDF anisotropic albedo table; with `F = 1` the albedo is 1). Building its tables
+// takes tens of milliseconds. Ohira's lobe has no facets and is unchanged. Without the flag
+// the BSDF is Smith's single scattering, the paper's model.
+#define ANISO_BSDF_FLAG_ENERGY_COMPENSATION (1 << 1)
+
 // Schlick's `F = F0 + (1 - F0) (1 - cos)^5`; parameters `F0` red, green, blue, each in
 // `[0, 1]` (`parameter_count` 3).
 #define ANISO_FRESNEL_SCHLICK 1

@@ -187,11 +187,8 @@ fn options(flags: AnisoBsdfFlags) -> BsdfOptions {
     } else {
         FacetSampling::VisibleNormals
     };
-    let scattering = if flags & ANISO_BSDF_FLAG_ENERGY_COMPENSATION != 0 {
-        Scattering::Compensated
-    } else {
-        Scattering::Single
-    };
+    let scattering =
+        if flags & ANISO_BSDF_FLAG_ENERGY_COMPENSATION != 0 { Scattering::Compensated } else { Scattering::Single };
     BsdfOptions::default().with_sampling(sampling).with_scattering(scattering)
 }
 

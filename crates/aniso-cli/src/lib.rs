@@ -2,7 +2,7 @@
 //! model and Ohira's model. Errors are messages with exit code 2.
 //!
 //! This file holds the clap top level and [`run`]; each subcommand is a module with its options
-//! and its work (`render`, `figures`, `fit`, `compare`, `environment`), and `options` holds the option
+//! and its work (`render`, `figures`, `explorer`, `fit`, `compare`, `environment`), and `options` holds the option
 //! values and parsers they share.
 
 use std::process::ExitCode;
@@ -19,6 +19,7 @@ macro_rules! say {
 
 mod compare;
 mod environment;
+mod explorer;
 mod figures;
 mod fit;
 mod options;
@@ -26,6 +27,7 @@ mod render;
 
 pub use compare::CompareArgs;
 pub use environment::EnvironmentArgs;
+pub use explorer::ExplorerArgs;
 pub use figures::FiguresArgs;
 pub use fit::FitArgs;
 pub use render::{RenderArgs, path_settings, render_settings};
@@ -54,6 +56,11 @@ pub enum Command {
   aniso figures                       # figures/index.html and its images
   aniso figures --out /tmp/figs --size 160 --exr")]
     Figures(FiguresArgs),
+    /// Write the interactive explorer: a self-contained page (no network) that renders the
+    /// scenes under each model with WebGL2 and include/aniso.glsl, with a slider per parameter.
+    #[command(after_help = "Example:
+  aniso explorer --out explorer && chromium explorer/index.html")]
+    Explorer(ExplorerArgs),
     /// Fit one model to another: the parameters whose BSDF is closest (docs/fit.md).
     #[command(after_help = "Examples:
   aniso fit --from ggx --alpha-u 0.1 --alpha-v 0.3 --to takagi
@@ -83,6 +90,7 @@ where
     let result = aniso::simd::active_level().map_err(|e| e.to_string()).and_then(|_| match cli.command {
         Command::Render(args) => render::render(*args).map(|()| true),
         Command::Figures(args) => figures::figures(args).map(|()| true),
+        Command::Explorer(args) => explorer::explorer(args).map(|()| true),
         Command::Fit(args) => fit::run(args).map(|()| true),
         Command::Compare(args) => compare::compare(args),
         Command::Environment(args) => environment::environment(args).map(|()| true),

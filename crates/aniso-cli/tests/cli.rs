@@ -160,10 +160,28 @@ fn figures_writes_an_index_and_stays_quiet_off_a_terminal() {
     // The progress bar draws only on a terminal: with stderr piped, nothing is drawn.
     assert!(result.stderr.is_empty(), "unexpected output: {}", String::from_utf8_lossy(&result.stderr));
     let stdout = String::from_utf8_lossy(&result.stdout);
-    assert!(stdout.starts_with("wrote 19 figures") && stdout.contains("index.html"), "{stdout}");
-    assert!(out.join("index.html").exists());
+    assert!(stdout.starts_with("wrote 20 figures") && stdout.contains("index.html"), "{stdout}");
+    assert!(out.join("index.html").exists() && out.join("explorer/index.html").exists());
     let _ = std::fs::remove_dir_all(&out);
     assert_eq!(aniso(&["figures", "--size", "4"]).status.code(), Some(2));
+}
+
+#[test]
+fn explorer_writes_a_self_contained_page() {
+    let out = temp_dir("explorer");
+    let result = aniso(&["explorer", "--out", out.to_str().unwrap()]);
+    assert!(result.status.success(), "{}", String::from_utf8_lossy(&result.stderr));
+    let stdout = String::from_utf8_lossy(&result.stdout);
+    assert!(stdout.starts_with("wrote ") && stdout.contains("3 files"), "{stdout}");
+    let html = std::fs::read_to_string(out.join("index.html")).unwrap();
+    assert!(html.contains("src=\"data.js\"") && html.contains("src=\"explorer.js\""), "the page loads its scripts");
+    let data = std::fs::read_to_string(out.join("data.js")).unwrap();
+    // The shader and the registry travel with the page; nothing is fetched.
+    assert!(data.contains("aniso_takagi_phi") && data.contains("\"takagi\"") && data.contains("\"ohira\""));
+    for text in [&html, &data, &std::fs::read_to_string(out.join("explorer.js")).unwrap()] {
+        assert!(!text.contains("http://") && !text.contains("https://"), "no network");
+    }
+    let _ = std::fs::remove_dir_all(&out);
 }
 
 #[test]

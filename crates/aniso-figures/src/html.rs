@@ -3,7 +3,10 @@
 use std::fmt::Write;
 use std::path::Path;
 
-use crate::{Figure, FigureError, file_path};
+use crate::{EXPLORER, Figure, FigureError, file_path};
+
+/// The explorer's screenshot beside the index.
+pub const EXPLORER_SCREENSHOT: &str = "explorer.png";
 
 fn escape(text: &str) -> String {
     text.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
@@ -32,6 +35,12 @@ pub fn page(figures: &[Figure]) -> String {
         }
         let _ = write!(body, "<figcaption>{}</figcaption>\n</figure>\n", escape(&figure.caption));
     }
+    let (explorer, screenshot) = (EXPLORER, EXPLORER_SCREENSHOT);
+    // The PNG's header is enough for its size; the bytes are the crate's own.
+    let (width, height) =
+        image::ImageReader::with_format(std::io::Cursor::new(aniso_explorer::SCREENSHOT), image::ImageFormat::Png)
+            .into_dimensions()
+            .unwrap_or((0, 0));
     format!(
         "<!DOCTYPE html>
 <html lang=\"en\">
@@ -49,6 +58,9 @@ figcaption {{ font-size: 0.92em; line-height: 1.4; }}
 <h1>The figures of Takagi et al., <i>A study on anisotropic reflection models</i>, regenerated</h1>
 <p>Every figure made again by <code>aniso figures</code> with the paper's parameters. The paper's own pictures do not survive;
 their captions do. Angles theta are in the paper's coordinates: origin at the cylinder's top centre, y the axis, theta from x towards z.</p>
+<p><a id=\"explorer\" href=\"{explorer}/index.html\">The explorer</a>: the cylinder and the knob under each model in the browser
+(WebGL2, shaded by <code>aniso.glsl</code>), with a slider per parameter, the light and the eye as drags, the lobe and the highlight centres.<br>
+<a href=\"{explorer}/index.html\"><img src=\"{screenshot}\" width=\"{width}\" height=\"{height}\" alt=\"The explorer\"></a></p>
 {body}<script>
 // For automated checks: how many images decoded (naturalWidth > 0).
 window.addEventListener('load', function () {{

@@ -5,6 +5,7 @@
 //! - [`plots`]: figures 22, 24 and 25, `phi` against `theta` on the cylinder (plotters);
 //! - [`lobes`]: beyond the paper, the three BSDF lobes at matched widths;
 //! - [`map`]: figure 26, `phi(H)` over the top and the side as a false-colour map;
+//! - [`scattering`]: beyond the paper, Takagi's facet samplers and energy compensation;
 //! - [`html`]: the index page.
 
 pub mod html;
@@ -12,6 +13,7 @@ pub mod lobes;
 pub mod map;
 pub mod plots;
 pub mod renders;
+pub mod scattering;
 
 use std::path::{Path, PathBuf};
 
@@ -67,6 +69,9 @@ pub enum FigureError {
     /// Writing an image failed.
     #[error(transparent)]
     Write(#[from] aniso_render::output::WriteError),
+    /// Writing the explorer failed.
+    #[error(transparent)]
+    Explorer(#[from] aniso_explorer::ExplorerError),
     /// Plotting failed.
     #[error("plot {path}: {message}")]
     Plot {
@@ -87,9 +92,14 @@ pub enum FigureError {
 }
 
 /// The number of steps [`generate`] reports through its progress callback.
-pub const STEPS: u64 = 11;
+pub const STEPS: u64 = 13;
 
-/// Writes every figure and `index.html` into `out`; `progress` is called once per step.
+/// The folder of the interactive explorer (`aniso explorer`) beside the figures; the index
+/// links its page.
+pub const EXPLORER: &str = "explorer";
+
+/// Writes every figure, the explorer and `index.html` into `out`; `progress` is called once
+/// per step.
 pub fn generate(out: &Path, options: &Options, progress: &mut dyn FnMut(&str)) -> Result<Vec<Figure>, FigureError> {
     std::fs::create_dir_all(out).map_err(|source| FigureError::Io { path: out.display().to_string(), source })?;
     let mut figures = Vec::new();
@@ -106,7 +116,13 @@ pub fn generate(out: &Path, options: &Options, progress: &mut dyn FnMut(&str)) -
     step("figures 22, 24, 25 (Ohira)", &mut figures, plots::figure(out, options, aniso::ModelKind::Ohira))?;
     step("lobes at matched widths", &mut figures, lobes::figure(out, options))?;
     step("path-traced renders", &mut figures, renders::path_traced(out, options))?;
+    step("samplers and energy compensation", &mut figures, scattering::figure(out, options))?;
     step("checks", &mut figures, Ok(Vec::new()))?;
+    progress("explorer");
+    aniso_explorer::write(&out.join(EXPLORER))?;
+    let screenshot = file_path(out, html::EXPLORER_SCREENSHOT);
+    std::fs::write(&screenshot, aniso_explorer::SCREENSHOT)
+        .map_err(|source| FigureError::Io { path: screenshot.display().to_string(), source })?;
     progress("index.html");
     html::write(out, &figures)?;
     Ok(figures)

@@ -14,7 +14,7 @@ use aniso_render::{Image, Light, ModelKind, Output, Renderer, SceneDescription, 
 use crate::{Figure, FigureError, FigureFile, Options, file_path};
 
 /// The default settings at the figures' size.
-fn settings(options: &Options) -> Settings {
+pub(crate) fn settings(options: &Options) -> Settings {
     let mut settings = description::default_scene().settings;
     settings.width = options.size;
     settings.height = options.size;
@@ -29,7 +29,7 @@ fn save(out: &Path, name: &str, image: &Image, options: &Options) -> Result<Figu
     Ok(FigureFile { path: format!("{name}.png"), width: image.width as u32, height: image.height as u32 })
 }
 
-fn save_strip(out: &Path, name: &str, images: &[(String, Image)]) -> Result<FigureFile, FigureError> {
+pub(crate) fn save_strip(out: &Path, name: &str, images: &[(String, Image)]) -> Result<FigureFile, FigureError> {
     let labelled: Vec<(&str, &Image)> = images.iter().map(|(label, image)| (label.as_str(), image)).collect();
     let strip = side_by_side(&labelled);
     let path = file_path(out, &format!("{name}.png"));

@@ -43,10 +43,16 @@ fn index_names_every_figure_and_every_file_decodes_at_its_size() {
         "P1",
         "P2",
         "P3",
+        "P4",
     ] {
         assert!(html.contains(&format!("<h2>Figure {number}: ")), "figure {number} is missing from the index");
     }
     assert!(!html.contains("http://") && !html.contains("https://"), "no external resources");
+    // The explorer beside the figures, linked from the index.
+    assert!(html.contains("href=\"explorer/index.html\""), "the index links the explorer");
+    for file in ["index.html", "explorer.js", "data.js"] {
+        assert!(out.join("explorer").join(file).is_file(), "explorer/{file} is written");
+    }
     // Every <img> of the page: the file exists and has the stated size.
     let mut images = 0;
     for tag in html.split("<img ").skip(1) {
@@ -70,7 +76,8 @@ fn index_names_every_figure_and_every_file_decodes_at_its_size() {
         }
         images += 1;
     }
-    assert_eq!(images, figures.iter().map(|f| f.files.len()).sum::<usize>());
+    // Every figure's files and the explorer's screenshot.
+    assert_eq!(images, figures.iter().map(|f| f.files.len()).sum::<usize>() + 1);
     // --exr writes linear EXR next to each rendered PNG.
     let exr = image::open(out.join("fig10a_ohira.exr")).expect("an EXR").to_rgb32f();
     assert_eq!(exr.dimensions(), (64, 64));
@@ -109,4 +116,34 @@ fn plot_maxima_sit_at_alpha() {
     // Ohira's maxima leave alpha (figures 22-25's point).
     let ohira_top = plots::argmax(&plots::curve(ModelKind::Ohira, Face::Top, samples));
     assert!(distance(ohira_top, alpha).min(distance(ohira_top, alpha + 180.0)) > 10.0, "Ohira top {ohira_top}");
+}
+
+/// Figure P4's numbers say what its images show: the `D cos` sampler's weights blow up at
+/// grazing views and the visible normals' stay near 1; each sampler's mean weight is the
+/// albedo by cubature; single scattering loses energy and the compensation returns it
+/// (`F = 1`: albedo 1, the white furnace).
+#[test]
+fn scattering_figures_show_bounded_weights_and_the_white_furnace() {
+    use aniso::{FacetSampling, Microfacet, Scattering, Specular};
+    use aniso_figures::scattering::{VIEWS, view_figures};
+    let model = Specular::Takagi(Microfacet::new(1.0, 4.0, 40.0).unwrap());
+    let paper = view_figures(model, FacetSampling::Distribution, Scattering::Single);
+    let visible = view_figures(model, FacetSampling::VisibleNormals, Scattering::Single);
+    let compensated = view_figures(model, FacetSampling::VisibleNormals, Scattering::Compensated);
+    assert_eq!(paper.len(), VIEWS.len());
+    for rows in [&paper, &visible, &compensated] {
+        for row in rows.iter() {
+            // 65536 stratified samples: within 2% of the converged integral.
+            assert!((row.mean_weight - row.albedo).abs() <= 0.02 * row.albedo, "{row:?}");
+        }
+    }
+    let grazing = VIEWS.len() - 1;
+    assert!(paper[grazing].largest_weight > 20.0, "D cos at 89°: {:?}", paper[grazing]);
+    assert!(visible.iter().all(|row| row.largest_weight <= 1.35), "{visible:?}");
+    assert!(visible[0].albedo < 0.95, "single scattering loses energy: {:?}", visible[0]);
+    assert!(compensated.iter().all(|row| (row.albedo - 1.0).abs() <= 3e-3), "{compensated:?}");
+    // The mixture of the two lobes keeps the weights bounded, though not by G2 / G1 alone.
+    for (single, both) in visible.iter().zip(&compensated) {
+        assert!(both.largest_weight <= 2.0 && both.albedo > single.albedo, "{single:?} {both:?}");
+    }
 }
