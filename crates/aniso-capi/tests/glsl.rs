@@ -3,7 +3,10 @@
 //! `aniso_eval` and `aniso_shade` (eq. 9, eq. 5, eq. 7), run by WebGL2 in headless Chromium
 //! into a float render target, agree with `aniso_model_eval_one` and `Material::shade` at 4096
 //! points: within 1e-4 relative where the value is above 1e-3 of its peak (1e-7 of the peak
-//! below), exactly 0 at degenerate input, never NaN.
+//! below), exactly 0 at degenerate input, never NaN. The BSDF form of each model with a BSDF
+//! (`aniso_bsdf_eval`, and for Takagi `aniso_bsdf_eval_smith_table` with its Smith texture),
+//! with each Fresnel kind, agrees with `Bsdf::eval` by the same rule (Takagi's approximate
+//! `Lambda` within `APPROXIMATE_LAMBDA_ERROR`).
 //!
 //! The quick start of `docs/realtime.md` (`ffi_tests/glsl/quickstart.frag`) must compile there too.
 //!
@@ -16,13 +19,16 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use aniso::registry::{
-    ANISO_FORM_LOCAL_SHADING, ANISO_MAX_PARAMETERS, AnisoModelDesc, AnisoModelInfo, aniso_model_count,
+    ANISO_FORM_BSDF, ANISO_FORM_LOCAL_SHADING, ANISO_MAX_PARAMETERS, AnisoModelDesc, AnisoModelInfo, aniso_model_count,
     aniso_model_eval_one, aniso_model_info,
 };
 use aniso::soa::AnisoVec3;
 use aniso::status::ANISO_STATUS_OK;
+use aniso_core::bsdf::{F82Tint, FresnelKind, Schlick};
 use aniso_core::glam::Vec3;
-use aniso_core::{Material, ModelKind};
+use aniso_core::microfacet::TakagiNdf;
+use aniso_core::shader::ShaderBsdf;
+use aniso_core::{Bsdf, Fresnel, Material, Metal, ModelKind};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg64;
 
@@ -32,6 +38,10 @@ const QUICKSTART: &str = include_str!("../../../ffi_tests/glsl/quickstart.frag")
 /// Points per pass: a 64 x 64 render target.
 const SIDE: usize = 64;
 const POINTS: usize = SIDE * SIDE;
+/// The largest relative error allowed for Takagi's BSDF with `aniso_bsdf_eval`'s approximate
+/// `Lambda` (GGX's at the grazing-matched roughness) against the library's table at these
+/// points: 6.9e-2 measured at (1, 4, 40), 3.2e-2 at a random typical set, with a margin.
+const APPROXIMATE_LAMBDA_ERROR: f64 = 0.085;
 
 /// A model as the C registry describes it.
 struct Model {
@@ -39,6 +49,7 @@ struct Model {
     value: u32,
     name: String,
     local_shading: bool,
+    bsdf: bool,
     defaults: Vec<f32>,
     typical: Vec<(f32, f32)>,
 }
@@ -59,6 +70,7 @@ fn registry() -> Vec<Model> {
                 kind: ModelKind::from_name(&name).unwrap(),
                 value: info.kind,
                 local_shading: info.forms & ANISO_FORM_LOCAL_SHADING != 0,
+                bsdf: info.forms & ANISO_FORM_BSDF != 0,
                 defaults: parameters.iter().map(|p| p.default_value).collect(),
                 typical: parameters.iter().map(|p| (p.typical_min, p.typical_max)).collect(),
                 name,
@@ -67,12 +79,8 @@ fn registry() -> Vec<Model> {
         .collect()
 }
 
-fn local_shading_models() -> Vec<Model> {
-    registry().into_iter().filter(|model| model.local_shading).collect()
-}
-
 /// The value of `const int NAME = value;` in the shader.
-fn shader_constant(name: &str) -> Option<u32> {
+fn shader_constant(name: &str) -> Option<i64> {
     let prefix = format!("const int {name} = ");
     SHADER.lines().find_map(|line| line.strip_prefix(&prefix)?.strip_suffix(';')?.trim().parse().ok())
 }
@@ -83,8 +91,27 @@ fn every_model_has_its_registry_number_in_the_shader() {
     assert!(models.iter().filter(|model| model.local_shading).count() >= 2);
     for model in &models {
         let constant = format!("ANISO_MODEL_{}", model.name.to_uppercase());
-        assert_eq!(shader_constant(&constant), Some(model.value), "{constant} in include/aniso.glsl");
+        assert_eq!(shader_constant(&constant), Some(i64::from(model.value)), "{constant} in include/aniso.glsl");
     }
+}
+
+/// The Fresnel kinds' numbers and the Smith table's layout are the library's.
+#[test]
+fn the_shader_has_the_fresnel_numbers_and_the_smith_layout() {
+    use aniso::fresnel::{ANISO_FRESNEL_CONDUCTOR, ANISO_FRESNEL_F82_TINT, ANISO_FRESNEL_SCHLICK};
+    for (name, value) in [
+        ("ANISO_FRESNEL_SCHLICK", ANISO_FRESNEL_SCHLICK),
+        ("ANISO_FRESNEL_CONDUCTOR", ANISO_FRESNEL_CONDUCTOR),
+        ("ANISO_FRESNEL_F82_TINT", ANISO_FRESNEL_F82_TINT),
+    ] {
+        assert_eq!(shader_constant(name), Some(i64::from(value)), "{name}");
+    }
+    let ndf = TakagiNdf::new(&aniso_core::Microfacet::new(1.0, 4.0, 40.0).unwrap());
+    let texture = ndf.smith_table().texture();
+    assert_eq!(shader_constant("ANISO_SMITH_ROWS"), Some(texture.height as i64));
+    assert_eq!(shader_constant("ANISO_SMITH_COLUMNS"), Some(texture.width as i64 - 1));
+    assert_eq!(shader_constant("ANISO_SMITH_FIRST_OCTAVE"), Some(i64::from(texture.first_octave)));
+    assert_eq!(shader_constant("ANISO_SMITH_OCTAVE_STEPS"), Some(texture.octave_steps as i64));
 }
 
 /// One shading point: normal, tangent, light, view.
@@ -143,10 +170,22 @@ fn points() -> (Vec<Inputs>, usize) {
     (out, first_degenerate)
 }
 
-/// A pass of the page: `aniso_eval` of a model, or `aniso_shade` of a material.
+/// A pass of the page: `aniso_eval` of a model, `aniso_shade` of a material, or the BSDF
+/// (`aniso_bsdf_eval_smith_table` when `table`, else `aniso_bsdf_eval`).
 enum Pass {
     Eval { value: u32, params: [f32; 3] },
     Shade { value: u32, material: Material },
+    Bsdf { value: u32, bsdf: Box<Bsdf>, uniforms: Box<ShaderBsdf>, table: bool },
+}
+
+/// `AnisoFresnel`'s kind: the C ABI's number of `ShaderBsdf::fresnel`.
+fn fresnel_number(kind: FresnelKind) -> u32 {
+    use aniso::fresnel::{ANISO_FRESNEL_CONDUCTOR, ANISO_FRESNEL_F82_TINT, ANISO_FRESNEL_SCHLICK};
+    match kind {
+        FresnelKind::Schlick => ANISO_FRESNEL_SCHLICK,
+        FresnelKind::Conductor => ANISO_FRESNEL_CONDUCTOR,
+        FresnelKind::F82Tint => ANISO_FRESNEL_F82_TINT,
+    }
 }
 
 impl Pass {
@@ -167,6 +206,50 @@ impl Pass {
                     m.specular_colour().to_array()
                 )
             }
+            Pass::Bsdf { value, uniforms: u, table, .. } => {
+                let smith: Vec<String> = u.smith_texels.iter().map(|t| t.to_bits().to_string()).collect();
+                format!(
+                    "{{mode:{},model:{value},params:{:?},normalization:{:?},lambda_alpha:{:?},smith_ratio:{:?},smith_swapped:{},fresnel_kind:{},first:{:?},second:{:?},smith_width:{},smith_height:{},smith:[{}]}}",
+                    if *table { 3 } else { 2 },
+                    u.params,
+                    u.normalization,
+                    u.lambda_alpha,
+                    u.smith_ratio,
+                    u.smith_swapped,
+                    fresnel_number(u.fresnel),
+                    u.fresnel_first,
+                    u.fresnel_second,
+                    u.smith_width,
+                    u.smith_height,
+                    smith.join(",")
+                )
+            }
+        }
+    }
+
+    /// The largest error allowed, relative where the value is above 1e-3 of its peak:
+    /// `f32` rounding, except for Takagi's BSDF with the approximate `Lambda`
+    /// ([`APPROXIMATE_LAMBDA_ERROR`]).
+    fn tolerance(&self) -> f64 {
+        match self {
+            Pass::Bsdf { bsdf, table: false, .. } if bsdf.model().kind() == ModelKind::Takagi => {
+                APPROXIMATE_LAMBDA_ERROR
+            }
+            _ => 1e-4,
+        }
+    }
+
+    /// A short label for messages.
+    fn label(&self) -> String {
+        match self {
+            Pass::Bsdf { bsdf, table, .. } => format!(
+                "bsdf {:?} {:?} {:?}{}",
+                bsdf.model().kind(),
+                &bsdf.model().parameters()[..],
+                bsdf.fresnel().kind(),
+                if *table { " (Smith table)" } else { "" }
+            ),
+            _ => self.javascript(),
         }
     }
 
@@ -197,6 +280,10 @@ impl Pass {
                 let rgb: Vec<Vec3> = inputs.iter().map(|&[n, t, l, e]| material.shade(n, t, l, e)).collect();
                 (0..3).map(|k| rgb.iter().map(|c| c[k]).collect()).collect()
             }
+            Pass::Bsdf { bsdf, .. } => {
+                let rgb: Vec<Vec3> = inputs.iter().map(|&[n, t, l, e]| bsdf.eval(n, t, l, e)).collect();
+                (0..3).map(|k| rgb.iter().map(|c| c[k]).collect()).collect()
+            }
         }
     }
 }
@@ -204,7 +291,7 @@ impl Pass {
 fn passes(models: &[Model]) -> Vec<Pass> {
     let mut rng = Pcg64::seed_from_u64(5);
     let mut out = Vec::new();
-    for model in models {
+    for model in models.iter().filter(|model| model.local_shading) {
         let mut sets = vec![model.defaults.clone()];
         for _ in 0..2 {
             sets.push(model.typical.iter().map(|&(lo, hi)| rng.random_range(lo..=hi)).collect());
@@ -218,6 +305,25 @@ fn passes(models: &[Model]) -> Vec<Pass> {
             Material::metal(Vec3::new(0.95, 0.64, 0.54), specular).unwrap(),
         ] {
             out.push(Pass::Shade { value: model.value, material });
+        }
+    }
+    let fresnels: [Fresnel; 3] = [
+        Schlick::new(Vec3::new(0.95, 0.64, 0.54)).unwrap().into(),
+        Metal::Gold.conductor().into(),
+        F82Tint::new(Vec3::new(0.91, 0.92, 0.92), Vec3::new(0.95, 0.9, 0.8)).unwrap().into(),
+    ];
+    for model in models.iter().filter(|model| model.bsdf) {
+        let typical: Vec<f32> = model.typical.iter().map(|&(lo, hi)| rng.random_range(lo..=hi)).collect();
+        for (params, fresnel) in
+            [(&model.defaults, &fresnels[0]), (&typical, &fresnels[1]), (&model.defaults, &fresnels[2])]
+        {
+            let specular = model.kind.with_parameters(params).unwrap();
+            let tables = if model.kind == ModelKind::Takagi { vec![false, true] } else { vec![false] };
+            for table in tables {
+                let bsdf = Box::new(Bsdf::with_fresnel(specular, *fresnel));
+                let uniforms = Box::new(ShaderBsdf::new(&bsdf));
+                out.push(Pass::Bsdf { value: model.value, bsdf, uniforms, table });
+            }
         }
     }
     out
@@ -247,6 +353,12 @@ uniform int model;
 uniform vec3 params;
 uniform float ambient, diffuse, specular;
 uniform vec3 colour, specular_colour;
+uniform float normalization, smith_ratio;
+uniform vec2 lambda_alpha;
+uniform bool smith_swapped;
+uniform int fresnel_kind;
+uniform vec3 fresnel_first, fresnel_second;
+uniform highp sampler2D smith;
 out vec4 result;
 vec3 input_vector(ivec2 cell, int k) {{ return texelFetch(points, ivec2(4 * cell.x + k, cell.y), 0).xyz; }}
 void main() {{
@@ -254,9 +366,14 @@ void main() {{
   vec3 n = input_vector(cell, 0), t = input_vector(cell, 1), l = input_vector(cell, 2), e = input_vector(cell, 3);
   if (mode == 0) {{
     result = vec4(aniso_eval(model, params, n, t, l, e), 0.0, 0.0, 1.0);
-  }} else {{
+  }} else if (mode == 1) {{
     AnisoMaterial m = AnisoMaterial(model, params, ambient, diffuse, specular, colour, specular_colour);
     result = vec4(aniso_shade(m, n, t, l, e), 1.0);
+  }} else {{
+    AnisoBsdf b = AnisoBsdf(model, params, normalization, lambda_alpha, smith_ratio, smith_swapped,
+      AnisoFresnel(fresnel_kind, fresnel_first, fresnel_second));
+    vec3 f = mode == 2 ? aniso_bsdf_eval(b, n, t, l, e) : aniso_bsdf_eval_smith_table(b, smith, n, t, l, e);
+    result = vec4(f, 1.0);
   }}
 }}
 </script><script id="quickstart" type="x-shader/x-fragment">{quickstart}</script><script>
@@ -297,8 +414,25 @@ try {{
   gl.bindTexture(gl.TEXTURE_2D, texture);
   const at = (name) => gl.getUniformLocation(program, name);
   gl.uniform1i(at('points'), 0);
+  gl.uniform1i(at('smith'), 1);
+  const smith = gl.createTexture();
+  gl.activeTexture(gl.TEXTURE1);
+  gl.bindTexture(gl.TEXTURE_2D, smith);
+  gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.NEAREST);
+  gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.NEAREST);
+  gl.texImage2D(gl.TEXTURE_2D, 0, gl.R32F, 1, 1, 0, gl.RED, gl.FLOAT, new Float32Array(1));
   const lines = [];
   for (const pass of passes) {{
+    if (pass.mode >= 2) {{
+      gl.uniform1f(at('normalization'), pass.normalization); gl.uniform2fv(at('lambda_alpha'), pass.lambda_alpha);
+      gl.uniform1f(at('smith_ratio'), pass.smith_ratio); gl.uniform1i(at('smith_swapped'), pass.smith_swapped ? 1 : 0);
+      gl.uniform1i(at('fresnel_kind'), pass.fresnel_kind);
+      gl.uniform3fv(at('fresnel_first'), pass.first); gl.uniform3fv(at('fresnel_second'), pass.second);
+      if (pass.smith.length > 0) {{
+        gl.texImage2D(gl.TEXTURE_2D, 0, gl.R32F, pass.smith_width, pass.smith_height, 0, gl.RED, gl.FLOAT,
+          new Float32Array(new Uint32Array(pass.smith).buffer));
+      }}
+    }}
     gl.uniform1i(at('mode'), pass.mode);
     gl.uniform1i(at('model'), pass.model);
     gl.uniform3fv(at('params'), pass.params);
@@ -359,7 +493,7 @@ fn attribute<'a>(dom: &'a str, name: &str) -> Option<&'a str> {
 
 #[test]
 fn the_shader_agrees_with_the_library_in_webgl2() {
-    let models = local_shading_models();
+    let models = registry();
     let (inputs, first_degenerate) = points();
     let passes = passes(&models);
     let dom = run_in_chromium(&page(&inputs, &passes));
@@ -377,7 +511,7 @@ fn the_shader_agrees_with_the_library_in_webgl2() {
     assert_eq!(rows.len(), passes.len());
     let mut failures = Vec::new();
     for (pass, row) in passes.iter().zip(&rows) {
-        let label = pass.javascript();
+        let label = pass.label();
         for (channel, expected) in pass.expected(&inputs).iter().enumerate() {
             let peak = expected.iter().copied().filter(|v| v.is_finite()).fold(0.0f32, f32::max);
             let mut worst = (0.0f64, 0usize);
@@ -396,7 +530,7 @@ fn the_shader_agrees_with_the_library_in_webgl2() {
                     }
                 }
             }
-            if worst.0 > 1e-4 {
+            if worst.0 > pass.tolerance() {
                 let i = worst.1;
                 failures.push(format!(
                     "{label}: channel {channel} point {i} {:?}: shader {} against {} ({:.2e} relative)",

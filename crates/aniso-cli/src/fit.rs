@@ -7,7 +7,6 @@ use aniso::fit::{Fit, OHIRA_R, TAKAGI_C, fit, openpbr};
 use aniso::{Ggx, ModelKind, Specular};
 
 use crate::options::{ModelChoice, ModelParameters, model_parser};
-use crate::render::with_given;
 
 /// The options of `aniso fit`.
 #[derive(clap::Args)]
@@ -43,15 +42,7 @@ fn source(args: &FitArgs) -> Result<Specular, String> {
         let ggx = Ggx::from_openpbr(roughness, args.anisotropy.unwrap_or(0.0));
         return Ok(Specular::Ggx(ggx.map_err(|e| format!("--roughness, --anisotropy: {e}"))?));
     }
-    let kind = match &args.from {
-        None => ModelKind::Ggx,
-        Some(ModelChoice(kinds, _)) if kinds.len() == 1 => kinds[0],
-        Some(_) => return Err("--from takes one model".into()),
-    };
-    if let Some(other) = ModelKind::ALL.into_iter().find(|&other| other != kind && args.parameters.any(other)) {
-        return Err(format!("parameters of {other} given, but --from is {kind}"));
-    }
-    with_given(&args.parameters, kind.paper_model())
+    args.parameters.one_model(args.from.as_ref(), ModelKind::Ggx, "--from")
 }
 
 /// A model's parameters as `name=value` pairs, with the convention for the fixed one.

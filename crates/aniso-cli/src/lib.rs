@@ -2,8 +2,8 @@
 //! model and Ohira's model. Errors are messages with exit code 2.
 //!
 //! This file holds the clap top level and [`run`]; each subcommand is a module with its options
-//! and its work (`render`, `figures`, `explorer`, `fit`, `compare`, `environment`), and `options` holds the option
-//! values and parsers they share.
+//! and its work (`render`, `figures`, `explorer`, `export`, `fit`, `compare`, `environment`),
+//! and `options` holds the option values and parsers they share.
 
 use std::process::ExitCode;
 
@@ -20,6 +20,7 @@ macro_rules! say {
 mod compare;
 mod environment;
 mod explorer;
+mod export;
 mod figures;
 mod fit;
 mod options;
@@ -28,6 +29,7 @@ mod render;
 pub use compare::CompareArgs;
 pub use environment::EnvironmentArgs;
 pub use explorer::ExplorerArgs;
+pub use export::ExportArgs;
 pub use figures::FiguresArgs;
 pub use fit::FitArgs;
 pub use render::{RenderArgs, path_settings, render_settings};
@@ -61,6 +63,12 @@ pub enum Command {
     #[command(after_help = "Example:
   aniso explorer --out explorer && chromium explorer/index.html")]
     Explorer(ExplorerArgs),
+    /// Print the parameters of include/aniso.glsl's `AnisoBsdf` for a model and a Fresnel term
+    /// as JSON, and write Takagi's Smith table as a texture (docs/realtime.md).
+    #[command(after_help = "Examples:
+  aniso export --model takagi --a 1 --b 4 --c 40 --metal gold --smith-table smith.exr
+  aniso export --model ggx --alpha-u 0.1 --alpha-v 0.3 --f0 0.9,0.8,0.7 --out bsdf.json")]
+    Export(ExportArgs),
     /// Fit one model to another: the parameters whose BSDF is closest (docs/fit.md).
     #[command(after_help = "Examples:
   aniso fit --from ggx --alpha-u 0.1 --alpha-v 0.3 --to takagi
@@ -91,6 +99,7 @@ where
         Command::Render(args) => render::render(*args).map(|()| true),
         Command::Figures(args) => figures::figures(args).map(|()| true),
         Command::Explorer(args) => explorer::explorer(args).map(|()| true),
+        Command::Export(args) => export::export(args).map(|()| true),
         Command::Fit(args) => fit::run(args).map(|()| true),
         Command::Compare(args) => compare::compare(args),
         Command::Environment(args) => environment::environment(args).map(|()| true),

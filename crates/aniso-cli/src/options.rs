@@ -3,7 +3,9 @@
 
 use std::sync::LazyLock;
 
+use aniso::bsdf::{ComplexIor, F82Tint, Schlick};
 use aniso::glam::Vec3;
+use aniso::{Fresnel, Metal, Specular};
 use aniso_render::{ModelKind, SceneKind};
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 
@@ -49,6 +51,34 @@ impl ModelParameters {
     /// Whether any parameter of any model was given.
     pub(crate) fn any_model(&self) -> bool {
         !self.given.is_empty()
+    }
+
+    /// `model` with the parameters of its kind that were given.
+    pub(crate) fn applied_to(&self, model: Specular) -> Result<Specular, String> {
+        let mut parameters = model.parameters().to_vec();
+        for (index, value) in self.of(model.kind()) {
+            parameters[index] = value;
+        }
+        model.kind().with_parameters(&parameters).map_err(|e| e.to_string())
+    }
+
+    /// The one model that `option` (`--from`, `--model`) chose, `default` without it, with
+    /// the parameters given; parameters of another model are an error.
+    pub(crate) fn one_model(
+        &self,
+        choice: Option<&ModelChoice>,
+        default: ModelKind,
+        option: &str,
+    ) -> Result<Specular, String> {
+        let kind = match choice {
+            None => default,
+            Some(ModelChoice(kinds, _)) if kinds.len() == 1 => kinds[0],
+            Some(_) => return Err(format!("{option} takes one model")),
+        };
+        if let Some(other) = ModelKind::ALL.into_iter().find(|&other| other != kind && self.any(other)) {
+            return Err(format!("parameters of {other} given, but {option} is {kind}"));
+        }
+        self.applied_to(kind.paper_model())
     }
 }
 
@@ -158,6 +188,64 @@ impl clap::ValueEnum for MetalChoice {
 
     fn to_possible_value(&self) -> Option<PossibleValue> {
         Some(PossibleValue::new(self.0.name()))
+    }
+}
+
+/// The options that give a conductor's Fresnel term (`aniso::bsdf::Fresnel`).
+#[derive(Debug, Clone, Default, clap::Args)]
+pub(crate) struct FresnelArgs {
+    /// The conductor's Fresnel term: `conductor`, exact, of --eta and --k or of --metal;
+    /// `f82-tint`, of --f0 and --tint or fitted to --metal at 0° and 82°; `schlick`, of --f0
+    /// or of --metal's F0 [default: conductor with --metal or --eta, schlick with --f0,
+    /// f82-tint with --tint].
+    #[arg(long, value_enum)]
+    fresnel: Option<FresnelChoice>,
+    /// A measured metal (its complex index of refraction).
+    #[arg(long, value_enum, conflicts_with_all = ["eta", "f0", "tint"])]
+    metal: Option<MetalChoice>,
+    /// The conductor's index of refraction eta as R,G,B (each > 0).
+    #[arg(long, value_parser = colour, requires = "k", conflicts_with_all = ["f0", "tint"])]
+    eta: Option<Vec3>,
+    /// The conductor's extinction coefficient k as R,G,B (each >= 0).
+    #[arg(long, value_parser = colour, requires = "eta")]
+    k: Option<Vec3>,
+    /// F0 as R,G,B for `schlick` and `f82-tint` (each in [0, 1]).
+    #[arg(long, value_parser = colour)]
+    f0: Option<Vec3>,
+    /// The tint at 82° as R,G,B for `f82-tint` (each in [0, 1]) [default: 1,1,1].
+    #[arg(long, value_parser = colour)]
+    tint: Option<Vec3>,
+}
+
+impl FresnelArgs {
+    /// The Fresnel term the options give, or `None` when they name none.
+    pub(crate) fn fresnel(&self) -> Result<Option<Fresnel>, String> {
+        let ior = match (self.metal, self.eta, self.k) {
+            (Some(MetalChoice(metal)), ..) => Some(metal.conductor()),
+            (None, Some(eta), Some(k)) => Some(ComplexIor::new(eta, k).map_err(|e| format!("--eta, --k: {e}"))?),
+            _ => None,
+        };
+        let kind = match self.fresnel {
+            Some(kind) => kind,
+            None if ior.is_some() => FresnelChoice::Conductor,
+            None if self.tint.is_some() => FresnelChoice::F82Tint,
+            None if self.f0.is_some() => FresnelChoice::Schlick,
+            None => return Ok(None),
+        };
+        let f0 = self.f0.or(ior.map(|ior| ior.f0())).unwrap_or(Metal::Aluminium.f0());
+        let fresnel: Fresnel = match (kind, ior) {
+            (FresnelChoice::Conductor, Some(ior)) => ior.into(),
+            (FresnelChoice::Conductor, None) => {
+                return Err("--fresnel conductor needs --metal, or --eta and --k".into());
+            }
+            (FresnelChoice::F82Tint, Some(ior)) => F82Tint::matching(&ior).into(),
+            (FresnelChoice::F82Tint, None) => {
+                F82Tint::new(f0, self.tint.unwrap_or(Vec3::ONE)).map_err(|e| format!("--f0, --tint: {e}"))?.into()
+            }
+            (FresnelChoice::Schlick, _) if self.tint.is_some() => return Err("--tint needs --fresnel f82-tint".into()),
+            (FresnelChoice::Schlick, _) => Schlick::new(f0).map_err(|e| format!("--f0: {e}"))?.into(),
+        };
+        Ok(Some(fresnel))
     }
 }
 

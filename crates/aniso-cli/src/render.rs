@@ -3,10 +3,9 @@
 
 use std::path::PathBuf;
 
-use aniso::bsdf::{ComplexIor, F82Tint, Schlick};
 use aniso::fit::openpbr;
 use aniso::glam::Vec3;
-use aniso::{Fresnel, Metal, ModelSet, Ohira, Rotation, Scattering, Specular};
+use aniso::{ModelSet, Ohira, Rotation, Scattering, Specular};
 use aniso_render::environment::Environment;
 use aniso_render::integrator::TILE;
 use aniso_render::integrator::path::PathSettings;
@@ -14,8 +13,8 @@ use aniso_render::output::{write_exr, write_png, write_side_by_side};
 use aniso_render::{Image, Light, ModelKind, Output, Renderer, SceneDescription, SceneKind, Settings, description};
 
 use crate::options::{
-    FacetSamplingChoice, FresnelChoice, Ground, Integrator, MetalChoice, ModelChoice, ModelParameters, colour,
-    model_parser, scene_parser, vector,
+    FacetSamplingChoice, FresnelArgs, Ground, Integrator, ModelChoice, ModelParameters, model_parser, scene_parser,
+    vector,
 };
 
 /// The options of `aniso render`.
@@ -87,27 +86,10 @@ pub struct RenderArgs {
     /// Path tracing: bounces at most (1: direct light only).
     #[arg(long, default_value_t = 5)]
     max_depth: u32,
-    /// Path tracing: the conductor's Fresnel term: `conductor`, exact, of --eta and --k or of
-    /// --metal; `f82-tint`, of --f0 and --tint or fitted to --metal at 0° and 82°; `schlick`,
-    /// of --f0 or of --metal's F0 [default: conductor with --metal or --eta, else the scene
-    /// file's `fresnel`, else Schlick's of aluminium's F0].
-    #[arg(long, value_enum)]
-    fresnel: Option<FresnelChoice>,
-    /// Path tracing: a measured metal (its complex index of refraction).
-    #[arg(long, value_enum, conflicts_with_all = ["eta", "f0", "tint"])]
-    metal: Option<MetalChoice>,
-    /// Path tracing: the conductor's index of refraction eta as R,G,B (each > 0).
-    #[arg(long, value_parser = colour, requires = "k", conflicts_with_all = ["f0", "tint"])]
-    eta: Option<Vec3>,
-    /// Path tracing: the conductor's extinction coefficient k as R,G,B (each >= 0).
-    #[arg(long, value_parser = colour, requires = "eta")]
-    k: Option<Vec3>,
-    /// Path tracing: F0 as R,G,B for `schlick` and `f82-tint` (each in [0, 1]).
-    #[arg(long, value_parser = colour)]
-    f0: Option<Vec3>,
-    /// Path tracing: the tint at 82° as R,G,B for `f82-tint` (each in [0, 1]) [default: 1,1,1].
-    #[arg(long, value_parser = colour)]
-    tint: Option<Vec3>,
+    /// Path tracing: the conductor's Fresnel term [default: the scene file's `fresnel`, else
+    /// Schlick's of aluminium's F0].
+    #[command(flatten)]
+    fresnel: FresnelArgs,
     /// Path tracing: `studio` (built in) or a lat-long Radiance .hdr or OpenEXR file.
     #[arg(long, default_value = "studio")]
     env: String,
@@ -140,7 +122,7 @@ pub fn path_settings(args: &RenderArgs) -> Result<(PathSettings, Environment), S
     if path.spp == 0 || path.max_depth == 0 {
         return Err(format!("--spp and --max-depth must be at least 1, got {} and {}", args.spp, args.max_depth));
     }
-    if let Some(fresnel) = fresnel(args)?.or(description::default_scene().fresnel) {
+    if let Some(fresnel) = args.fresnel.fresnel()?.or(description::default_scene().fresnel) {
         path.fresnel = fresnel;
     }
     if !(args.light_intensity.is_finite() && args.light_intensity >= 0.0) {
@@ -152,39 +134,6 @@ pub fn path_settings(args: &RenderArgs) -> Result<(PathSettings, Environment), S
         file => Environment::from_file(std::path::Path::new(file)).map_err(|e| e.to_string())?,
     };
     Ok((path, environment))
-}
-
-/// The Fresnel term the options give, or `None` when they name none.
-fn fresnel(args: &RenderArgs) -> Result<Option<Fresnel>, String> {
-    let ior = match (args.metal, args.eta, args.k) {
-        (Some(MetalChoice(metal)), ..) => Some(metal.conductor()),
-        (None, Some(eta), Some(k)) => Some(ComplexIor::new(eta, k).map_err(|e| format!("--eta, --k: {e}"))?),
-        _ => None,
-    };
-    let kind = match args.fresnel {
-        Some(kind) => kind,
-        None if ior.is_some() => FresnelChoice::Conductor,
-        None if args.f0.is_some() || args.tint.is_some() => {
-            if args.tint.is_some() {
-                FresnelChoice::F82Tint
-            } else {
-                FresnelChoice::Schlick
-            }
-        }
-        None => return Ok(None),
-    };
-    let f0 = args.f0.or(ior.map(|ior| ior.f0())).unwrap_or(Metal::Aluminium.f0());
-    let fresnel: Fresnel = match (kind, ior) {
-        (FresnelChoice::Conductor, Some(ior)) => ior.into(),
-        (FresnelChoice::Conductor, None) => return Err("--fresnel conductor needs --metal, or --eta and --k".into()),
-        (FresnelChoice::F82Tint, Some(ior)) => F82Tint::matching(&ior).into(),
-        (FresnelChoice::F82Tint, None) => {
-            F82Tint::new(f0, args.tint.unwrap_or(Vec3::ONE)).map_err(|e| format!("--f0, --tint: {e}"))?.into()
-        }
-        (FresnelChoice::Schlick, _) if args.tint.is_some() => return Err("--tint needs --fresnel f82-tint".into()),
-        (FresnelChoice::Schlick, _) => Schlick::new(f0).map_err(|e| format!("--f0: {e}"))?.into(),
-    };
-    Ok(Some(fresnel))
 }
 
 /// The scene and settings `aniso render` would use, after every check on the options.
@@ -243,7 +192,7 @@ pub fn render_settings(args: &RenderArgs) -> Result<(SceneKind, Settings), Strin
 /// (`Ohira::matched_to`) when only Takagi's are given.
 fn apply_parameters(given: &ModelParameters, models: &mut ModelSet) -> Result<(), String> {
     if given.any(ModelKind::Takagi) && !given.any(ModelKind::Ohira) {
-        let microfacet = with_given(given, models.get(ModelKind::Takagi))?;
+        let microfacet = given.applied_to(models.get(ModelKind::Takagi))?;
         models.set(microfacet);
         if let Specular::Takagi(microfacet) = microfacet {
             models.set(Specular::Ohira(Ohira::matched_to(&microfacet).map_err(|e| e.to_string())?));
@@ -251,19 +200,10 @@ fn apply_parameters(given: &ModelParameters, models: &mut ModelSet) -> Result<()
     }
     for kind in ModelKind::ALL {
         if given.any(kind) {
-            models.set(with_given(given, models.get(kind))?);
+            models.set(given.applied_to(models.get(kind))?);
         }
     }
     Ok(())
-}
-
-/// `model` with the parameters given for its kind.
-pub(crate) fn with_given(given: &ModelParameters, model: Specular) -> Result<Specular, String> {
-    let mut parameters = model.parameters().to_vec();
-    for (index, value) in given.of(model.kind()) {
-        parameters[index] = value;
-    }
-    model.kind().with_parameters(&parameters).map_err(|e| e.to_string())
 }
 
 /// Creates the output folder and builds the scene `kind` into a renderer.
@@ -402,8 +342,8 @@ fn render_path(args: RenderArgs) -> Result<(), String> {
 
 #[cfg(test)]
 mod tests {
-    use aniso::Ggx;
-    use aniso::bsdf::FresnelKind;
+    use aniso::bsdf::{F82Tint, FresnelKind, Schlick};
+    use aniso::{Fresnel, Ggx, Metal};
     use clap::Parser;
 
     use super::*;

@@ -185,6 +185,74 @@ fn explorer_writes_a_self_contained_page() {
 }
 
 #[test]
+fn export_prints_the_shader_uniforms_and_writes_the_smith_table() {
+    let out = temp_dir("export");
+    std::fs::create_dir_all(&out).unwrap();
+    let exr = out.join("smith.exr");
+    let args =
+        ["export", "--a", "1", "--b", "4", "--c", "40", "--metal", "gold", "--smith-table", exr.to_str().unwrap()];
+    let result = aniso(&args);
+    assert!(result.status.success(), "{}", String::from_utf8_lossy(&result.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&result.stdout).expect("standard output is the JSON");
+    assert_eq!(json["model"], "ANISO_MODEL_TAKAGI");
+    assert_eq!(json["params"], serde_json::json!([1.0, 4.0, 40.0]));
+    // Z of PAPER.md, "Towards a BSDF", to its five digits.
+    assert!((json["normalization"].as_f64().unwrap() - 3.1225).abs() < 1e-4, "{json}");
+    let gold = aniso::Metal::Gold.conductor();
+    assert_eq!(json["fresnel"]["kind"], "ANISO_FRESNEL_CONDUCTOR");
+    for (field, colour) in [("first", gold.eta()), ("second", gold.k())] {
+        let got: Vec<f32> =
+            json["fresnel"][field].as_array().unwrap().iter().map(|v| v.as_f64().unwrap() as f32).collect();
+        assert_eq!(got, colour.to_array(), "{field}");
+    }
+    assert_eq!((json["smith_table"]["width"].as_u64(), json["smith_table"]["height"].as_u64()), (Some(65), Some(112)));
+
+    // The texture holds T = mu Lambda at the layout `SmithTexture` documents: row i at
+    // mu = cot(theta) with float bits first_octave + i / octave_steps, column 0 along x and
+    // the last along y.
+    let image = image::open(&exr).expect("an EXR").to_rgb32f();
+    assert_eq!(image.dimensions(), (65, 112));
+    let ndf = aniso::microfacet::TakagiNdf::new(&aniso::Microfacet::new(1.0, 4.0, 40.0).unwrap());
+    let table = ndf.smith_table();
+    let texture = table.texture();
+    for row in [0, 37, 111] {
+        let log2_mu = f64::from(texture.first_octave) + row as f64 / texture.octave_steps as f64;
+        let (exponent, fraction) = (log2_mu.floor(), log2_mu - log2_mu.floor());
+        let mu = 2f64.powf(exponent) * (1.0 + fraction);
+        let (sin, cos) = (1.0 / (1.0 + mu * mu).sqrt(), mu / (1.0 + mu * mu).sqrt());
+        for (column, (x, y)) in [(0, (1.0, 0.0)), (64, (0.0, 1.0))] {
+            let texel = image.get_pixel(column, row);
+            let want = mu * table.lambda(aniso::glam::DVec3::new(sin * x, sin * y, cos));
+            assert!(
+                ((f64::from(texel[0]) - want) / want).abs() < 1e-6,
+                "texel ({column}, {row}): {texel:?} against {want}"
+            );
+            assert!(texel[0] == texel[1] && texel[1] == texel[2]);
+        }
+    }
+
+    let result = aniso(&["export", "--model", "ggx", "--alpha-u", "0.1", "--alpha-v", "0.3", "--f0", "0.9,0.8,0.7"]);
+    assert!(result.status.success(), "{}", String::from_utf8_lossy(&result.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&result.stdout).unwrap();
+    assert_eq!(
+        (json["model"].as_str(), json["fresnel"]["kind"].as_str()),
+        (Some("ANISO_MODEL_GGX"), Some("ANISO_FRESNEL_SCHLICK"))
+    );
+    assert!(json.get("smith_table").is_none());
+    for bad in [
+        &["export", "--model", "ggx", "--smith-table", "x.exr"][..],
+        &["export", "--model", "both"],
+        &["export", "--a", "-1"],
+    ] {
+        let result = aniso(bad);
+        assert_eq!(result.status.code(), Some(2), "{bad:?}");
+        assert!(String::from_utf8_lossy(&result.stderr).starts_with("aniso: error: "), "{bad:?}");
+    }
+    assert!(!std::path::Path::new("x.exr").exists());
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
 fn render_path_writes_tone_mapped_png_and_linear_exr_and_refuses_bad_options() {
     let out = temp_dir("path");
     let dir = out.to_str().unwrap();

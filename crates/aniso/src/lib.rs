@@ -43,7 +43,8 @@
 //! `smith` (the shared integrals and tables); `reflection` (what every BSDF shares); the models
 //! `microfacet`, `ohira` and `ggx`, each with its textbook and lane forms; `model` (the
 //! registry of models); `material` (eq. 7); `tangent`, `cylinder`; `batch` (the batch
-//! functions); `bsdf` (the BSDF of any model); `fit` (a fit between the models' BSDFs).
+//! functions); `bsdf` (the BSDF of any model); `fit` (a fit between the models' BSDFs);
+//! `shader` (the BSDF's parameters for `include/aniso.glsl`).
 
 #![deny(unsafe_code)]
 
@@ -65,6 +66,7 @@ pub mod ohira;
 mod point;
 pub mod quadrature;
 mod reflection;
+pub mod shader;
 #[allow(unsafe_code)]
 pub mod simd;
 pub mod smith;

@@ -260,6 +260,29 @@ impl Columns {
     }
 }
 
+/// [`SmithTable`]'s entries and layout, for a shader: `T` at texel `(column, row)` is
+/// `texels[row * width + column]`; row `i` is `mu = cot(theta_w)` with float bits
+/// `first_octave + i / octave_steps` (`e + f` for `mu = 2^e (1 + f)`); column `j` is
+/// `sqrt(v) = j / (width - 1)`, `v = (h - 1) / (r - 1)`, `h = sqrt(1 + (r^2 - 1) s^2)`, `s` the
+/// sine of the azimuth from `x` (from `y` when `swapped`), `r = column_ratio`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SmithTexture<'a> {
+    /// Texels per row, `COLUMNS + 1`.
+    pub width: usize,
+    /// Rows.
+    pub height: usize,
+    /// `T = mu Lambda`, row by row.
+    pub texels: &'a [f64],
+    /// The float-bit `log2(mu)` of row 0.
+    pub first_octave: i32,
+    /// Rows per octave of `mu`.
+    pub octave_steps: usize,
+    /// `r` of the column coordinate.
+    pub column_ratio: f64,
+    /// Whether the columns' azimuth runs from `y`.
+    pub swapped: bool,
+}
+
 /// The largest column ratio (eq. 9 at (0.1, 4, 40) has 13).
 const MAX_RATIO: f64 = 1e4;
 
@@ -319,6 +342,29 @@ impl SmithTable {
     /// The column layout.
     pub(crate) fn columns(&self) -> Columns {
         self.columns
+    }
+
+    /// The table as a shader reads it (`include/aniso.glsl`'s `aniso_takagi_cos_lambda_table`; `aniso::shader`).
+    pub fn texture(&self) -> SmithTexture<'_> {
+        SmithTexture {
+            width: COLUMNS + 1,
+            height: ROWS,
+            texels: &self.values,
+            first_octave: FIRST_OCTAVE,
+            octave_steps: OCTAVE_STEPS,
+            column_ratio: self.columns.ratio,
+            swapped: self.columns.swapped,
+        }
+    }
+
+    /// The roughness `(alpha_x, alpha_y)` of the GGX whose `Lambda` has the same grazing limit
+    /// along each axis: `alpha = 2 T` at the table's first row (89.9 degrees), GGX's `T` tending
+    /// to `alpha / 2`. The `lambda_alpha` of `include/aniso.glsl`'s `aniso_bsdf_eval` (`docs/realtime.md`).
+    pub fn grazing_alpha(&self) -> (f64, f64) {
+        let (sin, cos) = Self::row_angle(0);
+        let mu = cos / sin;
+        let t = |x: f64, y: f64| mu * self.lambda(DVec3::new(sin * x, sin * y, cos));
+        (2.0 * t(1.0, 0.0), 2.0 * t(0.0, 1.0))
     }
 
     /// `Lambda(w)` for a unit local `w` with `w.z > 0`.

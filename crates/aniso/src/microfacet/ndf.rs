@@ -65,7 +65,7 @@ impl TakagiNdf {
     }
 
     /// Smith's `Lambda` table.
-    pub(crate) fn smith_table(&self) -> &SmithTable {
+    pub fn smith_table(&self) -> &SmithTable {
         &self.smith
     }
 
