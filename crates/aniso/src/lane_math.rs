@@ -117,6 +117,14 @@ pub(crate) fn splat<S: Lanes>(value: f32) -> S {
     S::splat(value)
 }
 
+/// A uniform number clamped into `[0, 1)`: to 0 from below and to the largest `f32` below 1
+/// from above, so that `floor(u n) < n` for a table of `n` bins.
+#[inline(always)]
+pub(crate) fn below_one<S: Lanes>(u: S) -> S {
+    const LARGEST_BELOW_ONE: f32 = 1.0 - f32::EPSILON / 2.0;
+    u.max(S::splat(0.0)).min(S::splat(LARGEST_BELOW_ONE))
+}
+
 /// `-x`.
 #[inline(always)]
 pub(crate) fn negate<S: Lanes>(x: S) -> S {

@@ -194,7 +194,7 @@ pub(crate) mod lanes {
     use std::f64::consts::FRAC_PI_2;
 
     use super::{AzimuthTable, BINS};
-    use crate::lane_math::{atan2_positive, floor, horner, ln, ln_1p, negate, quotient, splat};
+    use crate::lane_math::{atan2_positive, below_one, floor, horner, ln, ln_1p, negate, quotient, splat};
     use crate::lanes::Lanes;
     use crate::point::zero;
 
@@ -258,8 +258,7 @@ pub(crate) mod lanes {
         /// quadrant from `4u`, the bin (through a guide table), the stretched angle uniform in it.
         #[inline(always)]
         pub(crate) fn sample<S: Lanes>(&self, u: S) -> (S, S) {
-            const BELOW_ONE: f32 = 1.0 - f32::EPSILON / 2.0;
-            let scaled = u.max(zero()).min(splat(BELOW_ONE)) * splat(4.0);
+            let scaled = below_one(u) * splat(4.0);
             let quadrant = floor(scaled);
             let target = scaled - quadrant;
             // The bin: from the guide table, then forward while the next bin starts at or below t.

@@ -25,7 +25,7 @@ use glam::DVec3;
 
 use super::TakagiNdf;
 use super::inversion::{invert_cdf, microfacet_partial_from_pole};
-use crate::lane_math::{atan2_positive, exp, ln, negate, quotient, splat};
+use crate::lane_math::{atan2_positive, below_one, exp, ln, negate, quotient, splat};
 use crate::lanes::{Lanes, V3};
 use crate::lobe::lanes::microfacet_partial_with;
 use crate::lobe::{i_integral, microfacet_partial};
@@ -44,8 +44,6 @@ const EYES: ViewGrid = ViewGrid { polar: 17, azimuth: 5 };
 const OVERESTIMATE: f64 = 1.15;
 /// The share of each table spread uniformly over `(s, t)`.
 const DEFENSIVE: f64 = 1e-3;
-/// The largest `f32` below 1.
-const BELOW_ONE: f32 = 1.0 - f32::EPSILON / 2.0;
 
 /// The visible-normal tables of one BSDF, in `f32`, used by the `f64` reference and the lanes
 /// alike (the tables define the density both sample).
@@ -348,7 +346,7 @@ impl VisibleNormals {
     pub(crate) fn sample_lanes<S: Lanes>(&self, ex: S, ey: S, ez: S, u1: S, u2: S) -> (S, S) {
         let (tables, weights) = self.mixture_lanes(ex, ey, ez);
         let total = (weights[0] + weights[1]) + (weights[2] + weights[3]);
-        let x = u1.max(zero()).min(splat(BELOW_ONE)) * total;
+        let x = below_one(u1) * total;
         let (mut table, mut start, mut weight) = (tables[0], zero::<S>(), weights[0]);
         let mut end = weights[0];
         for k in 1..4 {
@@ -358,9 +356,9 @@ impl VisibleNormals {
             weight = S::select(later, weights[k], weight);
             end = end + weights[k];
         }
-        let u = S::select(weight.gt(zero()), quotient(x - start, weight), splat(0.5)).max(zero()).min(splat(BELOW_ONE));
+        let u = below_one(S::select(weight.gt(zero()), quotient(x - start, weight), splat(0.5)));
         let (column, s) = invert_lanes(&self.marginal, table * splat((COLUMNS + 1) as f32), COLUMNS, u);
-        let v = u2.max(zero()).min(splat(BELOW_ONE));
+        let v = below_one(u2);
         let first = table.mul_add(splat(COLUMNS as f32), column) * splat((ROWS + 1) as f32);
         let (row, within) = invert_lanes(&self.conditional, first, ROWS, v);
         let (t0, t1) = S::gather_pair(&self.edges, row);

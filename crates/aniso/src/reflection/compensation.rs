@@ -30,7 +30,7 @@ use glam::DVec3;
 use super::fresnel::{Fresnel, FresnelLanes};
 use super::view_grid::ViewGrid;
 use super::{Distribution, Evaluated};
-use crate::lane_math::{cos_sin_turns, finite_non_negative, not, quotient, splat};
+use crate::lane_math::{below_one, cos_sin_turns, finite_non_negative, not, quotient, splat};
 use crate::lanes::{Lanes, V3};
 use crate::lobe::gauss_legendre;
 use crate::point::zero;
@@ -42,8 +42,6 @@ const EYES: ViewGrid = ViewGrid { polar: 49, azimuth: 9 };
 const GRAZING_COS: f64 = 1e-3;
 /// The smallest `C` the lobe is made for: below it, no energy is lost.
 const SMALLEST_LOSS: f64 = 1e-7;
-/// The largest `f32` below 1.
-const BELOW_ONE: f32 = 1.0 - f32::EPSILON / 2.0;
 
 /// The compensation lobe of one BSDF.
 #[derive(Debug, Clone, PartialEq)]
@@ -309,7 +307,7 @@ impl Compensation {
         let p = (one - self.tables_lanes(e).0).max(zero()).min(one);
         let compensating = u1.lt(p);
         let rest = (one - p).max(splat(f32::EPSILON));
-        let u = S::select(compensating, quotient(u1, p), quotient(u1 - p, rest)).max(zero()).min(splat(BELOW_ONE));
+        let u = below_one(S::select(compensating, quotient(u1, p), quotient(u1 - p, rest)));
         let (single_l, single_ok) = single(u);
         let radius = u.sqrt();
         let (cos, sin) = cos_sin_turns(u2.max(zero()).min(one));
