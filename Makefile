@@ -4,7 +4,7 @@ CARGO ?= cargo
 PREFIX ?= $(CURDIR)/build/prefix
 BASE ?= main
 
-.PHONY: all setup demo fresh-check python python-test figures fuzz test test-rust test-ffi test-cpp-host test-figures test-valgrind cpp-host lint doc header install bench bench-compare clean
+.PHONY: all setup demo fresh-check python python-test figures fuzz test test-rust test-ffi test-cpp-host test-figures test-valgrind cpp-host lint doc header install bench bench-compare bench-instructions clean
 
 all: test
 
@@ -100,12 +100,26 @@ doc:
 	RUSTDOCFLAGS="-D warnings" $(CARGO) doc -p aniso-capi --no-deps --target-dir target/capi-doc
 
 # criterion benchmarks; the run is saved as baseline $(BASE) (default `main`).
+CRITERION_BENCHES := --bench kernels --bench ffi --bench bsdf --bench render --bench fit
 bench:
-	$(CARGO) bench -p aniso-benches -- --save-baseline $(BASE)
+	$(CARGO) bench -p aniso-benches $(CRITERION_BENCHES) -- --save-baseline $(BASE)
 
 # Compares a fresh run against a saved baseline: make bench-compare BASE=name
 bench-compare:
-	$(CARGO) bench -p aniso-benches -- --baseline $(BASE)
+	$(CARGO) bench -p aniso-benches $(CRITERION_BENCHES) -- --baseline $(BASE)
+
+# Instruction counts under callgrind (benches/benches/instructions.rs), compared with the
+# committed benches/instructions.json: fails where one rose by more than 5%.
+# `make bench-instructions BLESS=1` writes this run's counts there instead.
+GUNGRAUN_VERSION := $(shell sed -n 's/^gungraun = "=\(.*\)"$$/\1/p' benches/Cargo.toml)
+GUNGRAUN_RUNNER := .deps/gungraun-$(GUNGRAUN_VERSION)/bin/gungraun-runner
+$(GUNGRAUN_RUNNER):
+	$(CARGO) install --locked --version $(GUNGRAUN_VERSION) --root .deps/gungraun-$(GUNGRAUN_VERSION) gungraun-runner
+bench-instructions: setup $(GUNGRAUN_RUNNER)
+	mkdir -p build
+	GUNGRAUN_RUNNER=$(CURDIR)/$(GUNGRAUN_RUNNER) $(CARGO) bench -p aniso-benches --bench instructions -- \
+	  --output-format=json > build/instructions.jsonl
+	python3 scripts/compare-instructions.py benches/instructions.json build/instructions.jsonl $(if $(BLESS),--bless)
 
 clean:
 	$(CARGO) clean

@@ -67,6 +67,17 @@ if [ "$exported" != "$declared" ]; then
   exit 1
 fi
 echo "symbols: $(echo "$exported" | wc -l) exported, all declared"
+# No SIMD intrinsic is called out of line: lane code that a closure or an iterator adaptor
+# holds compiles without the level's target features, and its every lane operation becomes
+# a call (ARCHITECTURE.md). (The CPU feature probe's `xgetbv` is a call by design.)
+outlined=$(objdump -d --no-show-raw-insn -C "$lib/libaniso.so" \
+  | awk '/^[0-9a-f]+ <.*>:$/ { fn = $0 } /call.*<core::core_arch::/ && !/xsave::_xgetbv/ { calls[fn]++ } END { for (f in calls) print calls[f], f }')
+if [ -n "$outlined" ]; then
+  echo "lane operations called out of line (calls, caller):" >&2
+  echo "$outlined" | sort -rn | head -n 20 >&2
+  exit 1
+fi
+echo "inlining: no SIMD intrinsic called out of line"
 abi=$(sed -n 's/^#define ANISO_ABI_VERSION \([0-9]*\)$/\1/p' include/aniso.h)
 readelf -d "$lib/libaniso.so" | grep -q "Library soname: \[libaniso.so.$abi\]"
 echo "soname: libaniso.so.$abi"

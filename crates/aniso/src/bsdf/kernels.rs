@@ -105,10 +105,13 @@ impl<R: Reflection> Kernel<7> for SampleKernel<'_, R> {
         let (e_world, view_ok) = unit(view);
         let e = frame.to_local(e_world);
         let ok = frame.ok & view_ok & e.z.gt(zero());
-        let single = |u1| shape.reflection.sample_lanes(e, u1, uniforms.y, ok);
         let (l, drawn) = match shape.compensation {
-            Some(compensation) => compensation.sample_lanes(e, uniforms.x, uniforms.y, ok, single),
-            None => single(uniforms.x),
+            Some(compensation) => {
+                let (compensating, u1) = compensation.pick_lanes(e, uniforms.x);
+                let single = shape.reflection.sample_lanes(e, u1, uniforms.y, ok);
+                Compensation::sample_lanes(compensating, u1, uniforms.y, ok, single)
+            }
+            None => shape.reflection.sample_lanes(e, uniforms.x, uniforms.y, ok),
         };
         let (light, light_ok) = unit(frame.to_world(l));
         // f and pdf of the stored direction, exactly as the eval and pdf batches compute them

@@ -254,14 +254,15 @@ impl Compensation {
     fn tables_lanes<S: Lanes>(&self, w: V3<S>) -> (S, [S; 3]) {
         let (first, a, b) = EYES.bilinear_lanes(w.x.abs(), w.y.abs(), w.z);
         let next_row = first + splat(EYES.azimuth as f32);
-        let interpolate = |table: &[f32]| {
-            let (e00, e01) = S::gather_pair(table, first);
-            let (e10, e11) = S::gather_pair(table, next_row);
-            let low = b.mul_add(e01 - e00, e00);
-            let high = b.mul_add(e11 - e10, e10);
-            a.mul_add(high - low, low)
-        };
-        (interpolate(&self.albedo), [0, 1, 2].map(|c| interpolate(&self.first_fresnel[c])))
+        let [red, green, blue] = &self.first_fresnel;
+        (
+            bilinear_lanes(&self.albedo, first, next_row, a, b),
+            [
+                bilinear_lanes(red, first, next_row, a, b),
+                bilinear_lanes(green, first, next_row, a, b),
+                bilinear_lanes(blue, first, next_row, a, b),
+            ],
+        )
     }
 
     /// [`Self::add`] in lanes, onto the single-scattering evaluation, for the lanes `ok`
@@ -279,10 +280,12 @@ impl Compensation {
         let ((albedo_e, fresnel_e), (albedo_l, fresnel_l)) = (self.tables_lanes(e), self.tables_lanes(l));
         let lost_e = (one - albedo_e).max(zero()).min(one);
         let value = (one - albedo_l).max(zero()) * lost_e;
-        let f = [0, 1, 2].map(|k| {
-            let colour = fresnel_l[k] * fresnel_e[k] * splat(self.series_lanes[k]);
-            S::select(ok, colour.mul_add(value, single.f[k]), single.f[k])
-        });
+        let [series_r, series_g, series_b] = self.series_lanes;
+        let f = [
+            S::select(ok, (fresnel_l[0] * fresnel_e[0] * splat(series_r)).mul_add(value, single.f[0]), single.f[0]),
+            S::select(ok, (fresnel_l[1] * fresnel_e[1] * splat(series_g)).mul_add(value, single.f[1]), single.f[1]),
+            S::select(ok, (fresnel_l[2] * fresnel_e[2] * splat(series_b)).mul_add(value, single.f[2]), single.f[2]),
+        ];
         let pdf = if PDF {
             let cosine = l.z * splat(std::f32::consts::FRAC_1_PI);
             S::select(ok, (splat::<S>(1.0) - lost_e).mul_add(single.pdf, lost_e * cosine), single.pdf)
@@ -292,23 +295,29 @@ impl Compensation {
         Evaluated { f, pdf, cos_light: S::select(ok, l.z, single.cos_light) }
     }
 
-    /// [`Self::sample`] in lanes, for the lanes `ok`: the direction and whether it is above
-    /// the surface.
+    /// The first step of [`Self::sample`] in lanes: which lanes draw from the compensation
+    /// lobe (`u1 < 1 - E(E)`), and `u1` rescaled to `[0, 1)` within the lobe it picks.
     #[inline(always)]
-    pub(crate) fn sample_lanes<S: Lanes>(
-        &self,
-        e: V3<S>,
-        u1: S,
-        u2: S,
-        ok: S::Mask,
-        single: impl FnOnce(S) -> (V3<S>, S::Mask),
-    ) -> (V3<S>, S::Mask) {
+    pub(crate) fn pick_lanes<S: Lanes>(&self, e: V3<S>, u1: S) -> (S::Mask, S) {
         let one = splat::<S>(1.0);
         let p = (one - self.tables_lanes(e).0).max(zero()).min(one);
         let compensating = u1.lt(p);
         let rest = (one - p).max(splat(f32::EPSILON));
-        let u = below_one(S::select(compensating, quotient(u1, p), quotient(u1 - p, rest)));
-        let (single_l, single_ok) = single(u);
+        (compensating, below_one(S::select(compensating, quotient(u1, p), quotient(u1 - p, rest))))
+    }
+
+    /// The second step of [`Self::sample`] in lanes, for the lanes `ok`: the cosine-weighted
+    /// direction for `u` and `u2` where `compensating`, else the single-scattering lobe's
+    /// draw `single` (drawn with `u`); and whether the direction is above the surface.
+    #[inline(always)]
+    pub(crate) fn sample_lanes<S: Lanes>(
+        compensating: S::Mask,
+        u: S,
+        u2: S,
+        ok: S::Mask,
+        (single_l, single_ok): (V3<S>, S::Mask),
+    ) -> (V3<S>, S::Mask) {
+        let one = splat::<S>(1.0);
         let radius = u.sqrt();
         let (cos, sin) = cos_sin_turns(u2.max(zero()).min(one));
         let cosine = V3 { x: radius * cos, y: radius * sin, z: (one - u).max(zero()).sqrt() };
@@ -320,6 +329,17 @@ impl Compensation {
         let drawn = (compensating & ok & cosine.z.gt(zero())) | (not::<S>(compensating) & single_ok);
         (l, drawn)
     }
+}
+
+/// The bilinear interpolation in lanes of `table` between the nodes `first`, `first + 1`
+/// and `next_row`, `next_row + 1`, with the fractions `a` (between the rows) and `b`.
+#[inline(always)]
+fn bilinear_lanes<S: Lanes>(table: &[f32], first: S, next_row: S, a: S, b: S) -> S {
+    let (e00, e01) = S::gather_pair(table, first);
+    let (e10, e11) = S::gather_pair(table, next_row);
+    let low = b.mul_add(e01 - e00, e00);
+    let high = b.mul_add(e11 - e10, e10);
+    a.mul_add(high - low, low)
 }
 
 /// A cosine-weighted direction for `u1`, `u2` in `[0, 1]`: density `L.z / pi`.
