@@ -1,14 +1,13 @@
 #!/usr/bin/env python3
 """Compares a run of the instruction-count benchmarks with the committed counts.
 
-Usage: compare-instructions.py COMMITTED RUN [--bless]
-
 RUN is gungraun's output with --output-format=json: one summary per line. COMMITTED maps
 each benchmark (`module::group::function id`) to its instruction count. Exits with 1 where a
 count rose by more than 5% or a committed benchmark did not run; --bless writes this run's
 counts to COMMITTED instead.
 """
 
+import argparse
 import json
 import sys
 
@@ -41,11 +40,12 @@ def read_run(path):
 
 
 def main():
-    args = [a for a in sys.argv[1:] if a != "--bless"]
-    bless = "--bless" in sys.argv[1:]
-    if len(args) != 2:
-        sys.exit(__doc__)
-    committed_path, run_path = args
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("committed", help="the committed counts (JSON)")
+    parser.add_argument("run", help="gungraun's --output-format=json output")
+    parser.add_argument("--bless", action="store_true", help="write this run's counts to COMMITTED")
+    args = parser.parse_args()
+    committed_path, run_path, bless = args.committed, args.run, args.bless
     run = read_run(run_path)
     if not run:
         sys.exit(f"{run_path}: no benchmark summaries")

@@ -24,18 +24,6 @@ use gungraun::{library_benchmark, library_benchmark_group, main};
 /// The points of every batch benchmark.
 const LENGTH: usize = 1024;
 
-/// A batch level by the name the benchmark ids use.
-fn level(name: &str) -> Level {
-    let level: Level = name.parse().expect("a level name");
-    assert!(level.is_supported(), "this CPU has no {name}");
-    level
-}
-
-/// The paper's parameters of the registered model named `name`.
-fn model(name: &str) -> Specular {
-    ModelKind::ALL.into_iter().find(|kind| kind.name() == name).expect("a registered model").paper_model()
-}
-
 /// A batch's inputs, their outputs and what runs over them.
 struct Batch<T> {
     runner: T,
@@ -47,10 +35,11 @@ struct Batch<T> {
 }
 
 impl<T> Batch<T> {
-    fn new(runner: T, level_name: &str) -> Self {
+    fn new(runner: T, level: Level) -> Self {
+        assert!(level.is_supported(), "this CPU has no {level}");
         Self {
             runner,
-            level: level(level_name),
+            level,
             points: Points::realistic(LENGTH, 0x5eed),
             u1: (0..LENGTH).map(|i| (i as f32 * 0.618_034) % 1.0).collect(),
             u2: (0..LENGTH).map(|i| (i as f32 * 0.754_877_7) % 1.0).collect(),
@@ -59,13 +48,13 @@ impl<T> Batch<T> {
     }
 }
 
-fn local_shading(model_name: &str, level_name: &str) -> Batch<Specular> {
-    Batch::new(model(model_name), level_name)
+fn local_shading(model: ModelKind, level: Level) -> Batch<Specular> {
+    Batch::new(model.paper_model(), level)
 }
 
-fn plastic(model_name: &str, level_name: &str) -> Batch<Material> {
-    let material = Material::plastic(Vec3::new(0.8, 0.25, 0.1), model(model_name)).expect("a valid material");
-    Batch::new(material, level_name)
+fn plastic(model: ModelKind, level: Level) -> Batch<Material> {
+    let material = Material::plastic(Vec3::new(0.8, 0.25, 0.1), model.paper_model()).expect("a valid material");
+    Batch::new(material, level)
 }
 
 /// Copper-coloured Schlick Fresnel, as in the criterion benchmarks.
@@ -81,29 +70,17 @@ enum Operation {
     Sample,
 }
 
-/// The BSDF of `model_name` (single scattering, or with energy compensation where
-/// `scattering` is `"compensated"`) and the batch operation named `operation`.
-fn conductor(operation: &str, model_name: &str, scattering: &str, level_name: &str) -> Batch<(Bsdf, Operation)> {
-    let operation = match operation {
-        "eval" => Operation::Eval,
-        "pdf" => Operation::Pdf,
-        "sample" => Operation::Sample,
-        other => panic!("no BSDF operation {other}"),
-    };
-    let scattering = match scattering {
-        "single" => Scattering::Single,
-        "compensated" => Scattering::Compensated,
-        other => panic!("no scattering {other}"),
-    };
+/// The BSDF of `model` with `scattering`, and the batch operation to run.
+fn conductor(operation: Operation, model: ModelKind, scattering: Scattering, level: Level) -> Batch<(Bsdf, Operation)> {
     let options = BsdfOptions::default().with_scattering(scattering);
-    Batch::new((Bsdf::with_options(model(model_name), copper(), options), operation), level_name)
+    Batch::new((Bsdf::with_options(model.paper_model(), copper(), options), operation), level)
 }
 
 #[library_benchmark]
-#[bench::takagi_scalar(args = ("takagi", "scalar"), setup = local_shading)]
-#[bench::takagi_avx2(args = ("takagi", "avx2"), setup = local_shading)]
-#[bench::ohira_scalar(args = ("ohira", "scalar"), setup = local_shading)]
-#[bench::ohira_avx2(args = ("ohira", "avx2"), setup = local_shading)]
+#[bench::takagi_scalar(args = (ModelKind::Takagi, Level::Scalar), setup = local_shading)]
+#[bench::takagi_avx2(args = (ModelKind::Takagi, Level::Avx2), setup = local_shading)]
+#[bench::ohira_scalar(args = (ModelKind::Ohira, Level::Scalar), setup = local_shading)]
+#[bench::ohira_avx2(args = (ModelKind::Ohira, Level::Avx2), setup = local_shading)]
 fn eval_batch(mut batch: Batch<Specular>) -> f32 {
     let [out, ..] = &mut batch.out;
     batch.runner.eval_batch_at(batch.level, black_box(&batch.points.batch()), out).expect("a well-formed batch");
@@ -111,8 +88,8 @@ fn eval_batch(mut batch: Batch<Specular>) -> f32 {
 }
 
 #[library_benchmark]
-#[bench::takagi_scalar(args = ("takagi", "scalar"), setup = plastic)]
-#[bench::takagi_avx2(args = ("takagi", "avx2"), setup = plastic)]
+#[bench::takagi_scalar(args = (ModelKind::Takagi, Level::Scalar), setup = plastic)]
+#[bench::takagi_avx2(args = (ModelKind::Takagi, Level::Avx2), setup = plastic)]
 fn shade_batch(mut batch: Batch<Material>) -> f32 {
     let [r, g, b, ..] = &mut batch.out;
     let points = batch.points.batch();
@@ -121,24 +98,24 @@ fn shade_batch(mut batch: Batch<Material>) -> f32 {
 }
 
 #[library_benchmark]
-#[bench::eval_takagi_scalar(args = ("eval", "takagi", "single", "scalar"), setup = conductor)]
-#[bench::eval_takagi_avx2(args = ("eval", "takagi", "single", "avx2"), setup = conductor)]
-#[bench::eval_ohira_avx2(args = ("eval", "ohira", "single", "avx2"), setup = conductor)]
-#[bench::eval_ggx_avx2(args = ("eval", "ggx", "single", "avx2"), setup = conductor)]
-#[bench::eval_takagi_compensated_avx2(args = ("eval", "takagi", "compensated", "avx2"), setup = conductor)]
-#[bench::eval_ggx_compensated_avx2(args = ("eval", "ggx", "compensated", "avx2"), setup = conductor)]
-#[bench::pdf_takagi_scalar(args = ("pdf", "takagi", "single", "scalar"), setup = conductor)]
-#[bench::pdf_takagi_avx2(args = ("pdf", "takagi", "single", "avx2"), setup = conductor)]
-#[bench::pdf_ohira_avx2(args = ("pdf", "ohira", "single", "avx2"), setup = conductor)]
-#[bench::pdf_ggx_avx2(args = ("pdf", "ggx", "single", "avx2"), setup = conductor)]
-#[bench::pdf_takagi_compensated_avx2(args = ("pdf", "takagi", "compensated", "avx2"), setup = conductor)]
-#[bench::pdf_ggx_compensated_avx2(args = ("pdf", "ggx", "compensated", "avx2"), setup = conductor)]
-#[bench::sample_takagi_scalar(args = ("sample", "takagi", "single", "scalar"), setup = conductor)]
-#[bench::sample_takagi_avx2(args = ("sample", "takagi", "single", "avx2"), setup = conductor)]
-#[bench::sample_ohira_avx2(args = ("sample", "ohira", "single", "avx2"), setup = conductor)]
-#[bench::sample_ggx_avx2(args = ("sample", "ggx", "single", "avx2"), setup = conductor)]
-#[bench::sample_takagi_compensated_avx2(args = ("sample", "takagi", "compensated", "avx2"), setup = conductor)]
-#[bench::sample_ggx_compensated_avx2(args = ("sample", "ggx", "compensated", "avx2"), setup = conductor)]
+#[bench::eval_takagi_scalar(args = (Operation::Eval, ModelKind::Takagi, Scattering::Single, Level::Scalar), setup = conductor)]
+#[bench::eval_takagi_avx2(args = (Operation::Eval, ModelKind::Takagi, Scattering::Single, Level::Avx2), setup = conductor)]
+#[bench::eval_ohira_avx2(args = (Operation::Eval, ModelKind::Ohira, Scattering::Single, Level::Avx2), setup = conductor)]
+#[bench::eval_ggx_avx2(args = (Operation::Eval, ModelKind::Ggx, Scattering::Single, Level::Avx2), setup = conductor)]
+#[bench::eval_takagi_compensated_avx2(args = (Operation::Eval, ModelKind::Takagi, Scattering::Compensated, Level::Avx2), setup = conductor)]
+#[bench::eval_ggx_compensated_avx2(args = (Operation::Eval, ModelKind::Ggx, Scattering::Compensated, Level::Avx2), setup = conductor)]
+#[bench::pdf_takagi_scalar(args = (Operation::Pdf, ModelKind::Takagi, Scattering::Single, Level::Scalar), setup = conductor)]
+#[bench::pdf_takagi_avx2(args = (Operation::Pdf, ModelKind::Takagi, Scattering::Single, Level::Avx2), setup = conductor)]
+#[bench::pdf_ohira_avx2(args = (Operation::Pdf, ModelKind::Ohira, Scattering::Single, Level::Avx2), setup = conductor)]
+#[bench::pdf_ggx_avx2(args = (Operation::Pdf, ModelKind::Ggx, Scattering::Single, Level::Avx2), setup = conductor)]
+#[bench::pdf_takagi_compensated_avx2(args = (Operation::Pdf, ModelKind::Takagi, Scattering::Compensated, Level::Avx2), setup = conductor)]
+#[bench::pdf_ggx_compensated_avx2(args = (Operation::Pdf, ModelKind::Ggx, Scattering::Compensated, Level::Avx2), setup = conductor)]
+#[bench::sample_takagi_scalar(args = (Operation::Sample, ModelKind::Takagi, Scattering::Single, Level::Scalar), setup = conductor)]
+#[bench::sample_takagi_avx2(args = (Operation::Sample, ModelKind::Takagi, Scattering::Single, Level::Avx2), setup = conductor)]
+#[bench::sample_ohira_avx2(args = (Operation::Sample, ModelKind::Ohira, Scattering::Single, Level::Avx2), setup = conductor)]
+#[bench::sample_ggx_avx2(args = (Operation::Sample, ModelKind::Ggx, Scattering::Single, Level::Avx2), setup = conductor)]
+#[bench::sample_takagi_compensated_avx2(args = (Operation::Sample, ModelKind::Takagi, Scattering::Compensated, Level::Avx2), setup = conductor)]
+#[bench::sample_ggx_compensated_avx2(args = (Operation::Sample, ModelKind::Ggx, Scattering::Compensated, Level::Avx2), setup = conductor)]
 fn bsdf_batch(mut batch: Batch<(Bsdf, Operation)>) -> f32 {
     let points = batch.points.batch();
     let (bsdf, operation) = &batch.runner;
