@@ -45,6 +45,8 @@ python3 -c 'import ensurepip, venv' >/dev/null 2>&1 || need_apt+=(python3-venv)
 [ -e "/usr/lib/$arch-linux-gnu/libLLVM-19.so" ] || [ -e "/usr/lib/$arch-linux-gnu/libLLVM.so.19.1" ] || need_apt+=(libllvm19)
 # The figures page is checked in headless Chromium.
 command -v chromium >/dev/null || need_apt+=(chromium)
+# include/aniso.glsl is compiled as GLSL 4.50 and ES 3.00 by glslang, the Khronos reference compiler.
+command -v glslangValidator >/dev/null || need_apt+=(glslang-tools)
 
 if ((${#need_apt[@]})); then
   if [ "$(id -u)" -ne 0 ]; then
@@ -59,6 +61,7 @@ fi
 # Check that what was installed is really there (a package can be renamed between releases).
 has_libclang || fail "libclang.so is still missing after installing libclang-dev (bindgen needs it)"
 python3 -m pip --version >/dev/null 2>&1 || fail "python3 -m pip still fails after installing python3-pip"
+command -v glslangValidator >/dev/null || fail "glslangValidator is still missing after installing glslang-tools"
 
 command -v cargo >/dev/null || fail "cargo is required (install Rust with rustup)"
 if ! { cargo fmt --version && cargo clippy --version; } >/dev/null 2>&1; then

@@ -9,9 +9,11 @@
 //! `Lambda` within `APPROXIMATE_LAMBDA_ERROR`).
 //!
 //! The quick start of `docs/realtime.md` (`ffi_tests/glsl/quickstart.frag`) must compile there too.
+//! glslang, the Khronos reference compiler, compiles `ffi_tests/glsl/desktop.frag` (GLSL 4.50,
+//! every entry point) to SPIR-V for OpenGL and for Vulkan, and the quick start as GLSL ES 3.00.
 //!
-//! Needs Chromium (`make setup` installs it). WebGL2 runs on SwiftShader there, in IEEE
-//! single precision (`highp` float: 23 mantissa bits).
+//! Needs Chromium and glslang-tools (`make setup` installs them). WebGL2 runs on SwiftShader
+//! there, in IEEE single precision (`highp` float: 23 mantissa bits).
 
 use std::ffi::CStr;
 use std::fmt::Write as _;
@@ -35,6 +37,8 @@ use rand_pcg::Pcg64;
 const SHADER: &str = include_str!("../../../include/aniso.glsl");
 /// The quick start of `docs/realtime.md`, which includes the shader by name.
 const QUICKSTART: &str = include_str!("../../../ffi_tests/glsl/quickstart.frag");
+/// A desktop GLSL 4.50 fragment shader that includes the shader and calls every entry point.
+const DESKTOP: &str = "ffi_tests/glsl/desktop.frag";
 /// Points per pass: a 64 x 64 render target.
 const SIDE: usize = 64;
 const POINTS: usize = SIDE * SIDE;
@@ -544,4 +548,47 @@ fn the_shader_agrees_with_the_library_in_webgl2() {
         }
     }
     assert!(failures.is_empty(), "{} failure(s):\n{}", failures.len(), failures.join("\n"));
+}
+
+/// `glslangValidator` with `arguments`; panics with its output unless it succeeds.
+fn glslang(arguments: &[&std::ffi::OsStr]) {
+    let output = Command::new("glslangValidator")
+        .args(arguments)
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run glslangValidator ({e}); `make setup` installs Debian's glslang-tools"));
+    assert!(
+        output.status.success(),
+        "glslangValidator {arguments:?} failed:\n{}{}",
+        String::from_utf8_lossy(&output.stdout),
+        String::from_utf8_lossy(&output.stderr)
+    );
+}
+
+#[test]
+fn glslang_compiles_the_shader_as_glsl_450_and_as_glsl_es_300() {
+    let root = workspace_root();
+    let dir = root.join("target/glsl-check");
+    std::fs::create_dir_all(&dir).unwrap();
+    let include = format!("-I{}", root.join("include").display());
+    let desktop = root.join(DESKTOP);
+    // -G: SPIR-V for OpenGL 4.5; -V: for Vulkan 1.0. Both validated by SPIRV-Tools.
+    for (target, name) in [("-G", "opengl"), ("-V", "vulkan")] {
+        let spirv = dir.join(format!("desktop-{name}.spv"));
+        let _ = std::fs::remove_file(&spirv);
+        glslang(&[
+            target.as_ref(),
+            "--spirv-val".as_ref(),
+            include.as_ref(),
+            "-S".as_ref(),
+            "frag".as_ref(),
+            "-o".as_ref(),
+            spirv.as_os_str(),
+            desktop.as_os_str(),
+        ]);
+        let words = std::fs::read(&spirv).expect("glslang wrote the SPIR-V module");
+        assert_eq!(words.get(..4), Some(&0x0723_0203u32.to_le_bytes()[..]), "{name}: not a SPIR-V module");
+    }
+    let quickstart = dir.join("quickstart.frag");
+    std::fs::write(&quickstart, QUICKSTART.replace("#include \"aniso.glsl\"", SHADER)).unwrap();
+    glslang(&["-S".as_ref(), "frag".as_ref(), quickstart.as_os_str()]);
 }

@@ -5,13 +5,17 @@
 //! `data.js` carries what the page must not know by itself: the shader source, the model
 //! registry (names, parameters, typical ranges and defaults, forms), and per scene the
 //! renderer's tessellation with each surface's analytic normal, its face, the brush field and
-//! the default scene's light, eye and material constants. The page computes no model by
-//! itself: every value it shows comes from the shader.
+//! the default scene's light, eye and material constants, and the BSDF form's constants (see
+//! [`bsdf_constants`]). The page computes no model by itself: every value it shows comes from
+//! the shader.
 
 use std::path::Path;
 
 use aniso::glam::Vec3;
-use aniso::{Brush, MODELS, Material};
+use aniso::microfacet::TakagiNdf;
+use aniso::ohira::OhiraLobe;
+use aniso::shader::ShaderBsdf;
+use aniso::{Brush, Bsdf, Ggx, MODELS, Material, Metal, Microfacet, ModelKind, Ohira, Specular};
 use aniso_render::scene::{Face, Finish, Surface};
 use aniso_render::{SceneDescription, SceneKind, description};
 use serde_json::{Value, json};
@@ -133,6 +137,78 @@ fn scene(kind: SceneKind) -> Result<(Value, usize), ExplorerError> {
     Ok((scene, triangles))
 }
 
+/// Grid points per axis of the BSDF constants' tables.
+pub const BSDF_TABLE_SIZE: usize = 65;
+
+/// The constants of a model's BSDF form (`AnisoBsdf` of `aniso.glsl`) that the page cannot
+/// compute: Takagi's `Z` and approximate-Lambda roughness, Ohira's `Z_psi`.
+///
+/// Eq. 9 and eq. 5 are homogeneous of degree 1 in the three semi-axes, and so are `Z` and
+/// `Z_psi`: the BSDF of `(s a, s b, s c)` is that of `(a, b, c)`. The constants therefore
+/// depend on the two ratios `c / a`, `c / b` (`r / p`, `r / q`), and are tabulated over their
+/// logarithms on a [`BSDF_TABLE_SIZE`]² grid spanning the sliders' ranges, as
+/// `ln(normalization / c)` and `ln(lambda_alpha)`, for the page to interpolate bilinearly.
+/// `None` for a model whose BSDF needs no constant beyond its parameters (GGX).
+pub fn bsdf_constants(kind: ModelKind) -> Option<Value> {
+    let info = &MODELS[kind.index()];
+    let [first, second, scale] = info.parameters else { return None };
+    let range = |p: &aniso::ParameterInfo| (p.typical.0.min(p.default), p.typical.1.max(p.default));
+    let log_range = |axis: &aniso::ParameterInfo| {
+        let ((lo, hi), (scale_lo, scale_hi)) = (range(axis), range(scale));
+        [f64::from(scale_lo / hi).ln(), f64::from(scale_hi / lo).ln()]
+    };
+    let ranges = [log_range(first), log_range(second)];
+    const VALID: &str = "the grid's semi-axes are finite and positive";
+    let at = |axis: usize, k: usize| {
+        let [lo, hi] = ranges[axis];
+        lo + (hi - lo) * k as f64 / (BSDF_TABLE_SIZE - 1) as f64
+    };
+    let (mut log_normalization, mut log_lambda_alpha) = (Vec::new(), Vec::new());
+    for i in 0..BSDF_TABLE_SIZE {
+        for j in 0..BSDF_TABLE_SIZE {
+            // Semi-axes with the scale 1 and the ratios at the grid point.
+            let (along, across) = ((-at(0, i)).exp() as f32, (-at(1, j)).exp() as f32);
+            match kind {
+                ModelKind::Takagi => {
+                    let ndf = TakagiNdf::new(&Microfacet::new(along, across, 1.0).expect(VALID));
+                    let (alpha_x, alpha_y) = ndf.smith_table().grazing_alpha();
+                    log_normalization.push(ndf.normalization().ln());
+                    log_lambda_alpha.extend([alpha_x.ln(), alpha_y.ln()]);
+                }
+                ModelKind::Ohira => log_normalization
+                    .push(OhiraLobe::new(&Ohira::new(along, across, 1.0).expect(VALID)).normalization().ln()),
+                ModelKind::Ggx => return None,
+            }
+        }
+    }
+    let round = |values: Vec<f64>| values.into_iter().map(|v| short(v as f32)).collect::<Vec<_>>();
+    Some(json!({
+        "scale": 2,
+        "size": BSDF_TABLE_SIZE,
+        "log_ratio_ranges": ranges.map(|r| r.map(|x| short(x as f32))),
+        "log_normalization": round(log_normalization),
+        "log_lambda_alpha": if log_lambda_alpha.is_empty() { Value::Null } else { json!(round(log_lambda_alpha)) },
+    }))
+}
+
+/// The conductors the page offers: each measured metal's Fresnel term as `AnisoFresnel`.
+fn metals() -> Value {
+    let metals: Vec<Value> = Metal::ALL
+        .iter()
+        .map(|&metal| {
+            // The Fresnel fields do not depend on the model.
+            let shader = ShaderBsdf::new(&Bsdf::metal(Specular::Ggx(Ggx::default()), metal));
+            json!({
+                "name": metal.name(),
+                "glsl": shader.fresnel_constant(),
+                "first": shader.fresnel_first.map(short),
+                "second": shader.fresnel_second.map(short),
+            })
+        })
+        .collect();
+    Value::Array(metals)
+}
+
 /// The registry as the sliders need it.
 fn models() -> Value {
     let models: Vec<Value> = MODELS
@@ -157,6 +233,8 @@ fn models() -> Value {
                 "equation": info.equation,
                 "glsl": format!("ANISO_MODEL_{}", info.name.to_uppercase()),
                 "local_shading": info.forms.local_shading,
+                "bsdf": info.forms.bsdf,
+                "bsdf_constants": bsdf_constants(info.kind),
                 "parameters": parameters,
             })
         })
@@ -182,6 +260,7 @@ pub fn data() -> Result<(String, usize), ExplorerError> {
     let data = json!({
         "shader": SHADER,
         "models": models(),
+        "metals": metals(),
         "scenes": scenes,
         "light": vec3(light),
         "eye": vec3(settings.camera.direction.normalize()),

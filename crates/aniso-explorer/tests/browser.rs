@@ -1,9 +1,11 @@
 //! The explorer in a real browser: headless Chromium driven through the DevTools protocol over
 //! `--remote-debugging-pipe` (a small client here, no browser download). The page must load
 //! without an exception or a console error, have a slider for every parameter of every model
-//! with local shading, measure Takagi's highlight centres on the cylinder and the knob at the
-//! closed form's `alpha` (section 4.2, eq. 18 and eq. 22: whatever `a` and `b`), and a mouse
-//! drag on a slider must change the rendered image.
+//! with local shading or a BSDF, measure Takagi's highlight centres on the cylinder and the knob
+//! at the closed form's `alpha` (section 4.2, eq. 18 and eq. 22: whatever `a` and `b`), and a
+//! mouse drag on a slider must change the rendered image. The toggle to the BSDF form must
+//! change it too, with Takagi's centres still at `alpha`, and the BSDF's normalizations that the page interpolates from its tables must
+//! agree with the library's, computed afresh, within [`BSDF_CONSTANT_ERROR`].
 //!
 //! Needs Chromium (`make setup` installs it); WebGL2 runs on SwiftShader there.
 
@@ -15,10 +17,15 @@ use std::process::{Child, Command, Stdio};
 use std::sync::mpsc::{Receiver, RecvTimeoutError, channel};
 use std::time::{Duration, Instant};
 
-use aniso::MODELS;
+use aniso::shader::ShaderBsdf;
+use aniso::{Bsdf, MODELS, Metal};
 use aniso_render::{Light, description};
 use base64::Engine;
 use serde_json::{Value, json};
+
+/// The largest relative error of the page's interpolated BSDF constants (Takagi's `Z` and
+/// approximate-Lambda roughness, Ohira's `Z_psi`) against the library's.
+const BSDF_CONSTANT_ERROR: f64 = 2e-3;
 
 /// Longest wait for one answer of the browser.
 const TIMEOUT: Duration = Duration::from_secs(60);
@@ -205,6 +212,64 @@ fn assert_takagi_centres_at_alpha(rows: &Value, alpha: f64, what: &str) {
     }
 }
 
+/// Parameter sets spread over a model's sliders (log scale), off the tables' grid: the
+/// additive recurrence of the plastic number (R3), `count` points.
+fn spread_parameters(model: &aniso::ModelInfo, count: usize) -> Vec<Vec<f32>> {
+    const STEPS: [f64; 3] = [0.819_172_513_396_164, 0.671_043_606_703_789, 0.549_700_477_901_970];
+    (0..count)
+        .map(|k| {
+            model
+                .parameters
+                .iter()
+                .zip(STEPS)
+                .map(|(p, step)| {
+                    let (lo, hi) = (p.typical.0.min(p.default), p.typical.1.max(p.default));
+                    let u = (0.5 + step * (k + 1) as f64).fract();
+                    (f64::from(lo) * (f64::from(hi) / f64::from(lo)).powf(u)) as f32
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The largest relative error, per model with tabulated constants, of the page's BSDF
+/// constants against `ShaderBsdf` of the library's `Bsdf` at 16 parameter sets.
+fn bsdf_constant_errors(browser: &mut Browser) -> Vec<(&'static str, f64)> {
+    let relative = |page: f64, library: f32| (page - f64::from(library)).abs() / f64::from(library).abs();
+    MODELS
+        .iter()
+        .filter(|m| m.forms.bsdf && m.kind != aniso::ModelKind::Ggx)
+        .map(|model| {
+            let mut largest: f64 = 0.0;
+            for params in spread_parameters(model, 16) {
+                let specular = model.kind.with_parameters(&params).expect("typical parameters are valid");
+                let library = ShaderBsdf::new(&Bsdf::metal(specular, Metal::Aluminium));
+                let page = browser.evaluate(&format!("anisoExplorer.bsdfConstants('{}', {params:?})", model.name));
+                let number = |v: &Value| v.as_f64().unwrap_or_else(|| panic!("{}: {page}", model.name));
+                let mut errors = vec![relative(number(&page["normalization"]), library.normalization)];
+                if model.kind == aniso::ModelKind::Takagi {
+                    for axis in 0..2 {
+                        errors.push(relative(number(&page["lambdaAlpha"][axis]), library.lambda_alpha[axis]));
+                    }
+                }
+                largest = errors.into_iter().fold(largest, f64::max);
+            }
+            (model.name, largest)
+        })
+        .collect()
+}
+
+/// Pixels that differ by more than 8 in a channel, and the total.
+fn changed_pixels(before: &image::RgbaImage, after: &image::RgbaImage) -> (usize, usize) {
+    assert_eq!(before.dimensions(), after.dimensions());
+    let changed = before
+        .pixels()
+        .zip(after.pixels())
+        .filter(|(p, q)| p.0.iter().zip(q.0).any(|(&a, b)| a.abs_diff(b) > 8))
+        .count();
+    (changed, (before.width() * before.height()) as usize)
+}
+
 fn wait_for_ready(browser: &mut Browser) {
     let start = Instant::now();
     while browser.evaluate("document.body !== null && document.body.dataset.ready === '1'") != json!(true) {
@@ -244,8 +309,8 @@ fn explorer_loads_measures_the_highlights_at_alpha_and_answers_a_slider() {
     browser.call("Page.navigate", json!({ "url": url }));
     wait_for_ready(&mut browser);
 
-    // A slider for every parameter of every model with local shading, from the registry.
-    for model in MODELS.iter().filter(|m| m.forms.local_shading) {
+    // A slider for every parameter of every model with local shading or a BSDF, from the registry.
+    for model in MODELS.iter().filter(|m| m.forms.local_shading || m.forms.bsdf) {
         for parameter in model.parameters {
             let id = format!("{}-{}", model.name, parameter.name);
             assert_eq!(browser.evaluate(&format!("document.getElementById('{id}') !== null")), json!(true), "{id}");
@@ -262,9 +327,13 @@ fn explorer_loads_measures_the_highlights_at_alpha_and_answers_a_slider() {
         .find(|row| row["model"] == "ohira" && row["scene"] == "cylinder")
         .and_then(|row| row["top"].as_f64());
     assert!(ohira_top.is_some_and(|top| angle_between(top, alpha) > 5.0), "Ohira's top centre {ohira_top:?}");
-    let milliseconds = browser.evaluate("anisoExplorer.frameMilliseconds").as_f64().unwrap();
+    let milliseconds = browser.evaluate("anisoExplorer.frameMilliseconds");
     let renderer = browser.evaluate("anisoExplorer.renderer");
-    println!("explorer: {milliseconds:.1} ms per frame at 1024 x 768 on {renderer}; highlights {highlights}");
+    println!("explorer: ms per frame at 1024 x 768 {milliseconds} on {renderer}; highlights {highlights}");
+    for (model, error) in bsdf_constant_errors(&mut browser) {
+        println!("explorer: {model}'s BSDF constants within {error:.2e} of the library's");
+        assert!(error <= BSDF_CONSTANT_ERROR, "{model}: the page's BSDF constants are {error:.2e} off");
+    }
 
     // Drag the thumb of Takagi's b slider to the right with the mouse.
     let renders = browser.evaluate("(r => ({x: r.x, y: r.y, width: r.width, height: r.height}))(document.getElementById('renders').getBoundingClientRect())");
@@ -287,22 +356,42 @@ fn explorer_loads_measures_the_highlights_at_alpha_and_answers_a_slider() {
     let b = browser.evaluate("anisoExplorer.state.params.takagi[1]").as_f64().unwrap();
     assert!(b > 4.5, "the drag moved b from 4 to {b}");
     let after = browser.screenshot(&renders);
-    assert_eq!(before.dimensions(), after.dimensions());
-    let changed = before
-        .pixels()
-        .zip(after.pixels())
-        .filter(|(p, q)| p.0.iter().zip(q.0).any(|(&a, b)| a.abs_diff(b) > 8))
-        .count();
-    let total = (before.width() * before.height()) as usize;
+    let (changed, total) = changed_pixels(&before, &after);
     assert!(changed * 200 > total, "the image changed in {changed} of {total} pixels");
     before.save(out.join("before.png")).unwrap();
     after.save(out.join("after.png")).unwrap();
     assert_takagi_centres_at_alpha(&browser.evaluate("anisoExplorer.highlights"), alpha, &format!("b = {b:.2}"));
 
+    // The shading control to the BSDF form: a row per model with a BSDF, each conductor lit.
+    browser.evaluate(
+        "(s => { s.value = 'bsdf'; s.dispatchEvent(new Event('change')); })(document.getElementById('shading'))",
+    );
+    settle(&mut browser);
+    assert_eq!(browser.evaluate("anisoExplorer.state.shading"), json!("bsdf"));
+    let bsdf = browser.screenshot(&renders);
+    let (changed_by_bsdf, _) = changed_pixels(&after, &bsdf);
+    assert!(changed_by_bsdf * 200 > total, "the BSDF toggle changed {changed_by_bsdf} of {total} pixels");
+    bsdf.save(out.join("bsdf.png")).unwrap();
+    let bsdf_highlights = browser.evaluate("anisoExplorer.highlights");
+    let rows = bsdf_highlights.as_array().unwrap();
+    for model in MODELS.iter().filter(|m| m.forms.bsdf) {
+        for scene in ["cylinder", "knob"] {
+            let row = rows.iter().find(|r| r["model"] == model.name && r["scene"] == scene);
+            assert!(
+                row.is_some_and(|r| r["side"].is_number()),
+                "the BSDF of {} lights the side of the {scene}: {bsdf_highlights}",
+                model.name
+            );
+        }
+    }
+    // D peaks where h = n, as eq. 9 does: the BSDF's centres sit at alpha too.
+    assert_takagi_centres_at_alpha(&bsdf_highlights, alpha, "the BSDF");
+    println!("explorer: BSDF highlights {bsdf_highlights}");
+
     let errors = browser.errors();
     assert!(errors.is_empty(), "console errors or exceptions: {errors:?}");
     println!(
-        "explorer: b 4 -> {b:.2} changed {changed} of {total} pixels; the test took {:.1} s",
+        "explorer: b 4 -> {b:.2} changed {changed} of {total} pixels, the BSDF toggle {changed_by_bsdf}; the test took {:.1} s",
         started.elapsed().as_secs_f64()
     );
     let _ = browser.call("Browser.close", json!({}));

@@ -1,6 +1,7 @@
 // The explorer's page: the scenes of data.js rasterized by WebGL2 and shaded by aniso.glsl
-// (eq. 7 with eq. 9 or eq. 5), a lobe view, a polar plot and the highlight centres measured on
-// the rendered image. Every model value comes from the shader; this script holds none.
+// (eq. 7 with eq. 9 or eq. 5, or each model's BSDF), a lobe view, a polar plot and the
+// highlight centres measured on the rendered image. Every model value comes from the shader;
+// this script holds none (the BSDF's normalizations come from data.js's tables).
 'use strict';
 
 (function () {
@@ -8,16 +9,49 @@
   const $ = (id) => document.getElementById(id);
 
   // ---- State ----------------------------------------------------------------------------
-  const localModels = DATA.models.filter((m) => m.local_shading);
+  // The two shadings: eq. 7's local shading (the paper's models) and the BSDF form (every
+  // model with one), each with its own exposure.
+  const SHADINGS = {
+    local: { models: DATA.models.filter((m) => m.local_shading), exposure: DATA.scenes[0].exposure },
+    bsdf: { models: DATA.models.filter((m) => m.bsdf), exposure: 1 },
+  };
+  const allModels = DATA.models.filter((m) => m.local_shading || m.bsdf);
   const unit = (v) => { const l = Math.hypot(v[0], v[1], v[2]); return [v[0] / l, v[1] / l, v[2] / l]; };
   const state = {
-    params: Object.fromEntries(localModels.map((m) => [m.name, m.parameters.map((p) => p.default)])),
+    params: Object.fromEntries(allModels.map((m) => [m.name, m.parameters.map((p) => p.default)])),
     light: unit(DATA.light),
     eye: unit(DATA.eye),
-    exposure: DATA.scenes[0].exposure,
-    lobeModel: localModels[0].name,
+    shading: 'local',
+    exposure: Object.fromEntries(Object.entries(SHADINGS).map(([name, s]) => [name, s.exposure])),
+    metal: DATA.metals.some((m) => m.name === 'aluminium') ? 'aluminium' : DATA.metals[0].name,
+    lobeModel: SHADINGS.local.models[0].name,
     lobeYaw: -0.6,
   };
+  const shownModels = () => SHADINGS[state.shading].models;
+
+  // The BSDF form's constants for a model's parameters: its table (data.js; `bsdf_constants`
+  // of the explorer crate) over the logarithms of the two ratios to the scale parameter,
+  // interpolated bilinearly; 1 where the model needs none (GGX).
+  function bsdfConstants(model, params) {
+    const table = model.bsdf_constants;
+    if (!table) return { normalization: 1, lambdaAlpha: [1, 1] };
+    const n = table.size, scale = params[table.scale];
+    const position = (axis) => {
+      const [lo, hi] = table.log_ratio_ranges[axis];
+      return Math.min(Math.max(((Math.log(scale / params[axis]) - lo) / (hi - lo)) * (n - 1), 0), n - 1);
+    };
+    const x = position(0), y = position(1);
+    const i = Math.min(Math.floor(x), n - 2), j = Math.min(Math.floor(y), n - 2);
+    const fx = x - i, fy = y - j;
+    const bilinear = (values, stride, k) => {
+      const at = (a, b) => values[(a * n + b) * stride + k];
+      return (1 - fx) * ((1 - fy) * at(i, j) + fy * at(i, j + 1)) + fx * ((1 - fy) * at(i + 1, j) + fy * at(i + 1, j + 1));
+    };
+    return {
+      normalization: scale * Math.exp(bilinear(table.log_normalization, 1, 0)),
+      lambdaAlpha: table.log_lambda_alpha ? [0, 1].map((k) => Math.exp(bilinear(table.log_lambda_alpha, 2, k))) : [1, 1],
+    };
+  }
 
   // ---- WebGL ----------------------------------------------------------------------------
   const canvas = $('renders');
@@ -46,7 +80,41 @@
     });
     return { program: p, uniforms };
   }
-  const HEADER = '#version 300 es\nprecision highp float;\nprecision highp int;\n' + DATA.shader + '\n';
+  const HEADER = '#version 300 es\nprecision highp float;\nprecision highp int;\n' + DATA.shader + `
+uniform int u_model;
+uniform vec3 u_params;
+uniform bool u_bsdf;
+uniform float u_normalization;
+uniform vec2 u_lambda_alpha;
+uniform int u_fresnel_kind;
+uniform vec3 u_fresnel_first, u_fresnel_second;
+// The BSDF f(L, E) of the current model and conductor, RGB: aniso_bsdf_eval (Takagi's Lambda
+// approximated by GGX's at lambda_alpha; docs/realtime.md states the error).
+vec3 model_bsdf(vec3 n, vec3 t, vec3 l, vec3 e) {
+  AnisoBsdf b = AnisoBsdf(u_model, u_params, u_normalization, u_lambda_alpha, 1.0, false,
+    AnisoFresnel(u_fresnel_kind, u_fresnel_first, u_fresnel_second));
+  return aniso_bsdf_eval(b, n, t, l, e);
+}
+// What the lobe and the highlight measurement use: eq. 7's specular factor (eq. 9 or eq. 5),
+// or the BSDF's mean over the channels.
+float model_value(vec3 n, vec3 t, vec3 l, vec3 e) {
+  return u_bsdf ? dot(model_bsdf(n, t, l, e), vec3(1.0 / 3.0)) : aniso_eval(u_model, u_params, n, t, l, e);
+}
+`;
+  // The uniforms of HEADER for `model` with the current parameters, shading and conductor.
+  function setModel(context, u, model) {
+    const params = state.params[model.name];
+    const constants = bsdfConstants(model, params);
+    const metal = DATA.metals.find((m) => m.name === state.metal);
+    context.uniform1i(u.u_model, model.glslNumber);
+    context.uniform3fv(u.u_params, [0, 1, 2].map((k) => (k < params.length ? params[k] : 0)));
+    context.uniform1i(u.u_bsdf, state.shading === 'bsdf' ? 1 : 0);
+    context.uniform1f(u.u_normalization, constants.normalization);
+    context.uniform2fv(u.u_lambda_alpha, constants.lambdaAlpha);
+    context.uniform1i(u.u_fresnel_kind, metal.glslNumber);
+    context.uniform3fv(u.u_fresnel_first, metal.first);
+    context.uniform3fv(u.u_fresnel_second, metal.second);
+  }
 
   // The scenes: an orthographic view along the eye direction (the paper's distant eye), the
   // analytic normal of each revolved surface rebuilt from the position (as the renderer's
@@ -61,8 +129,6 @@ void main() {
   v_position = a_position;
 }`;
   const sceneFragment = HEADER + `
-uniform int u_model;
-uniform vec3 u_params;
 uniform vec2 u_surface;      // (radial, up) of the surface's outward normal
 uniform float u_face;        // 1 top, 2 side, 0 other
 uniform vec3 u_brush_centre, u_brush_axis, u_light, u_eye, u_colour, u_specular_colour;
@@ -85,8 +151,14 @@ void main() {
     // The specular factor where the light and the eye are both above the surface, as the
     // renderer's highlight measurement counts it, with theta and the face.
     bool above = dot(n, u_light) > 0.0 && dot(n, u_eye) > 0.0;
-    float s = above ? aniso_eval(u_model, u_params, n, t, u_light, u_eye) : 0.0;
+    float s = above ? model_value(n, t, u_light, u_eye) : 0.0;
     o_colour = vec4(s, atan(v_position.z, v_position.x), u_face, 1.0);
+    return;
+  }
+  if (u_bsdf) {
+    // Reflected radiance under a distant light of unit irradiance normal to it: f cos(theta_L).
+    vec3 c = model_bsdf(n, t, u_light, u_eye) * max(dot(n, u_light), 0.0) * u_exposure;
+    o_colour = vec4(srgb(c.r), srgb(c.g), srgb(c.b), 1.0);
     return;
   }
   // Eq. 7's presets: k = specular_per_peak / peak, the peak the factor at L = E = N.
@@ -120,10 +192,10 @@ void main() {
 
   // One viewport per (model, scene): rows are models, columns scenes, in GL's bottom-up pixels.
   function viewports(width, height) {
-    const rows = localModels.length, columns = DATA.scenes.length;
+    const models = shownModels(), rows = models.length, columns = DATA.scenes.length;
     const w = Math.floor(width / columns), h = Math.floor(height / rows);
     const out = [];
-    localModels.forEach((model, row) => DATA.scenes.forEach((s, column) => {
+    models.forEach((model, row) => DATA.scenes.forEach((s, column) => {
       out.push({ model, modelIndex: row, sceneIndex: column, x: column * w, y: (rows - 1 - row) * h, w, h });
     }));
     return out;
@@ -151,7 +223,7 @@ void main() {
     gl.uniform1f(u.u_ambient, DATA.material.ambient);
     gl.uniform1f(u.u_diffuse, DATA.material.diffuse);
     gl.uniform1f(u.u_specular_per_peak, DATA.material.specular_per_peak);
-    gl.uniform1f(u.u_exposure, state.exposure);
+    gl.uniform1f(u.u_exposure, state.exposure[state.shading]);
     gl.uniform1i(u.u_measure, measure ? 1 : 0);
     const size = measure ? measureSize : [canvas.width, canvas.height];
     for (const view of viewports(size[0], size[1])) {
@@ -168,8 +240,7 @@ void main() {
       gl.uniform3fv(u.u_up, c.up);
       gl.uniform3fv(u.u_back, c.back);
       gl.uniform3fv(u.u_extent, c.extent);
-      gl.uniform1i(u.u_model, view.model.glslNumber);
-      gl.uniform3fv(u.u_params, state.params[view.model.name]);
+      setModel(gl, u, view.model);
       gl.uniform3fv(u.u_brush_centre, s.brush.centre);
       gl.uniform3fv(u.u_brush_axis, s.brush.axis);
       const metal = s.finish === 'metal';
@@ -190,8 +261,8 @@ void main() {
     return v <= 0.0031308 ? 12.92 * v : 1.055 * Math.pow(v, 1 / 2.4) - 0.055;
   }
 
-  // The C ABI's model numbers, read from the shader itself.
-  localModels.forEach((m) => {
+  // The C ABI's model and Fresnel numbers, read from the shader itself.
+  allModels.concat(DATA.metals).forEach((m) => {
     const match = DATA.shader.match(new RegExp('const int ' + m.glsl + ' = (\\d+);'));
     if (!match) throw new Error('aniso explorer: aniso.glsl has no ' + m.glsl);
     m.glslNumber = Number(match[1]);
@@ -276,16 +347,16 @@ void main() {
   const lobeVertex = HEADER + `
 layout(location = 0) in vec2 a_angles; // mode 0: (theta, phi) of the eye about +y; mode 1: (t, 0) in the plane of incidence
 layout(location = 1) in vec3 a_point;  // mode 2: a guide point (3D when u_3d, else 2D in x, y)
-uniform int u_mode, u_model;
+uniform int u_mode;
 uniform bool u_3d;
-uniform vec3 u_params, u_light, u_in_plane;
+uniform vec3 u_light, u_in_plane;
 uniform float u_yaw, u_pitch;
 out float v_value;
 float lobe(vec3 e) {
   vec3 n = vec3(0.0, 1.0, 0.0);
-  float peak = aniso_eval(u_model, u_params, n, vec3(1.0, 0.0, 0.0), n, n);
+  float peak = model_value(n, vec3(1.0, 0.0, 0.0), n, n);
   bool above = u_light.y > 0.0 && e.y > 0.0;
-  return above ? aniso_eval(u_model, u_params, n, vec3(1.0, 0.0, 0.0), u_light, e) / peak : 0.0;
+  return above ? model_value(n, vec3(1.0, 0.0, 0.0), u_light, e) / peak : 0.0;
 }
 vec2 project(vec3 p) {
   float cy = cos(u_yaw), sy = sin(u_yaw), cp = cos(u_pitch), sp = sin(u_pitch);
@@ -360,6 +431,7 @@ void main() {
     lgl.drawArrays(lgl.LINES, 0, points.length / 3);
   }
   const MODEL_COLOURS = [[0.9, 0.45, 0.1], [0.15, 0.35, 0.85], [0.2, 0.6, 0.2]];
+  const modelColour = (m) => MODEL_COLOURS[allModels.indexOf(m) % MODEL_COLOURS.length];
 
   function drawLobe() {
     const u = lobeProgram.uniforms;
@@ -376,10 +448,10 @@ void main() {
     lgl.uniform3fv(u.u_in_plane, inPlane);
     // Left: the lobe of the chosen model.
     lgl.viewport(0, 0, w / 2, h);
-    const model = localModels.find((m) => m.name === state.lobeModel);
+    const models = shownModels();
+    const model = models.find((m) => m.name === state.lobeModel) || models[0];
     lgl.uniform1i(u.u_mode, 0);
-    lgl.uniform1i(u.u_model, model.glslNumber);
-    lgl.uniform3fv(u.u_params, state.params[model.name]);
+    setModel(lgl, u, model);
     lgl.uniform3fv(u.u_colour, [1, 1, 1]);
     lgl.bindVertexArray(gridVao);
     lgl.drawElements(lgl.LINES, gridLines.length, lgl.UNSIGNED_SHORT, 0);
@@ -399,12 +471,10 @@ void main() {
     const mirror = Math.acos(Math.min(1, Math.max(-1, state.light[1])));
     drawGuides([0, 0, 0, Math.sin(mirror), Math.cos(mirror), 0], false, [0.55, 0.55, 0.55]);
     // The first model drawn last, on top.
-    localModels.slice().reverse().forEach((m) => {
-      const index = localModels.indexOf(m);
+    models.slice().reverse().forEach((m) => {
       lgl.uniform1i(u.u_mode, 1);
-      lgl.uniform1i(u.u_model, m.glslNumber);
-      lgl.uniform3fv(u.u_params, state.params[m.name]);
-      lgl.uniform3fv(u.u_colour, MODEL_COLOURS[index % MODEL_COLOURS.length]);
+      setModel(lgl, u, m);
+      lgl.uniform3fv(u.u_colour, modelColour(m));
       lgl.bindVertexArray(curveVao);
       lgl.drawArrays(lgl.LINE_STRIP, 0, CURVE);
     });
@@ -441,32 +511,59 @@ void main() {
     return input;
   }
   const parameterSet = $('parameters');
-  localModels.forEach((m, index) => {
+  allModels.forEach((m) => {
     const heading = document.createElement('div');
-    heading.textContent = `${m.name} (${m.equation}): ${m.title}`;
-    heading.style.color = `rgb(${MODEL_COLOURS[index % MODEL_COLOURS.length].map((c) => Math.round(c * 255)).join(',')})`;
+    heading.textContent = `${m.name} (${m.equation}): ${m.title}` + (m.local_shading ? '' : ' (BSDF only)');
+    heading.style.color = `rgb(${modelColour(m).map((c) => Math.round(c * 255)).join(',')})`;
     parameterSet.append(heading);
     m.parameters.forEach((p, k) => {
       const lo = Math.min(p.typical[0], p.default), hi = Math.max(p.typical[1], p.default);
       const input = addSlider(parameterSet, p.name, p.meaning, lo, hi, p.default, (v) => { state.params[m.name][k] = v; });
       input.id = `${m.name}-${p.name}`;
     });
+  });
+  // The lobe's model: one of the shown models.
+  function fillLobeModels() {
+    const select = $('lobe-model'), models = shownModels();
+    if (!models.some((m) => m.name === state.lobeModel)) state.lobeModel = models[0].name;
+    select.textContent = '';
+    for (const m of models) {
+      const option = document.createElement('option');
+      option.value = m.name;
+      option.textContent = m.name;
+      select.append(option);
+    }
+    select.value = state.lobeModel;
+  }
+  $('lobe-model').addEventListener('change', (e) => { state.lobeModel = e.target.value; redraw(); });
+  const exposure = $('exposure'), exposureScale = logSlider(1 / 64, 256);
+  function showExposure() {
+    exposure.value = exposureScale.position(state.exposure[state.shading]);
+    $('exposure-value').textContent = format(state.exposure[state.shading]);
+  }
+  exposure.addEventListener('input', () => {
+    state.exposure[state.shading] = exposureScale.value(Number(exposure.value));
+    $('exposure-value').textContent = format(state.exposure[state.shading]);
+    redraw();
+  });
+  for (const m of DATA.metals) {
     const option = document.createElement('option');
     option.value = m.name;
     option.textContent = m.name;
-    $('lobe-model').append(option);
-  });
-  $('lobe-model').addEventListener('change', (e) => { state.lobeModel = e.target.value; redraw(); });
-  {
-    const exposure = $('exposure'), scale = logSlider(1, 256);
-    exposure.value = scale.position(state.exposure);
-    $('exposure-value').textContent = format(state.exposure);
-    exposure.addEventListener('input', () => {
-      state.exposure = scale.value(Number(exposure.value));
-      $('exposure-value').textContent = format(state.exposure);
-      redraw();
-    });
+    $('metal').append(option);
   }
+  $('metal').value = state.metal;
+  $('metal').addEventListener('change', (e) => { state.metal = e.target.value; redraw(); });
+  function setShading(shading) {
+    state.shading = shading;
+    $('shading').value = shading;
+    $('metal').disabled = shading !== 'bsdf';
+    fillLobeModels();
+    showExposure();
+    showCaptions();
+    redraw();
+  }
+  $('shading').addEventListener('change', (e) => setShading(e.target.value));
 
   // A direction on the upper hemisphere (y up) as a point of the disk seen from above: x to
   // the right, z down the page.
@@ -517,9 +614,14 @@ void main() {
     });
     lobeCanvas.addEventListener('pointerup', () => { dragging = null; });
   }
-  $('captions').textContent = 'Rows: ' + localModels.map((m) => m.name).join(', ') + '; columns: ' +
-    DATA.scenes.map((s) => s.name).join(', ') + '. Eq. 7 with the renderer\'s metal preset (k = ' +
-    DATA.material.specular_per_peak + ' / peak), a distant light and a distant eye, as aniso render draws them.';
+  function showCaptions() {
+    const layout = 'Rows: ' + shownModels().map((m) => m.name).join(', ') + '; columns: ' + DATA.scenes.map((s) => s.name).join(', ') + '. ';
+    $('captions').textContent = layout + (state.shading === 'local'
+      ? 'Eq. 7 with the renderer\'s metal preset (k = ' + DATA.material.specular_per_peak +
+        ' / peak), a distant light and a distant eye, as aniso render draws them.'
+      : 'The BSDF as a conductor of ' + state.metal + ' (its measured complex index), single scattering: f cos(theta_L) ' +
+        'under a distant light of unit irradiance, no ambient term; Takagi with the approximate Lambda of aniso_bsdf_eval.');
+  }
 
   // ---- Frames -------------------------------------------------------------------------------
   let pending = false, measureTimer = null;
@@ -551,19 +653,27 @@ void main() {
   const info = gl.getExtension('WEBGL_debug_renderer_info');
   const renderer = info ? gl.getParameter(info.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER);
 
-  const explorer = { state, highlights: null, frameMilliseconds: null, renderer, redraw };
+  const explorer = { state, highlights: null, frameMilliseconds: {}, renderer, redraw, setShading, bsdfConstants: (name, params) => bsdfConstants(allModels.find((m) => m.name === name), params) };
   window.anisoExplorer = explorer;
+  fillLobeModels();
+  showExposure();
+  showCaptions();
+  $('metal').disabled = true;
+  for (const shading of ['bsdf', 'local']) {
+    state.shading = shading;
+    explorer.frameMilliseconds[shading] = benchmark(5);
+  }
   frame();
   explorer.highlights = measureHighlights();
   showHighlights(explorer.highlights);
-  explorer.frameMilliseconds = benchmark(5);
-  frame();
   for (const [context, name] of [[gl, 'renders'], [lgl, 'lobe']]) {
     const error = context.getError();
     if (error !== context.NO_ERROR) throw new Error(`aniso explorer: WebGL error 0x${error.toString(16)} in the ${name} canvas`);
   }
-  $('speed').textContent = `${explorer.frameMilliseconds.toFixed(1)} ms per frame (${(1000 / explorer.frameMilliseconds).toFixed(1)} frames/s) ` +
-    `at ${canvas.width} x ${canvas.height}, ${meshes.reduce((n, m) => n + m.surfaces.reduce((k, s) => k + s.count / 3, 0), 0)} triangles ` +
-    `in ${localModels.length * DATA.scenes.length} views; ${renderer}.`;
+  const triangles = meshes.reduce((n, m) => n + m.surfaces.reduce((k, s) => k + s.count / 3, 0), 0);
+  $('speed').textContent = Object.entries(explorer.frameMilliseconds).map(([shading, ms]) =>
+    `${shading === 'local' ? 'eq. 7' : 'BSDF'}: ${ms.toFixed(1)} ms per frame (${(1000 / ms).toFixed(1)} frames/s), ` +
+    `${SHADINGS[shading].models.length * DATA.scenes.length} views`).join('; ') +
+    `; at ${canvas.width} x ${canvas.height}, ${triangles} triangles per model; ${renderer}.`;
   document.body.dataset.ready = '1';
 })();
