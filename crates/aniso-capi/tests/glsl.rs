@@ -463,9 +463,15 @@ try {{
 </script></body></html>
 "#,
         bits = bits.trim_end_matches(','),
-        quickstart = QUICKSTART.replace("#include \"aniso.glsl\"", SHADER),
+        quickstart = quickstart_source(),
         passes = passes.join(",")
     )
+}
+
+/// The quick start with the shader in place of its `#include` line, as an engine's
+/// preprocessor would give it to the compiler.
+fn quickstart_source() -> String {
+    QUICKSTART.replace("#include \"aniso.glsl\"", SHADER)
 }
 
 fn workspace_root() -> PathBuf {
@@ -589,6 +595,6 @@ fn glslang_compiles_the_shader_as_glsl_450_and_as_glsl_es_300() {
         assert_eq!(words.get(..4), Some(&0x0723_0203u32.to_le_bytes()[..]), "{name}: not a SPIR-V module");
     }
     let quickstart = dir.join("quickstart.frag");
-    std::fs::write(&quickstart, QUICKSTART.replace("#include \"aniso.glsl\"", SHADER)).unwrap();
+    std::fs::write(&quickstart, quickstart_source()).unwrap();
     glslang(&["-S".as_ref(), "frag".as_ref(), quickstart.as_os_str()]);
 }

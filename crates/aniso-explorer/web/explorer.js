@@ -522,18 +522,22 @@ void main() {
       input.id = `${m.name}-${p.name}`;
     });
   });
-  // The lobe's model: one of the shown models.
-  function fillLobeModels() {
-    const select = $('lobe-model'), models = shownModels();
-    if (!models.some((m) => m.name === state.lobeModel)) state.lobeModel = models[0].name;
+  // A select's options: one per named item, `value` chosen.
+  function fillOptions(select, items, value) {
     select.textContent = '';
-    for (const m of models) {
+    for (const item of items) {
       const option = document.createElement('option');
-      option.value = m.name;
-      option.textContent = m.name;
+      option.value = item.name;
+      option.textContent = item.name;
       select.append(option);
     }
-    select.value = state.lobeModel;
+    select.value = value;
+  }
+  // The lobe's model: one of the shown models.
+  function fillLobeModels() {
+    const models = shownModels();
+    if (!models.some((m) => m.name === state.lobeModel)) state.lobeModel = models[0].name;
+    fillOptions($('lobe-model'), models, state.lobeModel);
   }
   $('lobe-model').addEventListener('change', (e) => { state.lobeModel = e.target.value; redraw(); });
   const exposure = $('exposure'), exposureScale = logSlider(1 / 64, 256);
@@ -546,21 +550,19 @@ void main() {
     $('exposure-value').textContent = format(state.exposure[state.shading]);
     redraw();
   });
-  for (const m of DATA.metals) {
-    const option = document.createElement('option');
-    option.value = m.name;
-    option.textContent = m.name;
-    $('metal').append(option);
-  }
-  $('metal').value = state.metal;
+  fillOptions($('metal'), DATA.metals, state.metal);
   $('metal').addEventListener('change', (e) => { state.metal = e.target.value; redraw(); });
-  function setShading(shading) {
-    state.shading = shading;
-    $('shading').value = shading;
-    $('metal').disabled = shading !== 'bsdf';
+  // The controls and captions that follow the shading.
+  function showShading() {
+    $('shading').value = state.shading;
+    $('metal').disabled = state.shading !== 'bsdf';
     fillLobeModels();
     showExposure();
     showCaptions();
+  }
+  function setShading(shading) {
+    state.shading = shading;
+    showShading();
     redraw();
   }
   $('shading').addEventListener('change', (e) => setShading(e.target.value));
@@ -655,10 +657,7 @@ void main() {
 
   const explorer = { state, highlights: null, frameMilliseconds: {}, renderer, redraw, setShading, bsdfConstants: (name, params) => bsdfConstants(allModels.find((m) => m.name === name), params) };
   window.anisoExplorer = explorer;
-  fillLobeModels();
-  showExposure();
-  showCaptions();
-  $('metal').disabled = true;
+  showShading();
   for (const shading of ['bsdf', 'local']) {
     state.shading = shading;
     explorer.frameMilliseconds[shading] = benchmark(5);
