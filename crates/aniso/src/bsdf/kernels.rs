@@ -105,13 +105,19 @@ impl<R: Reflection> Kernel<7> for SampleKernel<'_, R> {
         let (e_world, view_ok) = unit(view);
         let e = frame.to_local(e_world);
         let ok = frame.ok & view_ok & e.z.gt(zero());
-        let (l, drawn) = match shape.compensation {
+        // One call site of the lobe's sampler, whichever lobe is picked: it is the largest
+        // code here, and every copy of it multiplies the optimizer's time.
+        let (compensating, u1) = match shape.compensation {
             Some(compensation) => {
                 let (compensating, u1) = compensation.pick_lanes(e, uniforms.x);
-                let single = shape.reflection.sample_lanes(e, u1, uniforms.y, ok);
-                Compensation::sample_lanes(compensating, u1, uniforms.y, ok, single)
+                (Some(compensating), u1)
             }
-            None => shape.reflection.sample_lanes(e, uniforms.x, uniforms.y, ok),
+            None => (None, uniforms.x),
+        };
+        let single = shape.reflection.sample_lanes(e, u1, uniforms.y, ok);
+        let (l, drawn) = match compensating {
+            Some(compensating) => Compensation::sample_lanes(compensating, u1, uniforms.y, ok, single),
+            None => single,
         };
         let (light, light_ok) = unit(frame.to_world(l));
         // f and pdf of the stored direction, exactly as the eval and pdf batches compute them

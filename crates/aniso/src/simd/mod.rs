@@ -283,23 +283,24 @@ fn load_padded<S: Lanes>(padded: &[[f32; MAX_WIDTH]; 12], first: usize) -> V3<S>
     V3 { x: S::load(&padded[first]), y: S::load(&padded[first + 1]), z: S::load(&padded[first + 2]) }
 }
 
-/// [`drive`] with `S`, or with [`Pair`]s of `S` (or pairs of those) for a kernel that asks for
-/// them ([`Kernel::VECTORS`]); the points after the last full group go in smaller groups.
+/// The kernel over a length-checked batch: in groups of [`Pair`]s of `S` (or pairs of those)
+/// for a kernel that asks for them ([`Kernel::VECTORS`]), then `S::WIDTH` points at a time.
+///
+/// The kernel is inlined at two call sites per level, one per group width: LLVM's time on a
+/// function grows faster than its length, and a call site per width plus one for the last
+/// short group would copy the kernel four times into the entry function.
 #[inline(always)]
 pub(super) fn drive_at<S: Lanes, const K: usize, F: Kernel<K>>(
     kernel: &F,
     input: &ShadingBatch<'_>,
     mut out: [&mut [f32]; K],
 ) {
-    let mut start = 0;
-    if F::VECTORS >= 4 {
-        start = drive_groups::<Pair<Pair<S>>, K, F>(kernel, input, &mut out, start);
-    }
-    if F::VECTORS >= 2 {
-        start = drive_groups::<Pair<S>, K, F>(kernel, input, &mut out, start);
-    }
-    start = drive_groups::<S, K, F>(kernel, input, &mut out, start);
-    drive_tail::<S, K, F>(kernel, input, &mut out, start);
+    let start = match F::VECTORS {
+        4 => drive_groups::<Pair<Pair<S>>, K, F>(kernel, input, &mut out, 0),
+        2 => drive_groups::<Pair<S>, K, F>(kernel, input, &mut out, 0),
+        _ => 0,
+    };
+    drive_rest::<S, K, F>(kernel, input, &mut out, start);
 }
 
 /// Runs `kernel` over the full groups of `S::WIDTH` points from `start` on, in a batch whose
@@ -327,35 +328,53 @@ fn drive_groups<S: Lanes, const K: usize, F: Kernel<K>>(
     start
 }
 
-/// The last points from `start` on, fewer than `S::WIDTH`: copied into zero-padded buffers
-/// (zero vectors are degenerate, so padding lanes compute 0); only the real lanes are stored.
+/// Every point from `start` on, `S::WIDTH` at a time, through one call site of the kernel. A
+/// last group shorter than `S::WIDTH` is copied into zero-padded buffers (zero vectors are
+/// degenerate, so padding lanes compute 0), and only its real lanes are stored.
 #[inline(always)]
-fn drive_tail<S: Lanes, const K: usize, F: Kernel<K>>(
+fn drive_rest<S: Lanes, const K: usize, F: Kernel<K>>(
     kernel: &F,
     input: &ShadingBatch<'_>,
     out: &mut [&mut [f32]; K],
-    start: usize,
+    mut start: usize,
 ) {
-    let tail = out[0].len() - start;
-    if tail == 0 {
-        return;
-    }
+    let n = out[0].len();
     let mut padded = [[0.0f32; MAX_WIDTH]; 12];
-    let sources =
-        [input.normal, input.tangent, input.light, input.view].into_iter().flat_map(|soa| [soa.x, soa.y, soa.z]);
-    for (buffer, source) in padded.iter_mut().zip(sources) {
-        buffer[..tail].copy_from_slice(&source[start..]);
-    }
-    let values = kernel.lanes(
-        load_padded::<S>(&padded, 0),
-        load_padded::<S>(&padded, 3),
-        load_padded::<S>(&padded, 6),
-        load_padded::<S>(&padded, 9),
-    );
-    for (slot, value) in out.iter_mut().zip(values) {
-        let mut buffer = [0.0f32; MAX_WIDTH];
-        value.store(&mut buffer);
-        slot[start..].copy_from_slice(&buffer[..tail]);
+    while start < n {
+        let count = (n - start).min(S::WIDTH);
+        let full = count == S::WIDTH;
+        let (normal, tangent, light, view) = if full {
+            (
+                load3::<S>(&input.normal, start),
+                load3::<S>(&input.tangent, start),
+                load3::<S>(&input.light, start),
+                load3::<S>(&input.view, start),
+            )
+        } else {
+            let sources = [input.normal, input.tangent, input.light, input.view]
+                .into_iter()
+                .flat_map(|soa| [soa.x, soa.y, soa.z]);
+            for (buffer, source) in padded.iter_mut().zip(sources) {
+                buffer[..count].copy_from_slice(&source[start..]);
+            }
+            (
+                load_padded::<S>(&padded, 0),
+                load_padded::<S>(&padded, 3),
+                load_padded::<S>(&padded, 6),
+                load_padded::<S>(&padded, 9),
+            )
+        };
+        let values = kernel.lanes(normal, tangent, light, view);
+        for (slot, value) in out.iter_mut().zip(values) {
+            if full {
+                value.store(&mut slot[start..]);
+            } else {
+                let mut buffer = [0.0f32; MAX_WIDTH];
+                value.store(&mut buffer);
+                slot[start..].copy_from_slice(&buffer[..count]);
+            }
+        }
+        start += count;
     }
 }
 
