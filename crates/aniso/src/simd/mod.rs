@@ -273,22 +273,21 @@ fn run_scalar<const K: usize, F: Kernel<K>>(kernel: &F, input: &ShadingBatch<'_>
 /// The widest lane count of any backend.
 const MAX_WIDTH: usize = 16;
 
+/// The most points left after the widest groups: fewer than four vectors of the widest lanes.
+const MAX_PADDED: usize = 4 * MAX_WIDTH;
+
 #[inline(always)]
 fn load3<S: Lanes>(soa: &Soa3<'_>, start: usize) -> V3<S> {
     V3 { x: S::load(&soa.x[start..]), y: S::load(&soa.y[start..]), z: S::load(&soa.z[start..]) }
 }
 
-#[inline(always)]
-fn load_padded<S: Lanes>(padded: &[[f32; MAX_WIDTH]; 12], first: usize) -> V3<S> {
-    V3 { x: S::load(&padded[first]), y: S::load(&padded[first + 1]), z: S::load(&padded[first + 2]) }
-}
-
 /// The kernel over a length-checked batch: in groups of [`Pair`]s of `S` (or pairs of those)
-/// for a kernel that asks for them ([`Kernel::VECTORS`]), then `S::WIDTH` points at a time.
+/// for a kernel that asks for them ([`Kernel::VECTORS`]), else of `S`; then the points left
+/// over, padded to whole groups of `S` ([`drive_padded`]).
 ///
 /// The kernel is inlined at two call sites per level, one per group width: LLVM's time on a
 /// function grows faster than its length, and a call site per width plus one for the last
-/// short group would copy the kernel four times into the entry function.
+/// short group would copy a large kernel four times into the entry function.
 #[inline(always)]
 pub(super) fn drive_at<S: Lanes, const K: usize, F: Kernel<K>>(
     kernel: &F,
@@ -298,9 +297,9 @@ pub(super) fn drive_at<S: Lanes, const K: usize, F: Kernel<K>>(
     let start = match F::VECTORS {
         4 => drive_groups::<Pair<Pair<S>>, K, F>(kernel, input, &mut out, 0),
         2 => drive_groups::<Pair<S>, K, F>(kernel, input, &mut out, 0),
-        _ => 0,
+        _ => drive_groups::<S, K, F>(kernel, input, &mut out, 0),
     };
-    drive_rest::<S, K, F>(kernel, input, &mut out, start);
+    drive_padded::<S, K, F>(kernel, input, &mut out, start);
 }
 
 /// Runs `kernel` over the full groups of `S::WIDTH` points from `start` on, in a batch whose
@@ -328,53 +327,36 @@ fn drive_groups<S: Lanes, const K: usize, F: Kernel<K>>(
     start
 }
 
-/// Every point from `start` on, `S::WIDTH` at a time, through one call site of the kernel. A
-/// last group shorter than `S::WIDTH` is copied into zero-padded buffers (zero vectors are
-/// degenerate, so padding lanes compute 0), and only its real lanes are stored.
+/// The points from `start` on, fewer than one group of the widest [`Kernel::VECTORS`]:
+/// copied into zero-padded buffers of whole `S` groups (zero vectors are degenerate, so
+/// padding lanes compute 0) and run by [`drive_groups`]; only the real points are stored.
 #[inline(always)]
-fn drive_rest<S: Lanes, const K: usize, F: Kernel<K>>(
+fn drive_padded<S: Lanes, const K: usize, F: Kernel<K>>(
     kernel: &F,
     input: &ShadingBatch<'_>,
     out: &mut [&mut [f32]; K],
-    mut start: usize,
+    start: usize,
 ) {
-    let n = out[0].len();
-    let mut padded = [[0.0f32; MAX_WIDTH]; 12];
-    while start < n {
-        let count = (n - start).min(S::WIDTH);
-        let full = count == S::WIDTH;
-        let (normal, tangent, light, view) = if full {
-            (
-                load3::<S>(&input.normal, start),
-                load3::<S>(&input.tangent, start),
-                load3::<S>(&input.light, start),
-                load3::<S>(&input.view, start),
-            )
-        } else {
-            let sources = [input.normal, input.tangent, input.light, input.view]
-                .into_iter()
-                .flat_map(|soa| [soa.x, soa.y, soa.z]);
-            for (buffer, source) in padded.iter_mut().zip(sources) {
-                buffer[..count].copy_from_slice(&source[start..]);
-            }
-            (
-                load_padded::<S>(&padded, 0),
-                load_padded::<S>(&padded, 3),
-                load_padded::<S>(&padded, 6),
-                load_padded::<S>(&padded, 9),
-            )
-        };
-        let values = kernel.lanes(normal, tangent, light, view);
-        for (slot, value) in out.iter_mut().zip(values) {
-            if full {
-                value.store(&mut slot[start..]);
-            } else {
-                let mut buffer = [0.0f32; MAX_WIDTH];
-                value.store(&mut buffer);
-                slot[start..].copy_from_slice(&buffer[..count]);
-            }
-        }
-        start += count;
+    let count = out[0].len() - start;
+    if count == 0 {
+        return;
+    }
+    let padded_len = count.div_ceil(S::WIDTH) * S::WIDTH;
+    let mut padded = [[0.0f32; MAX_PADDED]; 12];
+    let sources =
+        [input.normal, input.tangent, input.light, input.view].into_iter().flat_map(|soa| [soa.x, soa.y, soa.z]);
+    for (buffer, source) in padded.iter_mut().zip(sources) {
+        buffer[..count].copy_from_slice(&source[start..]);
+    }
+    let soa = |first: usize| {
+        Soa3::new(&padded[first][..padded_len], &padded[first + 1][..padded_len], &padded[first + 2][..padded_len])
+    };
+    let padded_input = ShadingBatch { normal: soa(0), tangent: soa(3), light: soa(6), view: soa(9) };
+    let mut values = [[0.0f32; MAX_PADDED]; K];
+    let mut padded_out = values.each_mut().map(|buffer| &mut buffer[..padded_len]);
+    drive_groups::<S, K, F>(kernel, &padded_input, &mut padded_out, 0);
+    for (slot, value) in out.iter_mut().zip(&values) {
+        slot[start..].copy_from_slice(&value[..count]);
     }
 }
 
